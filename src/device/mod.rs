@@ -1,0 +1,123 @@
+//! The device: read JSON (`raw`), validate every field with its JSON path
+//! (`validate`), and hand out typed, unit-resolved domain objects.
+
+pub mod error;
+pub mod materials;
+pub mod raw;
+mod validate;
+
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::DVec3;
+
+pub use error::DeviceError;
+
+use crate::geometry::{AaBox, BoxFace, Mesh};
+use crate::media::Medium;
+use crate::optics::{Finish, IndexModel};
+use crate::sources::Source;
+
+#[derive(Debug)]
+pub enum Shape {
+    Box(AaBox),
+    Mesh { mesh: Arc<Mesh>, file: String },
+}
+
+#[derive(Debug)]
+pub struct BodyDef {
+    pub name: String,
+    pub shape: Shape,
+    /// Interior index (None: opaque body, every face has an opaque finish).
+    pub index: Option<IndexModel>,
+    pub material: Option<String>,
+    pub medium: Option<usize>,
+    /// One finish per face: 6 for a box (BoxFace order), 1 for a mesh.
+    pub finishes: Vec<Finish>,
+}
+
+impl BodyDef {
+    pub fn face_count(&self) -> usize {
+        self.finishes.len()
+    }
+
+    /// "<body>.<face>" for a box face, "<body>" for a mesh.
+    pub fn face_name(&self, local: usize) -> String {
+        match self.shape {
+            Shape::Box(_) => format!("{}.{}", self.name, BoxFace::ALL[local].name()),
+            Shape::Mesh { .. } => self.name.clone(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AbsorptionMode {
+    /// Analog: a collision absorbs with probability 1 − albedo; weights never
+    /// change, so flux balance closes exactly ray by ray.
+    Survival,
+    /// Implicit capture: weight × albedo at each collision, Russian roulette
+    /// below 1/16 of the start weight (survivors carry 1/q, unbiased).
+    Weight,
+}
+
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    pub rays: u64,
+    pub batches: u32,
+    pub seed: u64,
+    /// 0: all cores.
+    pub threads: usize,
+    pub max_events: u32,
+    pub absorption: AbsorptionMode,
+}
+
+#[derive(Clone, Debug)]
+pub struct FarFieldDef {
+    pub name: String,
+    pub axis: DVec3,
+    pub phi_zero: DVec3,
+    pub theta_step_deg: f64,
+    pub phi_step_deg: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FaceRef {
+    pub body: usize,
+    pub local: usize,
+}
+
+#[derive(Debug)]
+pub struct Device {
+    pub name: String,
+    pub description: Option<String>,
+    pub ambient_name: String,
+    pub ambient: IndexModel,
+    pub media: Vec<Medium>,
+    pub bodies: Vec<BodyDef>,
+    pub sources: Vec<Source>,
+    pub far_fields: Vec<FarFieldDef>,
+    pub emitting_face: Option<FaceRef>,
+    pub simulation: Simulation,
+}
+
+impl Device {
+    /// Read and validate a device file. Relative paths inside it (OBJ, CSV)
+    /// resolve against the file's folder.
+    pub fn load(path: &Path) -> Result<Device, DeviceError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| DeviceError {
+            file: file.clone(),
+            location: "file".into(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Device::from_json(&text, &file, &dir)
+    }
+
+    /// Parse and validate device JSON held in memory (`file` names it in errors).
+    pub fn from_json(text: &str, file: &str, dir: &Path) -> Result<Device, DeviceError> {
+        let raw = validate::parse(text, file)?;
+        validate::Ctx { file: file.to_string(), dir: dir.to_path_buf() }.device(raw)
+    }
+}

@@ -1,0 +1,215 @@
+//! The device file as written: serde structs that reject unknown fields.
+//! Nothing here is checked beyond types; `validate` turns these into `Device`.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+pub type Vec3 = [f64; 3];
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDevice {
+    pub name: String,
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Material name of the surroundings (default "air").
+    #[serde(default)]
+    pub ambient: Option<String>,
+    #[serde(default)]
+    pub materials: BTreeMap<String, RawMaterial>,
+    #[serde(default)]
+    pub media: BTreeMap<String, RawMedium>,
+    pub bodies: Vec<RawBody>,
+    pub sources: Vec<RawSource>,
+    #[serde(default)]
+    pub observers: Vec<RawObserver>,
+    /// "<body>.<face>" (or "<body>" for a mesh): the face whose out-coupled
+    /// flux defines the efficiency and the default far-field axis.
+    #[serde(default)]
+    pub emitting_face: Option<String>,
+    #[serde(default)]
+    pub simulation: RawSimulation,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawMaterial {
+    Constant { n: f64 },
+    Cauchy { a: f64, b_um2: f64, #[serde(default)] c_um4: f64 },
+    Sellmeier { b: Vec<f64>, c_um2: Vec<f64> },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged, expecting = "a number (1/mm) or a table {\"lambda_nm\": [...], \"per_mm\": [...]}")]
+pub enum RawCoefficient {
+    Constant(f64),
+    Table(RawCoefficientTable),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCoefficientTable {
+    pub lambda_nm: Vec<f64>,
+    pub per_mm: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMedium {
+    pub sigma_s: RawCoefficient,
+    #[serde(default)]
+    pub sigma_a: Option<RawCoefficient>,
+    pub phase: RawPhase,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawPhase {
+    Isotropic,
+    #[serde(rename = "hg")]
+    HenyeyGreenstein { g: f64 },
+    /// p(θ) at the given angles (degrees, 0..180), any normalization.
+    Tabulated { theta_deg: Vec<f64>, p: Vec<f64> },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawBody {
+    pub name: String,
+    pub shape: RawShape,
+    /// Material name (built-in or from `materials`); required unless every
+    /// face is opaque.
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub medium: Option<String>,
+    /// Finish of every face (default: fresnel).
+    #[serde(default)]
+    pub finish: Option<RawFinish>,
+    /// Per-face finishes of a box: keys "+x", "-x", "+y", "-y", "+z", "-z".
+    #[serde(default)]
+    pub faces: BTreeMap<String, RawFinish>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawShape {
+    Box { center: Vec3, size: Vec3 },
+    Mesh {
+        file: String,
+        #[serde(default)]
+        scale: Option<f64>,
+        #[serde(default)]
+        translate: Option<Vec3>,
+    },
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawFinish {
+    Fresnel,
+    Mirror { reflectance: f64 },
+    Lambertian { reflectance: f64 },
+    Absorber,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFlux {
+    #[serde(default)]
+    pub lm: Option<f64>,
+    #[serde(default)]
+    pub w: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawSpectrum {
+    WhiteLed { variant: String },
+    Blackbody { temperature_k: f64 },
+    Gaussian { peak_nm: f64, fwhm_nm: f64 },
+    Monochromatic { wavelength_nm: f64 },
+    /// Two columns (wavelength nm, relative value), one header line.
+    Csv { file: String },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawPattern {
+    Lambertian,
+    CosN { n: f64 },
+    /// Two columns (theta deg, relative intensity), one header line.
+    Table { file: String },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawArray {
+    pub count: u32,
+    pub pitch_mm: f64,
+    /// Direction of the row (default: the emitter's width axis).
+    #[serde(default)]
+    pub axis: Option<Vec3>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawSource {
+    Led {
+        name: String,
+        position: Vec3,
+        direction: Vec3,
+        #[serde(default)]
+        up: Option<Vec3>,
+        size: [f64; 2],
+        pattern: RawPattern,
+        spectrum: RawSpectrum,
+        flux: RawFlux,
+        #[serde(default)]
+        array: Option<RawArray>,
+    },
+    Beam {
+        name: String,
+        position: Vec3,
+        direction: Vec3,
+        #[serde(default)]
+        radius: f64,
+        spectrum: RawSpectrum,
+        flux: RawFlux,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawObserver {
+    FarField {
+        name: String,
+        #[serde(default)]
+        axis: Option<Vec3>,
+        #[serde(default)]
+        phi_zero: Option<Vec3>,
+        #[serde(default)]
+        theta_step_deg: Option<f64>,
+        #[serde(default)]
+        phi_step_deg: Option<f64>,
+    },
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct RawSimulation {
+    #[serde(default)]
+    pub rays: Option<u64>,
+    #[serde(default)]
+    pub batches: Option<u32>,
+    #[serde(default)]
+    pub seed: Option<u64>,
+    #[serde(default)]
+    pub threads: Option<usize>,
+    #[serde(default)]
+    pub max_events: Option<u32>,
+    /// "survival" (analog) or "weight" (implicit capture + roulette).
+    #[serde(default)]
+    pub absorption: Option<String>,
+}

@@ -1,0 +1,227 @@
+//! Closed triangle meshes (from OBJ via tobj) behind an obvhs BVH. The BVH is
+//! built and traversed in f32 in the mesh's own local frame (relative to its
+//! centre, so f32 precision scales with the mesh, not its distance from the
+//! origin); every candidate hit is re-solved in f64 (Möller–Trumbore).
+
+use std::time::Duration;
+
+use glam::DVec3;
+use obvhs::{BvhBuildParams, bvh2::Bvh2, bvh2::builder::build_bvh2_from_tris, ray::Ray, ray::RayHit, triangle::Triangle};
+
+use super::rounding_bound;
+
+pub struct Mesh {
+    center: DVec3,
+    /// Triangles in local f64 coordinates, in BVH primitive order.
+    tris: Vec<[DVec3; 3]>,
+    /// Index of each BVH-ordered triangle in the source file's order.
+    source_index: Vec<u32>,
+    bvh: Bvh2,
+    pub min: DVec3,
+    pub max: DVec3,
+    /// Triangles dropped at load because they have zero area.
+    pub degenerate: usize,
+    /// Hits closer than this (mm) to the ray origin are rounding, not geometry.
+    t_min: f64,
+}
+
+impl std::fmt::Debug for Mesh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Mesh").field("triangles", &self.tris.len()).field("min", &self.min).field("max", &self.max).finish()
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct MeshHit {
+    pub t: f64,
+    pub prim: u32,
+    /// Unit geometric normal (winding-dependent sign; callers orient it).
+    pub normal: DVec3,
+}
+
+/// Möller–Trumbore ray–triangle intersection in f64; returns t.
+#[inline]
+fn intersect_tri(o: DVec3, d: DVec3, v: &[DVec3; 3]) -> Option<f64> {
+    let e1 = v[1] - v[0];
+    let e2 = v[2] - v[0];
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - v[0];
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let w = d.dot(q) * inv;
+    if w < 0.0 || u + w > 1.0 {
+        return None;
+    }
+    Some(e2.dot(q) * inv)
+}
+
+impl Mesh {
+    /// Build from world-space triangles. Zero-area triangles are dropped.
+    pub fn new(world_tris: Vec<[DVec3; 3]>) -> Option<Mesh> {
+        let mut min = DVec3::splat(f64::INFINITY);
+        let mut max = DVec3::splat(f64::NEG_INFINITY);
+        for t in &world_tris {
+            for v in t {
+                min = min.min(*v);
+                max = max.max(*v);
+            }
+        }
+        let center = 0.5 * (min + max);
+        let mut local = Vec::with_capacity(world_tris.len());
+        let mut source = Vec::with_capacity(world_tris.len());
+        let mut degenerate = 0;
+        for (i, t) in world_tris.iter().enumerate() {
+            let l = [t[0] - center, t[1] - center, t[2] - center];
+            if (l[1] - l[0]).cross(l[2] - l[0]).length_squared() > 0.0 {
+                local.push(l);
+                source.push(i as u32);
+            } else {
+                degenerate += 1;
+            }
+        }
+        if local.is_empty() {
+            return None;
+        }
+        let f32_tris: Vec<Triangle> = local
+            .iter()
+            .map(|t| Triangle { v0: t[0].as_vec3a(), v1: t[1].as_vec3a(), v2: t[2].as_vec3a() })
+            .collect();
+        let bvh = build_bvh2_from_tris(&f32_tris, BvhBuildParams::medium_build(), &mut Duration::default());
+        let tris = bvh.primitive_indices.iter().map(|&i| local[i as usize]).collect();
+        let source_index = bvh.primitive_indices.iter().map(|&i| source[i as usize]).collect();
+        let extent = (max - min).max_element();
+        Some(Mesh { center, tris, source_index, bvh, min, max, degenerate, t_min: rounding_bound(extent) })
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.tris.len()
+    }
+
+    pub fn source_triangle(&self, prim: u32) -> u32 {
+        self.source_index[prim as usize]
+    }
+
+    /// Nearest hit along o + t d, t > rounding bound, skipping `skip_prim`
+    /// (the triangle the ray starts on).
+    pub fn intersect(&self, o: DVec3, d: DVec3, t_max: f64, skip_prim: Option<u32>) -> Option<MeshHit> {
+        let lo = o - self.center;
+        let ray = Ray::new(lo.as_vec3a(), d.as_vec3a(), 0.0, f32::INFINITY);
+        let mut best_t = t_max;
+        let mut best_prim = u32::MAX;
+        let mut hit = RayHit::none();
+        let t_min = self.t_min;
+        self.bvh.ray_traverse(ray, &mut hit, |_r, id| {
+            if skip_prim == Some(id as u32) {
+                return f32::INFINITY;
+            }
+            match intersect_tri(lo, d, &self.tris[id]) {
+                Some(t) if t > t_min && t < best_t => {
+                    best_t = t;
+                    best_prim = id as u32;
+                    // Round up so f32 pruning never discards a closer f64 hit.
+                    (t as f32).next_up()
+                }
+                _ => f32::INFINITY,
+            }
+        });
+        if best_prim == u32::MAX {
+            return None;
+        }
+        let v = &self.tris[best_prim as usize];
+        let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+        Some(MeshHit { t: best_t, prim: best_prim, normal })
+    }
+
+    /// Point-in-solid by ray parity along a fixed skew direction (load time).
+    pub fn contains(&self, p: DVec3) -> bool {
+        if !(p.cmpge(self.min).all() && p.cmple(self.max).all()) {
+            return false;
+        }
+        let d = DVec3::new(0.577_215_664_9, 0.618_033_988_7, 0.533_791_224_5).normalize();
+        let lo = p - self.center;
+        let crossings = self.tris.iter().filter(|t| intersect_tri(lo, d, t).is_some_and(|t| t > 0.0)).count();
+        crossings % 2 == 1
+    }
+
+    /// Every vertex (world coordinates).
+    pub fn vertices(&self) -> impl Iterator<Item = DVec3> + '_ {
+        self.tris.iter().flat_map(move |t| t.iter().map(move |v| *v + self.center))
+    }
+
+    /// Enclosed volume by the divergence theorem (|Σ v0·(v1×v2)|/6).
+    pub fn volume(&self) -> f64 {
+        (self.tris.iter().map(|t| t[0].dot(t[1].cross(t[2]))).sum::<f64>() / 6.0).abs()
+    }
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Closed unit cube as 12 triangles, offset by `o`, scaled by `s`.
+    pub fn cube(o: DVec3, s: f64) -> Vec<[DVec3; 3]> {
+        let v = |x: f64, y: f64, z: f64| o + s * DVec3::new(x, y, z);
+        let q = |a, b, c, d| [[a, b, c], [a, c, d]];
+        let p = [
+            v(0., 0., 0.),
+            v(1., 0., 0.),
+            v(1., 1., 0.),
+            v(0., 1., 0.),
+            v(0., 0., 1.),
+            v(1., 0., 1.),
+            v(1., 1., 1.),
+            v(0., 1., 1.),
+        ];
+        let mut t = Vec::new();
+        for f in [
+            q(p[0], p[3], p[2], p[1]),
+            q(p[4], p[5], p[6], p[7]),
+            q(p[0], p[1], p[5], p[4]),
+            q(p[2], p[3], p[7], p[6]),
+            q(p[1], p[2], p[6], p[5]),
+            q(p[0], p[4], p[7], p[3]),
+        ] {
+            t.extend(f);
+        }
+        t
+    }
+
+    #[test]
+    fn cube_mesh_hits_contains_and_volume() {
+        for (o, s) in [(DVec3::ZERO, 1.0), (DVec3::splat(1e4), 1e-3), (DVec3::splat(-5e3), 1e4)] {
+            let m = Mesh::new(cube(o, s)).unwrap();
+            let c = o + DVec3::splat(0.5 * s);
+            assert!(m.contains(c));
+            assert!(!m.contains(c + DVec3::splat(s)));
+            assert!((m.volume() - s * s * s).abs() < 1e-9 * s * s * s);
+            // From the centre outward: exit at half the size.
+            let h = m.intersect(c, DVec3::Z, f64::INFINITY, None).unwrap();
+            assert!((h.t - 0.5 * s).abs() < 1e-9 * s, "{} vs {}", h.t, 0.5 * s);
+            // Continue from that point, skipping the hit triangle: no more hits.
+            let p = c + h.t * DVec3::Z;
+            assert!(m.intersect(p, DVec3::Z, f64::INFINITY, Some(h.prim)).is_none());
+            // Reflected back down from it: the opposite face at distance s.
+            let h2 = m.intersect(p, -DVec3::Z, f64::INFINITY, Some(h.prim)).unwrap();
+            assert!((h2.t - s).abs() < 1e-9 * s);
+        }
+    }
+
+    #[test]
+    fn degenerate_triangles_are_dropped() {
+        let mut t = cube(DVec3::ZERO, 1.0);
+        t.push([DVec3::ZERO, DVec3::X, DVec3::X * 2.0]);
+        let m = Mesh::new(t).unwrap();
+        assert_eq!(m.degenerate, 1);
+        assert_eq!(m.triangle_count(), 12);
+        assert!(Mesh::new(vec![[DVec3::ZERO, DVec3::ZERO, DVec3::X]]).is_none());
+    }
+}

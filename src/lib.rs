@@ -1,0 +1,22 @@
+//! lightguide: a spectral Monte Carlo volume tracer for diffuse light guides,
+//! backlights and scattering devices. Data flows one way (see ARCHITECTURE):
+//! device JSON → `device::Device` → `scene::Scene` → `plan::Plan` →
+//! `transport` → `tally` → `report`.
+
+pub mod cli;
+pub mod device;
+pub mod error;
+pub mod geometry;
+pub mod media;
+pub mod optics;
+pub mod plan;
+pub mod report;
+pub mod run;
+pub mod sampling;
+pub mod scene;
+pub mod sources;
+pub mod spectral;
+pub mod tally;
+pub mod transport;
+
+pub use error::Error;

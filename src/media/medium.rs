@@ -1,0 +1,94 @@
+//! A homogeneous medium: scattering and absorption coefficients (1/mm,
+//! constant or piecewise linear over wavelength) and a phase function.
+
+use super::Phase;
+use crate::sampling::Rng;
+
+#[derive(Clone, Debug)]
+pub enum Coefficient {
+    Constant(f64),
+    /// (λ nm, value 1/mm), λ strictly increasing; clamped outside the range.
+    Tabulated(Vec<(f64, f64)>),
+}
+
+impl Coefficient {
+    pub fn at(&self, lambda_nm: f64) -> f64 {
+        match self {
+            Coefficient::Constant(v) => *v,
+            Coefficient::Tabulated(t) => {
+                let i = t.partition_point(|&(l, _)| l <= lambda_nm);
+                if i == 0 {
+                    return t[0].1;
+                }
+                if i == t.len() {
+                    return t[t.len() - 1].1;
+                }
+                let (l0, v0) = t[i - 1];
+                let (l1, v1) = t[i];
+                v0 + (v1 - v0) * (lambda_nm - l0) / (l1 - l0)
+            }
+        }
+    }
+
+    pub fn is_zero(&self) -> bool {
+        match self {
+            Coefficient::Constant(v) => *v == 0.0,
+            Coefficient::Tabulated(t) => t.iter().all(|&(_, v)| v == 0.0),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Medium {
+    pub name: String,
+    pub sigma_s: Coefficient,
+    pub sigma_a: Coefficient,
+    pub phase: Phase,
+}
+
+/// The medium's optical properties at one wavelength, cached per ray.
+#[derive(Clone, Copy, Debug)]
+pub struct MediumAt {
+    pub sigma_t: f64,
+    pub albedo: f64,
+}
+
+impl Medium {
+    pub fn at(&self, lambda_nm: f64) -> MediumAt {
+        let s = self.sigma_s.at(lambda_nm);
+        let a = self.sigma_a.at(lambda_nm);
+        let t = s + a;
+        MediumAt { sigma_t: t, albedo: if t > 0.0 { s / t } else { 0.0 } }
+    }
+}
+
+impl MediumAt {
+    /// Free path with density σ_t exp(−σ_t t) (METHOD.md §3): t = −ln ξ / σ_t.
+    #[inline]
+    pub fn sample_free_path(&self, rng: &mut Rng) -> f64 {
+        if self.sigma_t > 0.0 { -rng.uniform_open0().ln() / self.sigma_t } else { f64::INFINITY }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn free_paths_have_mean_one_over_sigma_t() {
+        let m = MediumAt { sigma_t: 2.5, albedo: 0.9 };
+        let mut rng = Rng::stream(11, 0, 0);
+        let n = 200_000;
+        let mean = (0..n).map(|_| m.sample_free_path(&mut rng)).sum::<f64>() / n as f64;
+        // sd of an exponential equals its mean.
+        assert!((mean - 0.4).abs() < 4.0 * 0.4 / (n as f64).sqrt());
+    }
+
+    #[test]
+    fn tabulated_coefficient_interpolates_and_clamps() {
+        let c = Coefficient::Tabulated(vec![(400.0, 1.0), (500.0, 3.0)]);
+        assert_eq!(c.at(450.0), 2.0);
+        assert_eq!(c.at(300.0), 1.0);
+        assert_eq!(c.at(900.0), 3.0);
+    }
+}

@@ -1,0 +1,119 @@
+//! Phase functions p(cosθ), ∫ p dω = 1, θ the angle between the incident
+//! propagation direction and the scattered one (θ = 0 is forward). One file
+//! per function; this enum is the single dispatch point.
+
+mod hg;
+mod isotropic;
+
+use glam::DVec3;
+
+use crate::geometry::Frame;
+use crate::sampling::{AngularTable, Rng};
+
+#[derive(Clone, Debug)]
+pub enum Phase {
+    Isotropic,
+    HenyeyGreenstein { g: f64 },
+    Tabulated(AngularTable),
+}
+
+impl Phase {
+    /// p(cosθ) in 1/sr.
+    pub fn eval(&self, cos_theta: f64) -> f64 {
+        match self {
+            Phase::Isotropic => isotropic::eval(),
+            Phase::HenyeyGreenstein { g } => hg::eval(*g, cos_theta),
+            Phase::Tabulated(t) => t.eval(cos_theta),
+        }
+    }
+
+    /// ⟨cosθ⟩.
+    pub fn mean_cosine(&self) -> f64 {
+        match self {
+            Phase::Isotropic => 0.0,
+            Phase::HenyeyGreenstein { g } => *g,
+            Phase::Tabulated(t) => t.mean_cosine(),
+        }
+    }
+
+    #[inline]
+    pub fn sample_cos(&self, rng: &mut Rng) -> f64 {
+        match self {
+            Phase::Isotropic => isotropic::sample_cos(rng.uniform()),
+            Phase::HenyeyGreenstein { g } => hg::sample_cos(*g, rng.uniform()),
+            Phase::Tabulated(t) => t.sample_cos(rng),
+        }
+    }
+
+    /// New direction for a ray travelling along `wi` (unit).
+    #[inline]
+    pub fn sample(&self, wi: DVec3, rng: &mut Rng) -> DVec3 {
+        let c = self.sample_cos(rng);
+        let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+        Frame::from_normal(wi).direction(c, phi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn integral_and_mean(p: &Phase) -> (f64, f64) {
+        let n = 200_000;
+        let (mut i0, mut i1) = (0.0, 0.0);
+        for k in 0..n {
+            let c = -1.0 + 2.0 * (k as f64 + 0.5) / n as f64;
+            let v = p.eval(c) * 2.0 * std::f64::consts::PI * 2.0 / n as f64;
+            i0 += v;
+            i1 += v * c;
+        }
+        (i0, i1)
+    }
+
+    #[test]
+    fn phase_functions_integrate_to_one_with_mean_cosine_g() {
+        for p in [Phase::Isotropic, Phase::HenyeyGreenstein { g: 0.7 }, Phase::HenyeyGreenstein { g: -0.3 }, Phase::HenyeyGreenstein { g: 0.0 }] {
+            let (i0, i1) = integral_and_mean(&p);
+            assert!((i0 - 1.0).abs() < 1e-6, "{p:?}: ∫p = {i0}");
+            assert!((i1 - p.mean_cosine()).abs() < 1e-6, "{p:?}: <cos> = {i1}");
+        }
+    }
+
+    #[test]
+    fn sampled_mean_cosine_matches_g_even_near_the_limits() {
+        for g in [0.0, 0.7, -0.5, 0.999, -0.999] {
+            let p = Phase::HenyeyGreenstein { g };
+            let mut rng = Rng::stream(5, 0, 0);
+            let n = 200_000;
+            let cs: Vec<f64> = (0..n).map(|_| p.sample_cos(&mut rng)).collect();
+            assert!(cs.iter().all(|c| c.abs() <= 1.0 && c.is_finite()));
+            let mean = cs.iter().sum::<f64>() / n as f64;
+            let var = cs.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            assert!((mean - g).abs() <= 4.0 * (var / n as f64).sqrt() + 1e-9, "g={g}: {mean}");
+        }
+    }
+
+    #[test]
+    fn hg_sampler_passes_chi_square() {
+        // 20 equal bins in cosθ; expected masses from the exact HG CDF.
+        let g = 0.6;
+        let p = Phase::HenyeyGreenstein { g };
+        let cdf = |c: f64| (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 + g * g - 2.0 * g * c).sqrt() - 1.0 / (1.0 + g));
+        let mut rng = Rng::stream(9, 0, 0);
+        let n = 100_000;
+        let bins = 20;
+        let mut h = vec![0f64; bins];
+        for _ in 0..n {
+            let c = p.sample_cos(&mut rng);
+            h[(((c + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1.0;
+        }
+        let mut chi2 = 0.0;
+        for b in 0..bins {
+            let (lo, hi) = (-1.0 + 2.0 * b as f64 / bins as f64, -1.0 + 2.0 * (b + 1) as f64 / bins as f64);
+            let e = (cdf(hi) - cdf(lo)) * n as f64;
+            chi2 += (h[b] - e).powi(2) / e;
+        }
+        // 19 degrees of freedom: P(χ² > 43.8) ≈ 1e-3.
+        assert!(chi2 < 43.8, "χ² = {chi2}");
+    }
+}

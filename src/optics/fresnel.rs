@@ -1,0 +1,125 @@
+//! Fresnel coefficients at a smooth dielectric interface (Hecht, Optics, 5th
+//! ed., §4.6.2, eqs. 4.42–4.45). s and p amplitudes are computed separately so
+//! the polarized tracer can build its Mueller matrices from them; the scalar
+//! tracer uses their average R = (Rs + Rp)/2.
+//!
+//! Conventions: cos_i > 0 is the cosine of the incidence angle, n1 the index
+//! on the incident side, n2 the other side. rp follows Hecht's sign
+//! (rp = (n2 cosθi − n1 cosθt)/(n2 cosθi + n1 cosθt)), so at normal incidence
+//! rs = −rp when n2 > n1.
+
+use glam::DVec3;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fresnel {
+    /// Amplitude reflection coefficients (real; TIR sets `tir` and |r| = 1).
+    pub rs: f64,
+    pub rp: f64,
+    /// Amplitude transmission coefficients (0 under TIR).
+    pub ts: f64,
+    pub tp: f64,
+    /// Cosine of the refraction angle (0 under TIR).
+    pub cos_t: f64,
+    pub tir: bool,
+}
+
+impl Fresnel {
+    /// Power reflectances.
+    #[inline]
+    pub fn r_s(&self) -> f64 {
+        self.rs * self.rs
+    }
+    #[inline]
+    pub fn r_p(&self) -> f64 {
+        self.rp * self.rp
+    }
+    /// Reflectance for unpolarized light, (Rs + Rp)/2.
+    #[inline]
+    pub fn r_unpolarized(&self) -> f64 {
+        0.5 * (self.r_s() + self.r_p())
+    }
+}
+
+/// Fresnel amplitudes for incidence cosine `cos_i` ∈ (0, 1] from n1 into n2.
+#[inline]
+pub fn fresnel(cos_i: f64, n1: f64, n2: f64) -> Fresnel {
+    let cos_i = cos_i.clamp(0.0, 1.0);
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        // Total internal reflection (Hecht §4.7): |rs| = |rp| = 1; the phase
+        // retardance is for the polarized tracer.
+        return Fresnel { rs: 1.0, rp: 1.0, ts: 0.0, tp: 0.0, cos_t: 0.0, tir: true };
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let (a, b) = (n1 * cos_i, n2 * cos_t); // s: n1 cosθi, n2 cosθt
+    let (c, d) = (n2 * cos_i, n1 * cos_t); // p: n2 cosθi, n1 cosθt
+    let rs = (a - b) / (a + b); // eq. 4.42
+    let rp = (c - d) / (c + d); // eq. 4.43
+    let ts = 2.0 * a / (a + b); // eq. 4.44
+    let tp = 2.0 * n1 * cos_i / (c + d); // eq. 4.45
+    Fresnel { rs, rp, ts, tp, cos_t, tir: false }
+}
+
+/// Refracted direction by Snell's law: t = η d + (η cosθi − cosθt) n, with n
+/// the unit normal facing the incident side (d·n < 0) and η = n1/n2.
+#[inline]
+pub fn refract(d: DVec3, n_facing: DVec3, eta: f64, cos_i: f64, cos_t: f64) -> DVec3 {
+    (eta * d + (eta * cos_i - cos_t) * n_facing).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_incidence_reflectance() {
+        for (n1, n2) in [(1.0, 1.49), (1.49, 1.0), (1.0, 4.0), (1.0, 1.0001)] {
+            let f = fresnel(1.0, n1, n2);
+            let r0 = ((n1 - n2) / (n1 + n2)).powi(2);
+            assert!((f.r_s() - r0).abs() < 1e-15 && (f.r_p() - r0).abs() < 1e-15);
+            // Energy: R + T = 1 with T = (n2 cosθt)/(n1 cosθi)·t².
+            let t_s = n2 * f.cos_t / n1 * f.ts * f.ts;
+            assert!((f.r_s() + t_s - 1.0).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn brewster_angle_has_no_p_reflection() {
+        let (n1, n2) = (1.0f64, 1.5);
+        let theta_b = (n2 / n1).atan();
+        let f = fresnel(theta_b.cos(), n1, n2);
+        assert!(f.r_p() < 1e-28, "Rp = {}", f.r_p());
+        assert!(f.r_s() > 0.1);
+        // Energy for p at an oblique angle.
+        let f = fresnel(0.6, n1, n2);
+        let t_p = n2 * f.cos_t / (n1 * 0.6) * f.tp * f.tp;
+        assert!((f.r_p() + t_p - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn critical_angle_and_total_internal_reflection() {
+        let (n1, n2) = (1.49f64, 1.0);
+        let theta_c = (n2 / n1).asin();
+        let just_below = fresnel((theta_c - 1e-6).cos(), n1, n2);
+        assert!(!just_below.tir && just_below.r_unpolarized() < 1.0);
+        let beyond = fresnel((theta_c + 1e-6).cos(), n1, n2);
+        assert!(beyond.tir && beyond.r_unpolarized() == 1.0);
+        // Reflectance rises to 1 continuously at the critical angle.
+        let at = fresnel((theta_c - 1e-12).cos(), n1, n2);
+        assert!(at.r_unpolarized() > 0.99);
+        // Grazing incidence from the dense side: TIR, from air: R → 1.
+        assert!(fresnel(1e-7, n1, n2).tir);
+        assert!(fresnel(1e-7, 1.0, 1.49).r_unpolarized() > 0.999);
+    }
+
+    #[test]
+    fn refraction_obeys_snell() {
+        let d = DVec3::new(0.6, 0.0, -0.8);
+        let n = DVec3::Z;
+        let f = fresnel(0.8, 1.0, 1.5);
+        let t = refract(d, n, 1.0 / 1.5, 0.8, f.cos_t);
+        assert!((t.x - 0.6 / 1.5).abs() < 1e-14, "sinθt = sinθi/n");
+        assert!((t.length() - 1.0).abs() < 1e-14);
+    }
+}

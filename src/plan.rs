@@ -1,0 +1,102 @@
+//! The run plan: what this run needs, decided once at load from the scene
+//! and the requested outputs (METHOD.md §6), printed at start-up and stored
+//! in summary.json.
+
+use serde::Serialize;
+
+use crate::device::{AbsorptionMode, Device};
+use crate::scene::Scene;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Plan {
+    pub forward_pass: bool,
+    /// Skipped: no observer needs query points (luminance maps and cameras arrive with issue 4).
+    pub backward_pass: bool,
+    /// Bodies whose interior is a scattering/absorbing medium (free-flight code runs only there).
+    pub volume_transport: Vec<String>,
+    /// "scalar": Fresnel s/p averaged per interaction (polarized tracing is issue 3).
+    pub polarization: String,
+    /// "sampled" (continuous λ from each source spectrum) or "monochromatic λ nm".
+    pub spectral: String,
+    pub dispersion: bool,
+    pub mesh_bvh: Vec<String>,
+    pub absorption: AbsorptionMode,
+    pub max_events: u32,
+    pub far_fields: Vec<String>,
+    pub notes: Vec<String>,
+}
+
+impl Plan {
+    pub fn new(device: &Device, scene: &Scene) -> Plan {
+        let volume_transport = scene
+            .bodies
+            .iter()
+            .zip(&scene.regions[1..])
+            .filter(|(_, r)| r.medium.is_some())
+            .map(|(b, r)| format!("{} ({})", b.name, scene.media[r.medium.unwrap_or(0)].name))
+            .collect();
+        let lambdas: Vec<(f64, f64)> = device.sources.iter().map(|s| s.spectrum.range()).collect();
+        let mono = lambdas.iter().all(|&(a, b)| a == b && a == lambdas[0].0);
+        let spectral = if mono { format!("monochromatic {} nm (no spectral sampling)", lambdas[0].0) } else { "sampled: one continuous wavelength per ray".into() };
+        let dispersion = device.ambient.is_dispersive() || device.bodies.iter().any(|b| b.index.as_ref().is_some_and(|m| m.is_dispersive()));
+        let mesh_bvh = device
+            .bodies
+            .iter()
+            .filter_map(|b| match &b.shape {
+                crate::device::Shape::Mesh { mesh, .. } => Some(format!("{} ({} triangles)", b.name, mesh.triangle_count())),
+                _ => None,
+            })
+            .collect();
+        let mut notes = Vec::new();
+        for b in &device.bodies {
+            if let crate::device::Shape::Mesh { mesh, file } = &b.shape {
+                if mesh.degenerate > 0 {
+                    notes.push(format!("{}: {} zero-area triangles in {} ignored", b.name, mesh.degenerate, file));
+                }
+            }
+        }
+        if device.emitting_face.is_none() {
+            notes.push("no emitting_face given: efficiency is not computed".into());
+        }
+        Plan {
+            forward_pass: true,
+            backward_pass: false,
+            volume_transport,
+            polarization: "scalar (Fresnel reflectance (Rs+Rp)/2 at each interface)".into(),
+            spectral,
+            dispersion,
+            mesh_bvh,
+            absorption: device.simulation.absorption,
+            max_events: device.simulation.max_events,
+            far_fields: device.far_fields.iter().map(|f| f.name.clone()).collect(),
+            notes,
+        }
+    }
+}
+
+impl std::fmt::Display for Plan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+        writeln!(f, "run plan:")?;
+        writeln!(f, "  forward pass      on")?;
+        writeln!(f, "  backward pass     skipped (no observer needs query points)")?;
+        if self.volume_transport.is_empty() {
+            writeln!(f, "  volume transport  skipped (no media)")?;
+        } else {
+            writeln!(f, "  volume transport  {}", list(&self.volume_transport))?;
+        }
+        writeln!(f, "  polarization      {}", self.polarization)?;
+        writeln!(f, "  spectral          {}{}", self.spectral, if self.dispersion { ", dispersive indices" } else { "" })?;
+        if self.mesh_bvh.is_empty() {
+            writeln!(f, "  mesh BVH          skipped (boxes only)")?;
+        } else {
+            writeln!(f, "  mesh BVH          {}", list(&self.mesh_bvh))?;
+        }
+        writeln!(f, "  absorption        {:?}, max {} events per ray", self.absorption, self.max_events)?;
+        writeln!(f, "  far field         {}", list(&self.far_fields))?;
+        for n in &self.notes {
+            writeln!(f, "  note: {n}")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,104 @@
+//! summary.json: the stable, documented layout scripts read (README.md,
+//! "summary.json"). Every tallied quantity is {"mean": x, "std_err": s}.
+
+use serde_json::{Map, Value, json};
+
+use crate::device::Device;
+use crate::run::RunResult;
+use crate::scene::Scene;
+use crate::tally::{Estimate, Unit};
+
+fn est(e: Estimate) -> Value {
+    json!({ "mean": e.mean, "std_err": e.std_err })
+}
+
+pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
+    let l = &r.layout;
+    let s = &r.stats;
+    let unit_name = |u: Unit| if u == Unit::W { "w" } else { "lm" };
+    let mut flux = Map::new();
+    for u in [Unit::W, Unit::Lm] {
+        let n = unit_name(u);
+        flux.insert(format!("emitted_{n}"), est(s.get(l.emitted(u))));
+        let mut escaped = Map::new();
+        for (f, face) in scene.faces.iter().enumerate() {
+            escaped.insert(face.name.clone(), est(s.get(l.escaped(u, f))));
+        }
+        escaped.insert("lost".into(), est(s.get(l.lost(u))));
+        flux.insert(format!("escaped_{n}"), Value::Object(escaped));
+        let per_body = |idx: &dyn Fn(usize) -> usize| -> Value {
+            let mut m = Map::new();
+            for (b, body) in scene.bodies.iter().enumerate() {
+                m.insert(body.name.clone(), est(s.get(idx(b))));
+            }
+            Value::Object(m)
+        };
+        flux.insert(format!("absorbed_{n}"), per_body(&|b| l.absorbed_total(u, b)));
+        flux.insert(format!("absorbed_volume_{n}"), per_body(&|b| l.absorbed_volume(u, b)));
+        flux.insert(format!("absorbed_surface_{n}"), per_body(&|b| l.absorbed_surface(u, b)));
+        flux.insert(format!("truncated_{n}"), est(s.get(l.truncated(u))));
+        flux.insert(format!("roulette_{n}"), est(s.get(l.roulette(u))));
+        let emitted = s.get(l.emitted(u)).mean;
+        let residual = l.balance_residual(s.means(), u);
+        flux.insert(format!("balance_relative_residual_{n}"), json!(if emitted > 0.0 { residual / emitted } else { 0.0 }));
+    }
+    let (eff, eff_lm, face) = match r.emitting_face {
+        Some(f) => (est(s.get(l.efficiency(Unit::W))), est(s.get(l.efficiency(Unit::Lm))), json!(scene.faces[f].name)),
+        None => (Value::Null, Value::Null, Value::Null),
+    };
+    let far: Vec<Value> = device
+        .far_fields
+        .iter()
+        .enumerate()
+        .map(|(k, ff)| {
+            let bins = &r.far_fields[k];
+            let total = |u: Unit| -> f64 { (0..bins.len()).map(|b| s.get(l.far_field(k, u, b)).mean).sum() };
+            json!({
+                "name": ff.name,
+                "file": if k == 0 { "goniometric.csv".to_string() } else { format!("goniometric-{}.csv", ff.name) },
+                "axis": ff.axis.to_array(),
+                "phi_zero": ff.phi_zero.to_array(),
+                "theta_step_deg": ff.theta_step_deg,
+                "phi_step_deg": ff.phi_step_deg,
+                "flux_w": total(Unit::W),
+                "flux_lm": total(Unit::Lm),
+            })
+        })
+        .collect();
+    let sources: Vec<Value> = device
+        .sources
+        .iter()
+        .map(|src| {
+            json!({
+                "name": src.name,
+                "copies": src.centers.len(),
+                "flux_w": src.total_power_w(),
+                "flux_lm": src.total_power_w() * src.spectrum.luminous_efficacy(),
+                "luminous_efficacy_lm_per_w": src.spectrum.luminous_efficacy(),
+            })
+        })
+        .collect();
+    json!({
+        "device": device.name,
+        "lightguide_version": env!("CARGO_PKG_VERSION"),
+        "rays": r.rays,
+        "batches": r.batches,
+        "seed": r.seed,
+        "threads": r.threads,
+        "wall_s": r.wall_s,
+        "rays_per_s": r.rays as f64 / r.wall_s.max(1e-12),
+        "segments_per_s": r.counters.segments as f64 / r.wall_s.max(1e-12),
+        "plan": serde_json::to_value(&r.plan).unwrap_or(Value::Null),
+        "sources": sources,
+        "flux": Value::Object(flux),
+        "emitting_face": face,
+        "efficiency": eff,
+        "efficiency_lm": eff_lm,
+        "counters": {
+            "segments": r.counters.segments,
+            "truncated_rays": r.counters.truncated_rays,
+            "leaked_rays": r.counters.leaks,
+        },
+        "far_field": far,
+    })
+}

@@ -1,0 +1,94 @@
+//! One simulation run: the plan, the batches in parallel (rayon over batches,
+//! each with its own stream), merged in batch order into batch statistics.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::device::Device;
+use crate::plan::Plan;
+use crate::scene::Scene;
+use crate::tally::{BatchStats, FarFieldBins, Layout};
+use crate::transport::{Counters, Forward};
+
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    pub rays: Option<u64>,
+    pub seed: Option<u64>,
+    pub threads: Option<usize>,
+    /// Print progress to stderr.
+    pub progress: bool,
+}
+
+pub struct RunResult {
+    pub plan: Plan,
+    pub layout: Layout,
+    pub far_fields: Vec<FarFieldBins>,
+    pub stats: BatchStats,
+    pub counters: Counters,
+    pub rays: u64,
+    pub batches: u32,
+    pub seed: u64,
+    pub threads: usize,
+    pub wall_s: f64,
+    pub emitting_face: Option<usize>,
+}
+
+/// Rays in batch b when `rays` are split over `batches` as evenly as possible.
+pub fn batch_rays(rays: u64, batches: u32, b: u32) -> u64 {
+    let base = rays / batches as u64;
+    base + u64::from((b as u64) < rays % batches as u64)
+}
+
+pub fn simulate(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<RunResult, crate::Error> {
+    let sim = &device.simulation;
+    let rays = opts.rays.unwrap_or(sim.rays).max(sim.batches as u64);
+    let seed = opts.seed.unwrap_or(sim.seed);
+    let threads_req = opts.threads.unwrap_or(sim.threads);
+    let threads = if threads_req == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads_req };
+    let plan = Plan::new(device, scene);
+    let far_fields: Vec<FarFieldBins> = device.far_fields.iter().map(FarFieldBins::new).collect();
+    let layout = Layout::new(scene.faces.len(), scene.bodies.len(), far_fields.iter().map(|f| f.len()).collect());
+    let emitting_face = device.emitting_face.map(|f| scene.bodies[f.body].face_base as usize + f.local);
+    let fwd = Forward::new(scene, &layout, &far_fields, sim.max_events, sim.absorption);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| crate::Error::Output(format!("cannot start {threads} threads: {e}")))?;
+    let start = Instant::now();
+    let mut stats = BatchStats::new(layout.derived_len());
+    let mut counters = Counters::default();
+    let done = AtomicU64::new(0);
+    let batches = sim.batches;
+    // Chunks bound memory to a few hundred batch tallies; order is kept.
+    let chunk = 256u32;
+    let mut first = 0u32;
+    while first < batches {
+        let last = (first + chunk).min(batches);
+        let results: Vec<(Vec<f64>, Counters)> = pool.install(|| {
+            (first..last)
+                .into_par_iter()
+                .map(|b| {
+                    let r = fwd.run_batch(seed, b as u64, batch_rays(rays, batches, b));
+                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    if opts.progress {
+                        let el = start.elapsed().as_secs_f64();
+                        eprint!("\r  batch {k}/{batches}  {:.1} s  {:.2e} rays/s   ", el, rays as f64 * k as f64 / batches as f64 / el.max(1e-9));
+                    }
+                    r
+                })
+                .collect()
+        });
+        for (v, c) in results {
+            stats.push(&layout.derive(v, emitting_face));
+            counters.add(&c);
+        }
+        first = last;
+    }
+    if opts.progress {
+        eprintln!();
+    }
+    let wall_s = start.elapsed().as_secs_f64();
+    Ok(RunResult { plan, layout, far_fields, stats, counters, rays, batches, seed, threads, wall_s, emitting_face })
+}

@@ -1,0 +1,8 @@
+//! Random streams and shared sampling building blocks (tabulated angular
+//! distributions used by both phase functions and LED patterns).
+
+pub mod angular;
+pub mod rng;
+
+pub use angular::AngularTable;
+pub use rng::Rng;

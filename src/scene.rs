@@ -1,0 +1,323 @@
+//! The scene built from a validated device: bodies with their regions
+//! (interior, parent), global face ids, and where each source starts.
+//!
+//! Regions: region 0 is the ambient; region b+1 is the interior of body b.
+//! Bodies may nest (a body inside another) but not partially overlap.
+//! Touching bodies are separated by an infinitesimal ambient gap (no optical
+//! contact), which is what an air gap or a reflector sheet laid on a guide is.
+
+use std::sync::Arc;
+
+use glam::DVec3;
+
+use crate::device::{BodyDef, Device, DeviceError, Shape};
+use crate::geometry::{AaBox, Mesh};
+use crate::media::Medium;
+use crate::media::medium::MediumAt;
+use crate::optics::{Finish, IndexModel};
+use crate::sources::{Emitter, Source};
+
+pub const AMBIENT: u32 = 0;
+
+#[derive(Debug)]
+pub enum BodyShape {
+    Box(AaBox),
+    Mesh(Arc<Mesh>),
+}
+
+#[derive(Debug)]
+pub struct Body {
+    pub name: String,
+    pub shape: BodyShape,
+    /// Region of the interior (body index + 1).
+    pub region: u32,
+    /// Region on the outside of its surface.
+    pub parent: u32,
+    /// Global id of its first face (box: 6 faces, mesh: 1).
+    pub face_base: u32,
+}
+
+#[derive(Debug)]
+pub struct Region {
+    pub index: Option<IndexModel>,
+    pub medium: Option<usize>,
+    /// The body whose interior this is (None for the ambient).
+    pub body: Option<u32>,
+    /// Bodies directly inside this region.
+    pub children: Vec<u32>,
+}
+
+#[derive(Debug)]
+pub struct Face {
+    pub name: String,
+    pub body: u32,
+    pub finish: Finish,
+}
+
+#[derive(Debug)]
+pub struct SceneSource {
+    pub source: Source,
+    /// Start region of each copy.
+    pub regions: Vec<u32>,
+}
+
+#[derive(Debug)]
+pub struct Scene {
+    pub bodies: Vec<Body>,
+    pub regions: Vec<Region>,
+    pub faces: Vec<Face>,
+    pub media: Vec<Medium>,
+    pub sources: Vec<SceneSource>,
+    pub total_power_w: f64,
+}
+
+/// The ray's optical surroundings at its wavelength, cached until it changes region.
+#[derive(Clone, Copy, Debug)]
+pub struct RegionAt {
+    pub n: f64,
+    pub medium: Option<(usize, MediumAt)>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    pub t: f64,
+    pub body: u32,
+    /// Box face 0..6, or 0 for a mesh.
+    pub local_face: u32,
+    /// Mesh triangle (u32::MAX for a box).
+    pub prim: u32,
+    /// Unit normal (outward for a box; geometric for a mesh).
+    pub normal: DVec3,
+    /// True when the ray leaves the body's interior.
+    pub exiting: bool,
+}
+
+/// What the next intersection query must ignore: the whole of a convex body
+/// just left (prim = MAX), or the one mesh triangle the ray starts on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Skip {
+    pub body: u32,
+    pub prim: u32,
+}
+
+impl Skip {
+    pub const NONE: Skip = Skip { body: u32::MAX, prim: u32::MAX };
+}
+
+fn shape_volume(s: &BodyShape) -> f64 {
+    match s {
+        BodyShape::Box(b) => b.volume(),
+        BodyShape::Mesh(m) => m.volume(),
+    }
+}
+
+fn shape_contains_point(s: &BodyShape, p: DVec3) -> bool {
+    match s {
+        BodyShape::Box(b) => b.contains(p),
+        BodyShape::Mesh(m) => m.contains(p),
+    }
+}
+
+fn shape_points(s: &BodyShape) -> Vec<DVec3> {
+    match s {
+        BodyShape::Box(b) => (0..8)
+            .map(|k| DVec3::new(if k & 1 == 0 { b.min.x } else { b.max.x }, if k & 2 == 0 { b.min.y } else { b.max.y }, if k & 4 == 0 { b.min.z } else { b.max.z }))
+            .collect(),
+        BodyShape::Mesh(m) => m.vertices().collect(),
+    }
+}
+
+fn bounds(s: &BodyShape) -> AaBox {
+    match s {
+        BodyShape::Box(b) => *b,
+        BodyShape::Mesh(m) => AaBox { min: m.min, max: m.max },
+    }
+}
+
+/// Does `outer` contain all of `inner`?
+fn contains_body(outer: &BodyShape, inner: &BodyShape) -> bool {
+    match (outer, inner) {
+        (BodyShape::Box(a), _) => a.contains_box(&bounds(inner)),
+        (BodyShape::Mesh(m), _) => bounds(outer).contains_box(&bounds(inner)) && shape_points(inner).iter().all(|&p| m.contains(p)),
+    }
+}
+
+/// Do the two solids share interior volume without one containing the other?
+fn partially_overlap(a: &BodyShape, b: &BodyShape) -> bool {
+    if !bounds(a).overlaps(&bounds(b)) {
+        return false;
+    }
+    match (a, b) {
+        (BodyShape::Box(_), BodyShape::Box(_)) => true,
+        _ => {
+            let strictly_inside = |s: &BodyShape, p: DVec3| {
+                let bb = bounds(s);
+                p.cmpgt(bb.min).all() && p.cmplt(bb.max).all() && shape_contains_point(s, p)
+            };
+            shape_points(a).iter().any(|&p| strictly_inside(b, p)) || shape_points(b).iter().any(|&p| strictly_inside(a, p))
+        }
+    }
+}
+
+impl Scene {
+    pub fn build(device: &Device, file: &str) -> Result<Scene, DeviceError> {
+        let err = |location: String, message: String| DeviceError { file: file.to_string(), location, message };
+        let mut bodies = Vec::new();
+        let mut faces = Vec::new();
+        for (i, b) in device.bodies.iter().enumerate() {
+            let BodyDef { name, shape, finishes, .. } = b;
+            let shape = match shape {
+                Shape::Box(bx) => BodyShape::Box(*bx),
+                Shape::Mesh { mesh, .. } => BodyShape::Mesh(mesh.clone()),
+            };
+            let face_base = faces.len() as u32;
+            for (k, f) in finishes.iter().enumerate() {
+                faces.push(Face { name: b.face_name(k), body: i as u32, finish: *f });
+            }
+            bodies.push(Body { name: name.clone(), shape, region: i as u32 + 1, parent: AMBIENT, face_base });
+        }
+        // Nesting: the parent is the smallest body that contains all of it.
+        let n = bodies.len();
+        for i in 0..n {
+            let mut parent: Option<(usize, f64)> = None;
+            for j in 0..n {
+                if i == j {
+                    continue;
+                }
+                let (a, b) = (&bodies[j].shape, &bodies[i].shape);
+                if contains_body(a, b) {
+                    if contains_body(b, a) {
+                        return Err(err(format!("bodies[{i}]"), format!("coincides with bodies[{j}] ({:?})", bodies[j].name)));
+                    }
+                    let v = shape_volume(a);
+                    if parent.is_none_or(|(_, pv)| v < pv) {
+                        parent = Some((j, v));
+                    }
+                } else if !contains_body(b, a) && partially_overlap(a, b) {
+                    return Err(err(
+                        format!("bodies[{i}]"),
+                        format!("overlaps bodies[{j}] ({:?}); bodies may nest or touch but not intersect", bodies[j].name),
+                    ));
+                }
+            }
+            bodies[i].parent = parent.map_or(AMBIENT, |(j, _)| j as u32 + 1);
+        }
+        let mut regions = vec![Region { index: Some(device.ambient.clone()), medium: None, body: None, children: Vec::new() }];
+        for (i, b) in device.bodies.iter().enumerate() {
+            regions.push(Region { index: b.index.clone(), medium: b.medium, body: Some(i as u32), children: Vec::new() });
+        }
+        for (i, b) in bodies.iter().enumerate() {
+            regions[b.parent as usize].children.push(i as u32);
+        }
+        // A child inside an opaque body can never be reached: refuse it.
+        for (i, b) in bodies.iter().enumerate() {
+            if b.parent != AMBIENT && regions[b.parent as usize].index.is_none() {
+                return Err(err(format!("bodies[{i}]"), "lies inside an opaque body (no fresnel face), where no light can reach it".into()));
+            }
+        }
+        let mut scene = Scene { bodies, regions, faces, media: device.media.clone(), sources: Vec::new(), total_power_w: 0.0 };
+        for (si, s) in device.sources.iter().enumerate() {
+            let mut regs = Vec::new();
+            for (k, &c) in s.centers.iter().enumerate() {
+                let r = scene.region_of_point(c);
+                // Every corner of the emitting area must be in the same region.
+                let corners: Vec<DVec3> = match &s.emitter {
+                    Emitter::Led { frame, size, .. } => [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                        .iter()
+                        .map(|(a, b)| c + frame.s * (0.5 * a * size[0]) + frame.t * (0.5 * b * size[1]))
+                        .collect(),
+                    Emitter::Beam { frame, radius } => vec![c + frame.s * *radius, c - frame.s * *radius, c + frame.t * *radius, c - frame.t * *radius],
+                };
+                if corners.iter().any(|&p| scene.region_of_point(p) != r) {
+                    return Err(err(
+                        format!("sources[{si}]"),
+                        format!("the emitting area of copy {k} crosses a body surface; place it wholly in one region (e.g. behind a 0.1 mm air gap)"),
+                    ));
+                }
+                if r != AMBIENT && scene.regions[r as usize].index.is_none() {
+                    return Err(err(format!("sources[{si}]"), format!("copy {k} sits inside an opaque body")));
+                }
+                regs.push(r);
+            }
+            scene.total_power_w += s.total_power_w();
+            scene.sources.push(SceneSource { source: s.clone(), regions: regs });
+        }
+        Ok(scene)
+    }
+
+    /// Innermost region containing p (load time only). A point exactly on a
+    /// surface counts as inside that body.
+    pub fn region_of_point(&self, p: DVec3) -> u32 {
+        let mut best: Option<(u32, f64)> = None;
+        for b in &self.bodies {
+            if shape_contains_point(&b.shape, p) {
+                let v = shape_volume(&b.shape);
+                if best.is_none_or(|(_, bv)| v < bv) {
+                    best = Some((b.region, v));
+                }
+            }
+        }
+        best.map_or(AMBIENT, |(r, _)| r)
+    }
+
+    pub fn has_media(&self) -> bool {
+        self.regions.iter().any(|r| r.medium.is_some())
+    }
+
+    pub fn has_meshes(&self) -> bool {
+        self.bodies.iter().any(|b| matches!(b.shape, BodyShape::Mesh(_)))
+    }
+
+    #[inline]
+    pub fn region_at(&self, region: u32, lambda_nm: f64) -> RegionAt {
+        let r = &self.regions[region as usize];
+        RegionAt {
+            n: r.index.as_ref().map_or(1.0, |m| m.n(lambda_nm)),
+            medium: r.medium.map(|k| (k, self.media[k].at(lambda_nm))),
+        }
+    }
+
+    #[inline]
+    fn body_hit(&self, bi: u32, o: DVec3, d: DVec3, exiting: bool, skip: Skip, t_max: f64) -> Option<Hit> {
+        let body = &self.bodies[bi as usize];
+        match &body.shape {
+            BodyShape::Box(b) => {
+                if exiting {
+                    let (t, f) = b.exit(o, d);
+                    Some(Hit { t, body: bi, local_face: f as u32, prim: u32::MAX, normal: f.normal(), exiting })
+                } else {
+                    if skip.body == bi {
+                        return None;
+                    }
+                    let (t, f) = b.entry(o, d)?;
+                    (t < t_max).then_some(Hit { t, body: bi, local_face: f as u32, prim: u32::MAX, normal: f.normal(), exiting })
+                }
+            }
+            BodyShape::Mesh(m) => {
+                let sp = if skip.body == bi { Some(skip.prim) } else { None };
+                let h = m.intersect(o, d, t_max, sp)?;
+                Some(Hit { t: h.t, body: bi, local_face: 0, prim: h.prim, normal: h.normal, exiting })
+            }
+        }
+    }
+
+    /// Nearest surface along o + t d from inside `region`: its own body's
+    /// boundary (leaving) or a child body's (entering).
+    #[inline]
+    pub fn intersect(&self, region: u32, o: DVec3, d: DVec3, skip: Skip) -> Option<Hit> {
+        let r = &self.regions[region as usize];
+        let mut best: Option<Hit> = None;
+        if let Some(b) = r.body {
+            best = self.body_hit(b, o, d, true, skip, f64::INFINITY);
+        }
+        for &c in &r.children {
+            let t_max = best.map_or(f64::INFINITY, |h| h.t);
+            if let Some(h) = self.body_hit(c, o, d, false, skip, t_max) {
+                if h.t < t_max {
+                    best = Some(h);
+                }
+            }
+        }
+        best
+    }
+}

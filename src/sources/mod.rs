@@ -1,0 +1,72 @@
+//! Light sources and emission sampling: LEDs (emitting rectangle, angular
+//! pattern, spectrum, rows) and collimated beams.
+
+pub mod pattern;
+
+use glam::DVec3;
+
+use crate::geometry::Frame;
+use crate::sampling::Rng;
+use crate::spectral::Spectrum;
+pub use pattern::Pattern;
+
+#[derive(Clone, Debug)]
+pub enum Emitter {
+    /// Rectangle of `size` (width along `frame.s`, height along `frame.t`),
+    /// emitting about `frame.n` with the given pattern.
+    Led { frame: Frame, size: [f64; 2], pattern: Pattern },
+    /// Collimated along `frame.n` from a disc of `radius` (0: a pencil beam).
+    Beam { frame: Frame, radius: f64 },
+}
+
+#[derive(Clone, Debug)]
+pub struct Source {
+    pub name: String,
+    pub emitter: Emitter,
+    pub spectrum: Spectrum,
+    /// Radiant flux of one emitter (W).
+    pub power_w: f64,
+    /// Centres of each emitter (one, or an array row).
+    pub centers: Vec<DVec3>,
+}
+
+/// One emitted ray before it knows its region.
+#[derive(Clone, Copy, Debug)]
+pub struct Emission {
+    pub origin: DVec3,
+    pub dir: DVec3,
+    pub copy: usize,
+}
+
+impl Source {
+    pub fn total_power_w(&self) -> f64 {
+        self.power_w * self.centers.len() as f64
+    }
+
+    /// Sample an emission point and direction; `u_copy` ∈ [0,1) picks the copy.
+    #[inline]
+    pub fn sample(&self, u_copy: f64, rng: &mut Rng) -> Emission {
+        let copy = ((u_copy * self.centers.len() as f64) as usize).min(self.centers.len() - 1);
+        let c = self.centers[copy];
+        match &self.emitter {
+            Emitter::Led { frame, size, pattern } => {
+                let a = (rng.uniform() - 0.5) * size[0];
+                let b = (rng.uniform() - 0.5) * size[1];
+                let origin = c + frame.s * a + frame.t * b;
+                let cos_t = pattern.sample_cos(rng);
+                let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+                Emission { origin, dir: frame.direction(cos_t, phi), copy }
+            }
+            Emitter::Beam { frame, radius } => {
+                let origin = if *radius > 0.0 {
+                    let r = radius * rng.uniform().sqrt();
+                    let (s, co) = (2.0 * std::f64::consts::PI * rng.uniform()).sin_cos();
+                    c + frame.s * (r * co) + frame.t * (r * s)
+                } else {
+                    c
+                };
+                Emission { origin, dir: frame.n, copy }
+            }
+        }
+    }
+}

@@ -1,0 +1,87 @@
+//! Far-field (goniometric) binning about an axis. θ is the polar angle from
+//! `axis`, φ the azimuth from `phi_zero` toward axis × phi_zero. Bins are
+//! centred on the grid a goniophotometer reports: θ_j = jΔθ (j = 0..180/Δθ;
+//! the first and last are half-width caps), φ_k = kΔφ (k = 0..360/Δφ − 1,
+//! each spanning φ_k ± Δφ/2). Intensity = flux in the bin / its solid angle.
+
+use glam::DVec3;
+
+use crate::device::FarFieldDef;
+
+#[derive(Clone, Debug)]
+pub struct FarFieldBins {
+    pub axis: DVec3,
+    pub x: DVec3,
+    pub y: DVec3,
+    pub theta_step: f64,
+    pub phi_step: f64,
+    pub n_theta: usize,
+    pub n_phi: usize,
+}
+
+impl FarFieldBins {
+    pub fn new(def: &FarFieldDef) -> FarFieldBins {
+        let n_theta = (180.0 / def.theta_step_deg).round() as usize + 1;
+        let n_phi = (360.0 / def.phi_step_deg).round() as usize;
+        FarFieldBins {
+            axis: def.axis,
+            x: def.phi_zero,
+            y: def.axis.cross(def.phi_zero),
+            theta_step: def.theta_step_deg.to_radians(),
+            phi_step: def.phi_step_deg.to_radians(),
+            n_theta,
+            n_phi,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.n_theta * self.n_phi
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    #[inline]
+    pub fn bin(&self, d: DVec3) -> usize {
+        let c = d.dot(self.axis).clamp(-1.0, 1.0);
+        let theta = c.acos();
+        let j = ((theta / self.theta_step + 0.5).floor() as usize).min(self.n_theta - 1);
+        let phi = d.dot(self.y).atan2(d.dot(self.x)).rem_euclid(2.0 * std::f64::consts::PI);
+        let k = ((phi / self.phi_step + 0.5).floor() as usize) % self.n_phi;
+        j * self.n_phi + k
+    }
+
+    /// (θ centre, φ centre) in degrees.
+    pub fn centre_deg(&self, bin: usize) -> (f64, f64) {
+        let (j, k) = (bin / self.n_phi, bin % self.n_phi);
+        ((j as f64 * self.theta_step).to_degrees(), (k as f64 * self.phi_step).to_degrees())
+    }
+
+    /// Solid angle of a bin (sr): (cos θlo − cos θhi)·Δφ.
+    pub fn solid_angle(&self, bin: usize) -> f64 {
+        let j = bin / self.n_phi;
+        let lo = ((j as f64 - 0.5) * self.theta_step).max(0.0);
+        let hi = ((j as f64 + 0.5) * self.theta_step).min(std::f64::consts::PI);
+        (lo.cos() - hi.cos()) * self.phi_step
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bins_cover_the_sphere() {
+        let def = FarFieldDef { name: "f".into(), axis: DVec3::Z, phi_zero: DVec3::X, theta_step_deg: 5.0, phi_step_deg: 15.0 };
+        let b = FarFieldBins::new(&def);
+        let total: f64 = (0..b.len()).map(|i| b.solid_angle(i)).sum();
+        assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-12);
+        assert_eq!(b.centre_deg(b.bin(DVec3::Z)), (0.0, 0.0));
+        assert_eq!(b.centre_deg(b.bin(-DVec3::Z)).0, 180.0);
+        let d = DVec3::new(0.0, 1.0, 1.0).normalize();
+        assert_eq!(b.centre_deg(b.bin(d)), (45.0, 90.0));
+        let d = DVec3::new(1.0, -0.01, 0.0).normalize();
+        assert_eq!(b.centre_deg(b.bin(d)), (90.0, 0.0));
+    }
+}

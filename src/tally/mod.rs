@@ -1,0 +1,12 @@
+//! Tallies: what a batch accumulates, and batch statistics (mean ± standard
+//! error over independent batches, METHOD.md §7). A batch's tally is a flat
+//! vector of scores laid out by `Layout`, so merging and statistics are one
+//! loop and batches merge in index order (bit-reproducible).
+
+pub mod far_field;
+pub mod layout;
+pub mod stats;
+
+pub use far_field::FarFieldBins;
+pub use layout::{Layout, Unit};
+pub use stats::{BatchStats, Estimate};

@@ -1,0 +1,260 @@
+//! The forward pass: rays from the sources through bodies and media to
+//! escape, absorption or truncation, scored into a batch's flat tally.
+//!
+//! Per ray: one wavelength (stratified over the batch jointly with the source
+//! choice), a flux weight in W, a region. Free flight in media (METHOD.md §3),
+//! Fresnel reflection/refraction chosen stochastically with probability
+//! R = (Rs + Rp)/2, opaque finishes, and a hard bound on events whose flux is
+//! tallied as truncated. Survival mode keeps weights constant (the balance
+//! closes ray by ray); weight mode uses implicit capture and Russian roulette,
+//! whose net gain/loss is its own, zero-mean, balance term.
+
+use glam::DVec3;
+
+use crate::device::AbsorptionMode;
+use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
+use crate::optics::{Finish, fresnel, refract};
+use crate::sampling::Rng;
+use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
+use crate::spectral::{KM_LM_PER_W, photopic_v};
+use crate::tally::{FarFieldBins, Layout, Unit};
+
+/// Roulette starts below this fraction of the start weight (weight mode).
+const ROULETTE_FRACTION: f64 = 1.0 / 16.0;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    pub rays: u64,
+    /// Straight ray pieces (each ends in a collision, at a surface or at infinity).
+    pub segments: u64,
+    /// Rays whose event count reached max_events.
+    pub truncated_rays: u64,
+    /// Rays that found no exit from a closed body (mesh rounding); tallied as truncated.
+    pub leaks: u64,
+}
+
+impl Counters {
+    pub fn add(&mut self, o: &Counters) {
+        self.rays += o.rays;
+        self.segments += o.segments;
+        self.truncated_rays += o.truncated_rays;
+        self.leaks += o.leaks;
+    }
+}
+
+pub struct Forward<'a> {
+    pub scene: &'a Scene,
+    pub layout: &'a Layout,
+    pub far_fields: &'a [FarFieldBins],
+    pub max_events: u32,
+    pub absorption: AbsorptionMode,
+    /// Cumulative power fraction of each source (last = 1).
+    source_cdf: Vec<f64>,
+}
+
+struct Tally<'t> {
+    v: &'t mut [f64],
+    k_lm: f64,
+}
+
+impl Tally<'_> {
+    #[inline]
+    fn add(&mut self, w_index: usize, lm_index: usize, w: f64) {
+        self.v[w_index] += w;
+        self.v[lm_index] += w * self.k_lm;
+    }
+}
+
+impl<'a> Forward<'a> {
+    pub fn new(scene: &'a Scene, layout: &'a Layout, far_fields: &'a [FarFieldBins], max_events: u32, absorption: AbsorptionMode) -> Self {
+        let mut acc = 0.0;
+        let mut source_cdf: Vec<f64> = scene
+            .sources
+            .iter()
+            .map(|s| {
+                acc += s.source.total_power_w();
+                acc
+            })
+            .collect();
+        for c in source_cdf.iter_mut() {
+            *c /= acc;
+        }
+        if let Some(last) = source_cdf.last_mut() {
+            *last = 1.0;
+        }
+        Forward { scene, layout, far_fields, max_events, absorption, source_cdf }
+    }
+
+    /// Trace one batch of `n_rays` from its own stream (seed, batch).
+    pub fn run_batch(&self, seed: u64, batch: u64, n_rays: u64) -> (Vec<f64>, Counters) {
+        let mut v = vec![0.0; self.layout.len()];
+        let mut c = Counters::default();
+        let mut rng = Rng::stream(seed, 0, batch);
+        let w0 = self.scene.total_power_w / n_rays as f64;
+        for i in 0..n_rays {
+            // Stratified over the batch: source, copy and wavelength.
+            let u = (i as f64 + rng.uniform()) / n_rays as f64;
+            let s = self.source_cdf.partition_point(|&x| x <= u).min(self.source_cdf.len() - 1);
+            let lo = if s == 0 { 0.0 } else { self.source_cdf[s - 1] };
+            let u_s = ((u - lo) / (self.source_cdf[s] - lo)).clamp(0.0, 1.0 - f64::EPSILON);
+            let src = &self.scene.sources[s];
+            let n_copies = src.source.centers.len() as f64;
+            let u_lambda = (u_s * n_copies).fract();
+            let lambda = src.source.spectrum.sample(u_lambda);
+            let e = src.source.sample(u_s, &mut rng);
+            let region = src.regions[e.copy];
+            self.trace(e.origin, e.dir, lambda, w0, region, &mut rng, &mut v, &mut c);
+        }
+        c.rays = n_rays;
+        (v, c)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn trace(&self, mut pos: DVec3, mut dir: DVec3, lambda: f64, w0: f64, mut region: u32, rng: &mut Rng, v: &mut [f64], c: &mut Counters) {
+        let l = self.layout;
+        let scene = self.scene;
+        let mut t = Tally { v, k_lm: KM_LM_PER_W * photopic_v(lambda) };
+        let mut w = w0;
+        t.add(l.emitted(Unit::W), l.emitted(Unit::Lm), w);
+        let mut here = scene.region_at(region, lambda);
+        let mut skip = Skip::NONE;
+        let mut last_face: Option<u32> = None;
+        let mut events = 0u32;
+        let roulette_weight = w0 * ROULETTE_FRACTION;
+        loop {
+            if events >= self.max_events {
+                t.add(l.truncated(Unit::W), l.truncated(Unit::Lm), w);
+                c.truncated_rays += 1;
+                return;
+            }
+            let hit = scene.intersect(region, pos, dir, skip);
+            c.segments += 1;
+            // Free flight in a medium (METHOD.md §3).
+            if let Some((mk, m)) = here.medium {
+                let t_free = m.sample_free_path(rng);
+                if hit.is_none_or(|h| t_free < h.t) {
+                    pos += t_free * dir;
+                    events += 1;
+                    let body = (region - 1) as usize;
+                    match self.absorption {
+                        AbsorptionMode::Survival => {
+                            if rng.uniform() >= m.albedo {
+                                t.add(l.absorbed_volume(Unit::W, body), l.absorbed_volume(Unit::Lm, body), w);
+                                return;
+                            }
+                        }
+                        AbsorptionMode::Weight => {
+                            let absorbed = w * (1.0 - m.albedo);
+                            t.add(l.absorbed_volume(Unit::W, body), l.absorbed_volume(Unit::Lm, body), absorbed);
+                            w -= absorbed;
+                            if w < roulette_weight {
+                                let after = if rng.uniform() * roulette_weight < w { roulette_weight } else { 0.0 };
+                                t.add(l.roulette(Unit::W), l.roulette(Unit::Lm), w - after);
+                                w = after;
+                                if w == 0.0 {
+                                    return;
+                                }
+                            }
+                        }
+                    }
+                    dir = scene.media[mk].phase.sample(dir, rng);
+                    skip = Skip::NONE;
+                    continue;
+                }
+            }
+            let Some(h) = hit else {
+                if region == AMBIENT {
+                    let (iw, ilm) = match last_face {
+                        Some(f) => (l.escaped(Unit::W, f as usize), l.escaped(Unit::Lm, f as usize)),
+                        None => (l.lost(Unit::W), l.lost(Unit::Lm)),
+                    };
+                    t.add(iw, ilm, w);
+                    for (o, ff) in self.far_fields.iter().enumerate() {
+                        let b = ff.bin(dir);
+                        t.add(l.far_field(o, Unit::W, b), l.far_field(o, Unit::Lm, b), w);
+                    }
+                } else {
+                    c.leaks += 1;
+                    t.add(l.truncated(Unit::W), l.truncated(Unit::Lm), w);
+                }
+                return;
+            };
+            // Surface interaction.
+            events += 1;
+            pos += h.t * dir;
+            let body = &scene.bodies[h.body as usize];
+            let face = body.face_base + h.local_face;
+            last_face = Some(face);
+            let cos_d = dir.dot(h.normal);
+            let n_facing = if cos_d < 0.0 { h.normal } else { -h.normal };
+            let cos_i = cos_d.abs();
+            let is_mesh = matches!(body.shape, BodyShape::Mesh(_));
+            // After the interaction the ray is inside the body or outside it.
+            let mut inside_after = h.exiting;
+            let bi = h.body as usize;
+            match scene.faces[face as usize].finish {
+                Finish::Fresnel => {
+                    let other = if h.exiting { body.parent } else { body.region };
+                    let there = scene.region_at(other, lambda);
+                    let f = fresnel(cos_i, here.n, there.n);
+                    if rng.uniform() < f.r_unpolarized() {
+                        dir = reflect(dir, n_facing);
+                    } else {
+                        dir = refract(dir, n_facing, here.n / there.n, cos_i, f.cos_t);
+                        region = other;
+                        here = there;
+                        inside_after = !h.exiting;
+                    }
+                }
+                Finish::Mirror { reflectance } | Finish::Lambertian { reflectance } => {
+                    if !self.reflect_or_absorb(reflectance, &mut w, rng, &mut t, bi, roulette_weight) {
+                        return;
+                    }
+                    dir = match scene.faces[face as usize].finish {
+                        Finish::Mirror { .. } => reflect(dir, n_facing),
+                        _ => sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform()),
+                    };
+                }
+                Finish::Absorber => {
+                    t.add(l.absorbed_surface(Unit::W, bi), l.absorbed_surface(Unit::Lm, bi), w);
+                    return;
+                }
+            }
+            skip = if is_mesh {
+                Skip { body: h.body, prim: h.prim }
+            } else if inside_after {
+                Skip::NONE
+            } else {
+                Skip { body: h.body, prim: u32::MAX }
+            };
+        }
+    }
+
+    /// Opaque reflection with reflectance ρ: analog (survive with ρ) or by
+    /// weight (w × ρ, roulette below the threshold). Returns false if the ray ended.
+    #[inline]
+    fn reflect_or_absorb(&self, rho: f64, w: &mut f64, rng: &mut Rng, t: &mut Tally, body: usize, roulette_weight: f64) -> bool {
+        let l = self.layout;
+        match self.absorption {
+            AbsorptionMode::Survival => {
+                if rng.uniform() >= rho {
+                    t.add(l.absorbed_surface(Unit::W, body), l.absorbed_surface(Unit::Lm, body), *w);
+                    return false;
+                }
+                true
+            }
+            AbsorptionMode::Weight => {
+                let absorbed = *w * (1.0 - rho);
+                t.add(l.absorbed_surface(Unit::W, body), l.absorbed_surface(Unit::Lm, body), absorbed);
+                *w -= absorbed;
+                if *w < roulette_weight {
+                    let after = if rng.uniform() * roulette_weight < *w { roulette_weight } else { 0.0 };
+                    t.add(l.roulette(Unit::W), l.roulette(Unit::Lm), *w - after);
+                    *w = after;
+                }
+                *w > 0.0
+            }
+        }
+    }
+}

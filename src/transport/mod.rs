@@ -1,0 +1,6 @@
+//! Transport: the forward pass from the sources (this issue), the backward
+//! pass from observers (issue 4). Batches are the unit of parallel work.
+
+pub mod forward;
+
+pub use forward::{Counters, Forward};
