@@ -37,13 +37,23 @@ impl Plan {
             .collect();
         let lambdas: Vec<(f64, f64)> = device.sources.iter().map(|s| s.spectrum.range()).collect();
         let mono = lambdas.iter().all(|&(a, b)| a == b && a == lambdas[0].0);
-        let spectral = if mono { format!("monochromatic {} nm (no spectral sampling)", lambdas[0].0) } else { "sampled: one continuous wavelength per ray".into() };
-        let dispersion = device.ambient.is_dispersive() || device.bodies.iter().any(|b| b.index.as_ref().is_some_and(|m| m.is_dispersive()));
+        let spectral = if mono {
+            format!("monochromatic {} nm (no spectral sampling)", lambdas[0].0)
+        } else {
+            "sampled: one continuous wavelength per ray".into()
+        };
+        let dispersion = device.ambient.is_dispersive()
+            || device
+                .bodies
+                .iter()
+                .any(|b| b.index.as_ref().is_some_and(|m| m.is_dispersive()));
         let mesh_bvh = device
             .bodies
             .iter()
             .filter_map(|b| match &b.shape {
-                crate::device::Shape::Mesh { mesh, .. } => Some(format!("{} ({} triangles)", b.name, mesh.triangle_count())),
+                crate::device::Shape::Mesh { mesh, .. } => {
+                    Some(format!("{} ({} triangles)", b.name, mesh.triangle_count()))
+                }
                 _ => None,
             })
             .collect();
@@ -51,7 +61,10 @@ impl Plan {
         for b in &device.bodies {
             if let crate::device::Shape::Mesh { mesh, file } = &b.shape {
                 if mesh.degenerate > 0 {
-                    notes.push(format!("{}: {} zero-area triangles in {} ignored", b.name, mesh.degenerate, file));
+                    notes.push(format!(
+                        "{}: {} zero-area triangles in {} ignored",
+                        b.name, mesh.degenerate, file
+                    ));
                 }
             }
         }
@@ -76,23 +89,45 @@ impl Plan {
 
 impl std::fmt::Display for Plan {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
+        let list = |v: &[String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
         writeln!(f, "run plan:")?;
         writeln!(f, "  forward pass      on")?;
-        writeln!(f, "  backward pass     skipped (no observer needs query points)")?;
+        writeln!(
+            f,
+            "  backward pass     skipped (no observer needs query points)"
+        )?;
         if self.volume_transport.is_empty() {
             writeln!(f, "  volume transport  skipped (no media)")?;
         } else {
             writeln!(f, "  volume transport  {}", list(&self.volume_transport))?;
         }
         writeln!(f, "  polarization      {}", self.polarization)?;
-        writeln!(f, "  spectral          {}{}", self.spectral, if self.dispersion { ", dispersive indices" } else { "" })?;
+        writeln!(
+            f,
+            "  spectral          {}{}",
+            self.spectral,
+            if self.dispersion {
+                ", dispersive indices"
+            } else {
+                ""
+            }
+        )?;
         if self.mesh_bvh.is_empty() {
             writeln!(f, "  mesh BVH          skipped (boxes only)")?;
         } else {
             writeln!(f, "  mesh BVH          {}", list(&self.mesh_bvh))?;
         }
-        writeln!(f, "  absorption        {:?}, max {} events per ray", self.absorption, self.max_events)?;
+        writeln!(
+            f,
+            "  absorption        {:?}, max {} events per ray",
+            self.absorption, self.max_events
+        )?;
         writeln!(f, "  far field         {}", list(&self.far_fields))?;
         for n in &self.notes {
             writeln!(f, "  note: {n}")?;

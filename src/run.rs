@@ -41,16 +41,30 @@ pub fn batch_rays(rays: u64, batches: u32, b: u32) -> u64 {
     base + u64::from((b as u64) < rays % batches as u64)
 }
 
-pub fn simulate(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<RunResult, crate::Error> {
+pub fn simulate(
+    device: &Device,
+    scene: &Scene,
+    opts: &RunOptions,
+) -> Result<RunResult, crate::Error> {
     let sim = &device.simulation;
     let rays = opts.rays.unwrap_or(sim.rays).max(sim.batches as u64);
     let seed = opts.seed.unwrap_or(sim.seed);
     let threads_req = opts.threads.unwrap_or(sim.threads);
-    let threads = if threads_req == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads_req };
+    let threads = if threads_req == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads_req
+    };
     let plan = Plan::new(device, scene);
     let far_fields: Vec<FarFieldBins> = device.far_fields.iter().map(FarFieldBins::new).collect();
-    let layout = Layout::new(scene.faces.len(), scene.bodies.len(), far_fields.iter().map(|f| f.len()).collect());
-    let emitting_face = device.emitting_face.map(|f| scene.bodies[f.body].face_base as usize + f.local);
+    let layout = Layout::new(
+        scene.faces.len(),
+        scene.bodies.len(),
+        far_fields.iter().map(|f| f.len()).collect(),
+    );
+    let emitting_face = device
+        .emitting_face
+        .map(|f| scene.bodies[f.body].face_base as usize + f.local);
     let fwd = Forward::new(scene, &layout, &far_fields, sim.max_events, sim.absorption);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -74,7 +88,11 @@ pub fn simulate(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<Run
                     let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                     if opts.progress {
                         let el = start.elapsed().as_secs_f64();
-                        eprint!("\r  batch {k}/{batches}  {:.1} s  {:.2e} rays/s   ", el, rays as f64 * k as f64 / batches as f64 / el.max(1e-9));
+                        eprint!(
+                            "\r  batch {k}/{batches}  {:.1} s  {:.2e} rays/s   ",
+                            el,
+                            rays as f64 * k as f64 / batches as f64 / el.max(1e-9)
+                        );
                     }
                     r
                 })
@@ -90,5 +108,17 @@ pub fn simulate(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<Run
         eprintln!();
     }
     let wall_s = start.elapsed().as_secs_f64();
-    Ok(RunResult { plan, layout, far_fields, stats, counters, rays, batches, seed, threads, wall_s, emitting_face })
+    Ok(RunResult {
+        plan,
+        layout,
+        far_fields,
+        stats,
+        counters,
+        rays,
+        batches,
+        seed,
+        threads,
+        wall_s,
+        emitting_face,
+    })
 }

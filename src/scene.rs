@@ -101,7 +101,10 @@ pub struct Skip {
 }
 
 impl Skip {
-    pub const NONE: Skip = Skip { body: u32::MAX, prim: u32::MAX };
+    pub const NONE: Skip = Skip {
+        body: u32::MAX,
+        prim: u32::MAX,
+    };
 }
 
 fn shape_volume(s: &BodyShape) -> f64 {
@@ -121,7 +124,13 @@ fn shape_contains_point(s: &BodyShape, p: DVec3) -> bool {
 fn shape_points(s: &BodyShape) -> Vec<DVec3> {
     match s {
         BodyShape::Box(b) => (0..8)
-            .map(|k| DVec3::new(if k & 1 == 0 { b.min.x } else { b.max.x }, if k & 2 == 0 { b.min.y } else { b.max.y }, if k & 4 == 0 { b.min.z } else { b.max.z }))
+            .map(|k| {
+                DVec3::new(
+                    if k & 1 == 0 { b.min.x } else { b.max.x },
+                    if k & 2 == 0 { b.min.y } else { b.max.y },
+                    if k & 4 == 0 { b.min.z } else { b.max.z },
+                )
+            })
             .collect(),
         BodyShape::Mesh(m) => m.vertices().collect(),
     }
@@ -130,7 +139,10 @@ fn shape_points(s: &BodyShape) -> Vec<DVec3> {
 fn bounds(s: &BodyShape) -> AaBox {
     match s {
         BodyShape::Box(b) => *b,
-        BodyShape::Mesh(m) => AaBox { min: m.min, max: m.max },
+        BodyShape::Mesh(m) => AaBox {
+            min: m.min,
+            max: m.max,
+        },
     }
 }
 
@@ -138,7 +150,10 @@ fn bounds(s: &BodyShape) -> AaBox {
 fn contains_body(outer: &BodyShape, inner: &BodyShape) -> bool {
     match (outer, inner) {
         (BodyShape::Box(a), _) => a.contains_box(&bounds(inner)),
-        (BodyShape::Mesh(m), _) => bounds(outer).contains_box(&bounds(inner)) && shape_points(inner).iter().all(|&p| m.contains(p)),
+        (BodyShape::Mesh(m), _) => {
+            bounds(outer).contains_box(&bounds(inner))
+                && shape_points(inner).iter().all(|&p| m.contains(p))
+        }
     }
 }
 
@@ -154,27 +169,47 @@ fn partially_overlap(a: &BodyShape, b: &BodyShape) -> bool {
                 let bb = bounds(s);
                 p.cmpgt(bb.min).all() && p.cmplt(bb.max).all() && shape_contains_point(s, p)
             };
-            shape_points(a).iter().any(|&p| strictly_inside(b, p)) || shape_points(b).iter().any(|&p| strictly_inside(a, p))
+            shape_points(a).iter().any(|&p| strictly_inside(b, p))
+                || shape_points(b).iter().any(|&p| strictly_inside(a, p))
         }
     }
 }
 
 impl Scene {
     pub fn build(device: &Device, file: &str) -> Result<Scene, DeviceError> {
-        let err = |location: String, message: String| DeviceError { file: file.to_string(), location, message };
+        let err = |location: String, message: String| DeviceError {
+            file: file.to_string(),
+            location,
+            message,
+        };
         let mut bodies = Vec::new();
         let mut faces = Vec::new();
         for (i, b) in device.bodies.iter().enumerate() {
-            let BodyDef { name, shape, finishes, .. } = b;
+            let BodyDef {
+                name,
+                shape,
+                finishes,
+                ..
+            } = b;
             let shape = match shape {
                 Shape::Box(bx) => BodyShape::Box(*bx),
                 Shape::Mesh { mesh, .. } => BodyShape::Mesh(mesh.clone()),
             };
             let face_base = faces.len() as u32;
             for (k, f) in finishes.iter().enumerate() {
-                faces.push(Face { name: b.face_name(k), body: i as u32, finish: *f });
+                faces.push(Face {
+                    name: b.face_name(k),
+                    body: i as u32,
+                    finish: *f,
+                });
             }
-            bodies.push(Body { name: name.clone(), shape, region: i as u32 + 1, parent: AMBIENT, face_base });
+            bodies.push(Body {
+                name: name.clone(),
+                shape,
+                region: i as u32 + 1,
+                parent: AMBIENT,
+                face_base,
+            });
         }
         // Nesting: the parent is the smallest body that contains all of it.
         let n = bodies.len();
@@ -187,7 +222,10 @@ impl Scene {
                 let (a, b) = (&bodies[j].shape, &bodies[i].shape);
                 if contains_body(a, b) {
                     if contains_body(b, a) {
-                        return Err(err(format!("bodies[{i}]"), format!("coincides with bodies[{j}] ({:?})", bodies[j].name)));
+                        return Err(err(
+                            format!("bodies[{i}]"),
+                            format!("coincides with bodies[{j}] ({:?})", bodies[j].name),
+                        ));
                     }
                     let v = shape_volume(a);
                     if parent.is_none_or(|(_, pv)| v < pv) {
@@ -196,15 +234,28 @@ impl Scene {
                 } else if !contains_body(b, a) && partially_overlap(a, b) {
                     return Err(err(
                         format!("bodies[{i}]"),
-                        format!("overlaps bodies[{j}] ({:?}); bodies may nest or touch but not intersect", bodies[j].name),
+                        format!(
+                            "overlaps bodies[{j}] ({:?}); bodies may nest or touch but not intersect",
+                            bodies[j].name
+                        ),
                     ));
                 }
             }
             bodies[i].parent = parent.map_or(AMBIENT, |(j, _)| j as u32 + 1);
         }
-        let mut regions = vec![Region { index: Some(device.ambient.clone()), medium: None, body: None, children: Vec::new() }];
+        let mut regions = vec![Region {
+            index: Some(device.ambient.clone()),
+            medium: None,
+            body: None,
+            children: Vec::new(),
+        }];
         for (i, b) in device.bodies.iter().enumerate() {
-            regions.push(Region { index: b.index.clone(), medium: b.medium, body: Some(i as u32), children: Vec::new() });
+            regions.push(Region {
+                index: b.index.clone(),
+                medium: b.medium,
+                body: Some(i as u32),
+                children: Vec::new(),
+            });
         }
         for (i, b) in bodies.iter().enumerate() {
             regions[b.parent as usize].children.push(i as u32);
@@ -212,35 +263,63 @@ impl Scene {
         // A child inside an opaque body can never be reached: refuse it.
         for (i, b) in bodies.iter().enumerate() {
             if b.parent != AMBIENT && regions[b.parent as usize].index.is_none() {
-                return Err(err(format!("bodies[{i}]"), "lies inside an opaque body (no fresnel face), where no light can reach it".into()));
+                return Err(err(
+                    format!("bodies[{i}]"),
+                    "lies inside an opaque body (no fresnel face), where no light can reach it"
+                        .into(),
+                ));
             }
         }
-        let mut scene = Scene { bodies, regions, faces, media: device.media.clone(), sources: Vec::new(), total_power_w: 0.0 };
+        let mut scene = Scene {
+            bodies,
+            regions,
+            faces,
+            media: device.media.clone(),
+            sources: Vec::new(),
+            total_power_w: 0.0,
+        };
         for (si, s) in device.sources.iter().enumerate() {
             let mut regs = Vec::new();
             for (k, &c) in s.centers.iter().enumerate() {
                 let r = scene.region_of_point(c);
                 // Every corner of the emitting area must be in the same region.
                 let corners: Vec<DVec3> = match &s.emitter {
-                    Emitter::Led { frame, size, .. } => [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                        .iter()
-                        .map(|(a, b)| c + frame.s * (0.5 * a * size[0]) + frame.t * (0.5 * b * size[1]))
-                        .collect(),
-                    Emitter::Beam { frame, radius } => vec![c + frame.s * *radius, c - frame.s * *radius, c + frame.t * *radius, c - frame.t * *radius],
+                    Emitter::Led { frame, size, .. } => {
+                        [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                            .iter()
+                            .map(|(a, b)| {
+                                c + frame.s * (0.5 * a * size[0]) + frame.t * (0.5 * b * size[1])
+                            })
+                            .collect()
+                    }
+                    Emitter::Beam { frame, radius } => vec![
+                        c + frame.s * *radius,
+                        c - frame.s * *radius,
+                        c + frame.t * *radius,
+                        c - frame.t * *radius,
+                    ],
                 };
                 if corners.iter().any(|&p| scene.region_of_point(p) != r) {
                     return Err(err(
                         format!("sources[{si}]"),
-                        format!("the emitting area of copy {k} crosses a body surface; place it wholly in one region (e.g. behind a 0.1 mm air gap)"),
+                        format!(
+                            "the emitting area of copy {k} crosses a body surface; place it wholly in one region (e.g. behind a 0.1 mm air gap)"
+                        ),
                     ));
                 }
                 if r != AMBIENT && scene.regions[r as usize].index.is_none() {
-                    return Err(err(format!("sources[{si}]"), format!("copy {k} sits inside an opaque body")));
+                    return Err(err(
+                        format!("sources[{si}]"),
+                        format!("copy {k} sits inside an opaque body"),
+                    ));
                 }
                 regs.push(r);
             }
             scene.total_power_w += s.total_power_w();
-            scene.sources.push(SceneSource { source: s.clone(), regions: regs });
+            scene.sources.push(SceneSource {
+                source: s.clone(),
+                regions: regs,
+            });
         }
         Ok(scene)
     }
@@ -265,7 +344,9 @@ impl Scene {
     }
 
     pub fn has_meshes(&self) -> bool {
-        self.bodies.iter().any(|b| matches!(b.shape, BodyShape::Mesh(_)))
+        self.bodies
+            .iter()
+            .any(|b| matches!(b.shape, BodyShape::Mesh(_)))
     }
 
     #[inline]
@@ -278,25 +359,58 @@ impl Scene {
     }
 
     #[inline]
-    fn body_hit(&self, bi: u32, o: DVec3, d: DVec3, exiting: bool, skip: Skip, t_max: f64) -> Option<Hit> {
+    fn body_hit(
+        &self,
+        bi: u32,
+        o: DVec3,
+        d: DVec3,
+        exiting: bool,
+        skip: Skip,
+        t_max: f64,
+    ) -> Option<Hit> {
         let body = &self.bodies[bi as usize];
         match &body.shape {
             BodyShape::Box(b) => {
                 if exiting {
                     let (t, f) = b.exit(o, d);
-                    Some(Hit { t, body: bi, local_face: f as u32, prim: u32::MAX, normal: f.normal(), exiting })
+                    Some(Hit {
+                        t,
+                        body: bi,
+                        local_face: f as u32,
+                        prim: u32::MAX,
+                        normal: f.normal(),
+                        exiting,
+                    })
                 } else {
                     if skip.body == bi {
                         return None;
                     }
                     let (t, f) = b.entry(o, d)?;
-                    (t < t_max).then_some(Hit { t, body: bi, local_face: f as u32, prim: u32::MAX, normal: f.normal(), exiting })
+                    (t < t_max).then_some(Hit {
+                        t,
+                        body: bi,
+                        local_face: f as u32,
+                        prim: u32::MAX,
+                        normal: f.normal(),
+                        exiting,
+                    })
                 }
             }
             BodyShape::Mesh(m) => {
-                let sp = if skip.body == bi { Some(skip.prim) } else { None };
+                let sp = if skip.body == bi {
+                    Some(skip.prim)
+                } else {
+                    None
+                };
                 let h = m.intersect(o, d, t_max, sp)?;
-                Some(Hit { t: h.t, body: bi, local_face: 0, prim: h.prim, normal: h.normal, exiting })
+                Some(Hit {
+                    t: h.t,
+                    body: bi,
+                    local_face: 0,
+                    prim: h.prim,
+                    normal: h.normal,
+                    exiting,
+                })
             }
         }
     }

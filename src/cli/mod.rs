@@ -12,7 +12,11 @@ use crate::scene::Scene;
 use crate::tally::Unit;
 
 #[derive(Parser, Debug)]
-#[command(name = "lightguide", version, about = "Spectral Monte Carlo tracer for diffuse light guides and scattering devices")]
+#[command(
+    name = "lightguide",
+    version,
+    about = "Spectral Monte Carlo tracer for diffuse light guides and scattering devices"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -54,14 +58,33 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Check { device } => {
             let (d, scene) = load(&device)?;
             let plan = crate::plan::Plan::new(&d, &scene);
-            println!("{}: valid device {:?}: {} bodies, {} sources, {} far-field observers", device.display(), d.name, d.bodies.len(), d.sources.len(), d.far_fields.len());
+            println!(
+                "{}: valid device {:?}: {} bodies, {} sources, {} far-field observers",
+                device.display(),
+                d.name,
+                d.bodies.len(),
+                d.sources.len(),
+                d.far_fields.len()
+            );
             print!("{plan}");
             Ok(())
         }
-        Command::Simulate { device, out, rays, seed, threads, quiet } => {
+        Command::Simulate {
+            device,
+            out,
+            rays,
+            seed,
+            threads,
+            quiet,
+        } => {
             let (d, scene) = load(&device)?;
             let out = out.unwrap_or_else(|| PathBuf::from("reports").join(&d.name));
-            let opts = RunOptions { rays, seed, threads, progress: !quiet };
+            let opts = RunOptions {
+                rays,
+                seed,
+                threads,
+                progress: !quiet,
+            };
             let plan = crate::plan::Plan::new(&d, &scene);
             if !quiet {
                 print!("{plan}");
@@ -80,12 +103,21 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 r.rays as f64 / r.wall_s.max(1e-12),
                 r.counters.segments as f64 / r.wall_s.max(1e-12)
             );
-            println!("emitted {:.6} W ({:.4} ± {:.4} lm)", em.mean, em_lm.mean, em_lm.std_err);
+            println!(
+                "emitted {:.6} W ({:.4} ± {:.4} lm)",
+                em.mean, em_lm.mean, em_lm.std_err
+            );
             if let Some(f) = r.emitting_face {
                 let e = r.stats.get(l.efficiency(Unit::W));
-                println!("efficiency ({}): {:.5} ± {:.5}", scene.faces[f].name, e.mean, e.std_err);
+                println!(
+                    "efficiency ({}): {:.5} ± {:.5}",
+                    scene.faces[f].name, e.mean, e.std_err
+                );
             }
-            println!("flux balance residual: {:.2e} (relative)", l.balance_residual(r.stats.means(), Unit::W) / em.mean);
+            println!(
+                "flux balance residual: {:.2e} (relative)",
+                l.balance_residual(r.stats.means(), Unit::W) / em.mean
+            );
             println!("wrote {} into {}", files.join(", "), out.display());
             Ok(())
         }

@@ -12,7 +12,10 @@ use crate::optics::IndexModel;
 pub const BUILTIN_NAMES: [&str; 6] = ["vacuum", "air", "pmma", "pc", "polystyrene", "n-bk7"];
 
 pub fn builtin(name: &str) -> Option<IndexModel> {
-    let one = |b: f64, c: f64| IndexModel::Sellmeier { b: vec![b], c: vec![c] };
+    let one = |b: f64, c: f64| IndexModel::Sellmeier {
+        b: vec![b],
+        c: vec![c],
+    };
     Some(match name {
         "vacuum" => IndexModel::Constant(1.0),
         "air" => IndexModel::Air,

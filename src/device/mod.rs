@@ -118,6 +118,10 @@ impl Device {
     /// Parse and validate device JSON held in memory (`file` names it in errors).
     pub fn from_json(text: &str, file: &str, dir: &Path) -> Result<Device, DeviceError> {
         let raw = validate::parse(text, file)?;
-        validate::Ctx { file: file.to_string(), dir: dir.to_path_buf() }.device(raw)
+        validate::Ctx {
+            file: file.to_string(),
+            dir: dir.to_path_buf(),
+        }
+        .device(raw)
     }
 }

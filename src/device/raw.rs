@@ -35,13 +35,26 @@ pub struct RawDevice {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawMaterial {
-    Constant { n: f64 },
-    Cauchy { a: f64, b_um2: f64, #[serde(default)] c_um4: f64 },
-    Sellmeier { b: Vec<f64>, c_um2: Vec<f64> },
+    Constant {
+        n: f64,
+    },
+    Cauchy {
+        a: f64,
+        b_um2: f64,
+        #[serde(default)]
+        c_um4: f64,
+    },
+    Sellmeier {
+        b: Vec<f64>,
+        c_um2: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Deserialize)]
-#[serde(untagged, expecting = "a number (1/mm) or a table {\"lambda_nm\": [...], \"per_mm\": [...]}")]
+#[serde(
+    untagged,
+    expecting = "expected a number (1/mm) or a table {\"lambda_nm\": [...], \"per_mm\": [...]}"
+)]
 pub enum RawCoefficient {
     Constant(f64),
     Table(RawCoefficientTable),
@@ -68,9 +81,14 @@ pub struct RawMedium {
 pub enum RawPhase {
     Isotropic,
     #[serde(rename = "hg")]
-    HenyeyGreenstein { g: f64 },
+    HenyeyGreenstein {
+        g: f64,
+    },
     /// p(θ) at the given angles (degrees, 0..180), any normalization.
-    Tabulated { theta_deg: Vec<f64>, p: Vec<f64> },
+    Tabulated {
+        theta_deg: Vec<f64>,
+        p: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Deserialize)]
@@ -95,7 +113,10 @@ pub struct RawBody {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawShape {
-    Box { center: Vec3, size: Vec3 },
+    Box {
+        center: Vec3,
+        size: Vec3,
+    },
     Mesh {
         file: String,
         #[serde(default)]
@@ -126,21 +147,36 @@ pub struct RawFlux {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawSpectrum {
-    WhiteLed { variant: String },
-    Blackbody { temperature_k: f64 },
-    Gaussian { peak_nm: f64, fwhm_nm: f64 },
-    Monochromatic { wavelength_nm: f64 },
+    WhiteLed {
+        variant: String,
+    },
+    Blackbody {
+        temperature_k: f64,
+    },
+    Gaussian {
+        peak_nm: f64,
+        fwhm_nm: f64,
+    },
+    Monochromatic {
+        wavelength_nm: f64,
+    },
     /// Two columns (wavelength nm, relative value), one header line.
-    Csv { file: String },
+    Csv {
+        file: String,
+    },
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawPattern {
     Lambertian,
-    CosN { n: f64 },
+    CosN {
+        n: f64,
+    },
     /// Two columns (theta deg, relative intensity), one header line.
-    Table { file: String },
+    Table {
+        file: String,
+    },
 }
 
 #[derive(Debug, Deserialize)]
@@ -199,7 +235,8 @@ pub enum RawObserver {
 #[derive(Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct RawSimulation {
-    #[serde(default)]
+    /// An integer; 1e6 style is accepted when it is a whole number.
+    #[serde(default, deserialize_with = "whole_number")]
     pub rays: Option<u64>,
     #[serde(default)]
     pub batches: Option<u32>,
@@ -212,4 +249,16 @@ pub struct RawSimulation {
     /// "survival" (analog) or "weight" (implicit capture + roulette).
     #[serde(default)]
     pub absorption: Option<String>,
+}
+
+/// Accept 1000000 or 1e6 (a whole, non-negative number below 2^53) as u64.
+fn whole_number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<u64>, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v < 9.007_199_254_740_992e15 {
+        Ok(Some(v as u64))
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "expected a whole number of rays, got {v}"
+        )))
+    }
 }

@@ -8,7 +8,10 @@ use std::sync::Arc;
 use glam::DVec3;
 
 use super::raw::*;
-use super::{AbsorptionMode, BodyDef, Device, DeviceError, FaceRef, FarFieldDef, Shape, Simulation, materials};
+use super::{
+    AbsorptionMode, BodyDef, Device, DeviceError, FaceRef, FarFieldDef, Shape, Simulation,
+    materials,
+};
 use crate::geometry::{AaBox, BoxFace, Frame, Mesh};
 use crate::media::{Coefficient, Medium, Phase};
 use crate::optics::{Finish, IndexModel};
@@ -39,7 +42,11 @@ pub fn parse(text: &str, file: &str) -> Result<RawDevice, DeviceError> {
         } else {
             format!("{path} (line {} column {})", inner.line(), inner.column())
         };
-        DeviceError { file: file.to_string(), location, message: msg }
+        DeviceError {
+            file: file.to_string(),
+            location,
+            message: msg,
+        }
     })?;
     Ok(raw)
 }
@@ -53,24 +60,44 @@ type R<T> = Result<T, DeviceError>;
 
 fn names(keys: impl IntoIterator<Item = impl AsRef<str>>) -> String {
     let v: Vec<String> = keys.into_iter().map(|k| k.as_ref().to_string()).collect();
-    if v.is_empty() { "(none)".into() } else { v.join(", ") }
+    if v.is_empty() {
+        "(none)".into()
+    } else {
+        v.join(", ")
+    }
 }
 
 impl Ctx {
     fn err<T>(&self, path: impl Into<String>, message: impl Into<String>) -> R<T> {
-        Err(DeviceError { file: self.file.clone(), location: path.into(), message: message.into() })
+        Err(DeviceError {
+            file: self.file.clone(),
+            location: path.into(),
+            message: message.into(),
+        })
     }
 
     fn finite(&self, path: &str, v: f64) -> R<f64> {
-        if v.is_finite() { Ok(v) } else { self.err(path, "must be a finite number") }
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            self.err(path, "must be a finite number")
+        }
     }
 
     fn positive(&self, path: &str, v: f64) -> R<f64> {
-        if v.is_finite() && v > 0.0 { Ok(v) } else { self.err(path, format!("must be positive, got {v}")) }
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            self.err(path, format!("must be positive, got {v}"))
+        }
     }
 
     fn non_negative(&self, path: &str, v: f64) -> R<f64> {
-        if v.is_finite() && v >= 0.0 { Ok(v) } else { self.err(path, format!("must be ≥ 0, got {v}")) }
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            self.err(path, format!("must be ≥ 0, got {v}"))
+        }
     }
 
     fn vec3(&self, path: &str, v: Vec3) -> R<DVec3> {
@@ -90,12 +117,20 @@ impl Ctx {
     }
 
     fn reflectance(&self, path: &str, r: f64) -> R<f64> {
-        if r.is_finite() && (0.0..=1.0).contains(&r) { Ok(r) } else { self.err(path, format!("reflectance must be in [0, 1], got {r}")) }
+        if r.is_finite() && (0.0..=1.0).contains(&r) {
+            Ok(r)
+        } else {
+            self.err(path, format!("reflectance must be in [0, 1], got {r}"))
+        }
     }
 
     fn resolve_file(&self, file: &str) -> PathBuf {
         let p = Path::new(file);
-        if p.is_absolute() { p.to_path_buf() } else { self.dir.join(p) }
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.dir.join(p)
+        }
     }
 
     /// A two-column numeric CSV with one header line; errors name file and line.
@@ -113,12 +148,25 @@ impl Ctx {
             let line = i + 2;
             let rec = rec.or_else(|e| self.err(path, format!("{shown} line {line}: {e}")))?;
             if rec.len() < 2 {
-                return self.err(path, format!("{shown} line {line}: expected two columns, found {}", rec.len()));
+                return self.err(
+                    path,
+                    format!(
+                        "{shown} line {line}: expected two columns, found {}",
+                        rec.len()
+                    ),
+                );
             }
             let num = |k: usize| -> R<f64> {
                 match rec[k].parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
-                    _ => self.err(path, format!("{shown} line {line}: column {} is not a finite number: {:?}", k + 1, &rec[k])),
+                    _ => self.err(
+                        path,
+                        format!(
+                            "{shown} line {line}: column {} is not a finite number: {:?}",
+                            k + 1,
+                            &rec[k]
+                        ),
+                    ),
                 }
             };
             rows.push((num(0)?, num(1)?));
@@ -127,13 +175,17 @@ impl Ctx {
             }
         }
         if rows.len() < 2 {
-            return self.err(path, format!("{shown}: needs at least 2 data rows, found {}", rows.len()));
+            return self.err(
+                path,
+                format!("{shown}: needs at least 2 data rows, found {}", rows.len()),
+            );
         }
         Ok(rows)
     }
 
     pub fn device(&self, raw: RawDevice) -> R<Device> {
-        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) || raw.name.starts_with('.') {
+        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) || raw.name.starts_with('.')
+        {
             return self.err("name", "must be a non-empty name without '/' or '\\' and not starting with '.' (it names the report folder)");
         }
         // Materials.
@@ -141,7 +193,10 @@ impl Ctx {
         for (name, m) in &raw.materials {
             let path = format!("materials.{name}");
             if materials::builtin(name).is_some() {
-                return self.err(path, format!("shadows the built-in material {name:?}; choose another name"));
+                return self.err(
+                    path,
+                    format!("shadows the built-in material {name:?}; choose another name"),
+                );
             }
             user_materials.insert(name.clone(), self.material(&path, m)?);
         }
@@ -155,7 +210,12 @@ impl Ctx {
                     path,
                     format!(
                         "no material named {name:?}; known: {}",
-                        names(materials::BUILTIN_NAMES.iter().map(|s| s.to_string()).chain(user_materials.keys().cloned()))
+                        names(
+                            materials::BUILTIN_NAMES
+                                .iter()
+                                .map(|s| s.to_string())
+                                .chain(user_materials.keys().cloned())
+                        )
                     ),
                 ),
             }
@@ -180,10 +240,16 @@ impl Ctx {
         for (i, b) in raw.bodies.iter().enumerate() {
             let path = format!("bodies[{i}]");
             if b.name.is_empty() || b.name.contains('.') {
-                return self.err(format!("{path}.name"), "must be non-empty and contain no '.'");
+                return self.err(
+                    format!("{path}.name"),
+                    "must be non-empty and contain no '.'",
+                );
             }
             if !seen.insert(b.name.clone()) {
-                return self.err(format!("{path}.name"), format!("duplicate body name {:?}", b.name));
+                return self.err(
+                    format!("{path}.name"),
+                    format!("duplicate body name {:?}", b.name),
+                );
             }
             let shape = self.shape(&format!("{path}.shape"), &b.shape)?;
             let n_faces = match shape {
@@ -196,12 +262,18 @@ impl Ctx {
             };
             let mut finishes = vec![base; n_faces];
             if !b.faces.is_empty() && n_faces == 1 {
-                return self.err(format!("{path}.faces"), "per-face finishes apply to boxes only; use `finish` for a mesh");
+                return self.err(
+                    format!("{path}.faces"),
+                    "per-face finishes apply to boxes only; use `finish` for a mesh",
+                );
             }
             for (key, f) in &b.faces {
                 let fpath = format!("{path}.faces.{key}");
                 let Some(face) = BoxFace::from_name(key) else {
-                    return self.err(fpath, format!("unknown face {key:?}; valid: {}", names(BoxFace::NAMES)));
+                    return self.err(
+                        fpath,
+                        format!("unknown face {key:?}; valid: {}", names(BoxFace::NAMES)),
+                    );
                 };
                 finishes[face as usize] = self.finish(&fpath, f)?;
             }
@@ -209,13 +281,21 @@ impl Ctx {
             let index = match (&b.material, transmissive) {
                 (Some(m), _) => Some(material(&format!("{path}.material"), m)?),
                 (None, false) => None,
-                (None, true) => return self.err(format!("{path}.material"), "required: the body has a fresnel (transmissive) face"),
+                (None, true) => {
+                    return self.err(
+                        format!("{path}.material"),
+                        "required: the body has a fresnel (transmissive) face",
+                    );
+                }
             };
             let medium = match &b.medium {
                 None => None,
                 Some(m) => {
                     let Some(k) = medium_names.iter().position(|x| x == m) else {
-                        return self.err(format!("{path}.medium"), format!("no medium named {m:?}; known: {}", names(&medium_names)));
+                        return self.err(
+                            format!("{path}.medium"),
+                            format!("no medium named {m:?}; known: {}", names(&medium_names)),
+                        );
                     };
                     if !transmissive {
                         return self.err(format!("{path}.medium"), "an opaque body (no fresnel face) cannot hold a medium: no light enters it");
@@ -223,7 +303,14 @@ impl Ctx {
                     Some(k)
                 }
             };
-            bodies.push(BodyDef { name: b.name.clone(), shape, index, material: b.material.clone(), medium, finishes });
+            bodies.push(BodyDef {
+                name: b.name.clone(),
+                shape,
+                index,
+                material: b.material.clone(),
+                medium,
+                finishes,
+            });
         }
 
         // Emitting face.
@@ -241,7 +328,10 @@ impl Ctx {
         for (i, s) in raw.sources.iter().enumerate() {
             let src = self.source(&format!("sources[{i}]"), s)?;
             if !seen.insert(src.name.clone()) {
-                return self.err(format!("sources[{i}].name"), format!("duplicate source name {:?}", src.name));
+                return self.err(
+                    format!("sources[{i}].name"),
+                    format!("duplicate source name {:?}", src.name),
+                );
             }
             sources.push(src);
         }
@@ -258,9 +348,18 @@ impl Ctx {
         for (i, o) in raw.observers.iter().enumerate() {
             let path = format!("observers[{i}]");
             match o {
-                RawObserver::FarField { name, axis, phi_zero, theta_step_deg, phi_step_deg } => {
+                RawObserver::FarField {
+                    name,
+                    axis,
+                    phi_zero,
+                    theta_step_deg,
+                    phi_step_deg,
+                } => {
                     if !seen.insert(name.clone()) || name.is_empty() {
-                        return self.err(format!("{path}.name"), format!("observer names must be unique and non-empty: {name:?}"));
+                        return self.err(
+                            format!("{path}.name"),
+                            format!("observer names must be unique and non-empty: {name:?}"),
+                        );
                     }
                     let axis = match axis {
                         Some(a) => self.unit(&format!("{path}.axis"), *a)?,
@@ -271,26 +370,50 @@ impl Ctx {
                             let p = self.unit(&format!("{path}.phi_zero"), *p)?;
                             let q = p - p.dot(axis) * axis;
                             if q.length() < 1e-6 {
-                                return self.err(format!("{path}.phi_zero"), "must not be parallel to the axis");
+                                return self.err(
+                                    format!("{path}.phi_zero"),
+                                    "must not be parallel to the axis",
+                                );
                             }
                             q.normalize()
                         }
                         None => {
-                            let r = if axis.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+                            let r = if axis.x.abs() < 0.9 {
+                                DVec3::X
+                            } else {
+                                DVec3::Y
+                            };
                             (r - r.dot(axis) * axis).normalize()
                         }
                     };
                     let step = |p: &str, v: Option<f64>, default: f64, span: f64| -> R<f64> {
                         let v = v.unwrap_or(default);
                         let k = span / v;
-                        if !(v.is_finite() && (0.5..=90.0).contains(&v)) || (k - k.round()).abs() > 1e-9 {
-                            return self.err(p, format!("must be within 0.5..90 and divide {span} evenly, got {v}"));
+                        if !(v.is_finite() && (0.5..=90.0).contains(&v))
+                            || (k - k.round()).abs() > 1e-9
+                        {
+                            return self.err(
+                                p,
+                                format!("must be within 0.5..90 and divide {span} evenly, got {v}"),
+                            );
                         }
                         Ok(v)
                     };
-                    let theta_step_deg = step(&format!("{path}.theta_step_deg"), *theta_step_deg, 5.0, 180.0)?;
-                    let phi_step_deg = step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
-                    far_fields.push(FarFieldDef { name: name.clone(), axis, phi_zero, theta_step_deg, phi_step_deg });
+                    let theta_step_deg = step(
+                        &format!("{path}.theta_step_deg"),
+                        *theta_step_deg,
+                        5.0,
+                        180.0,
+                    )?;
+                    let phi_step_deg =
+                        step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
+                    far_fields.push(FarFieldDef {
+                        name: name.clone(),
+                        axis,
+                        phi_zero,
+                        theta_step_deg,
+                        phi_step_deg,
+                    });
                 }
             }
         }
@@ -316,22 +439,41 @@ impl Ctx {
             None => (s, None),
         };
         let Some(bi) = bodies.iter().position(|b| b.name == body) else {
-            return self.err(path, format!("no body named {body:?}; known: {}", names(bodies.iter().map(|b| b.name.as_str()))));
+            return self.err(
+                path,
+                format!(
+                    "no body named {body:?}; known: {}",
+                    names(bodies.iter().map(|b| b.name.as_str()))
+                ),
+            );
         };
         match (&bodies[bi].shape, face) {
             (Shape::Box(_), Some(f)) => match BoxFace::from_name(f) {
-                Some(face) => Ok(FaceRef { body: bi, local: face as usize }),
-                None => self.err(path, format!("unknown face {f:?}; valid: {}", names(BoxFace::NAMES))),
+                Some(face) => Ok(FaceRef {
+                    body: bi,
+                    local: face as usize,
+                }),
+                None => self.err(
+                    path,
+                    format!("unknown face {f:?}; valid: {}", names(BoxFace::NAMES)),
+                ),
             },
-            (Shape::Box(_), None) => self.err(path, format!("name a face of box {body:?}, e.g. \"{body}.+z\"")),
+            (Shape::Box(_), None) => self.err(
+                path,
+                format!("name a face of box {body:?}, e.g. \"{body}.+z\""),
+            ),
             (Shape::Mesh { .. }, None) => Ok(FaceRef { body: bi, local: 0 }),
-            (Shape::Mesh { .. }, Some(_)) => self.err(path, format!("{body:?} is a mesh: name it without a face")),
+            (Shape::Mesh { .. }, Some(_)) => {
+                self.err(path, format!("{body:?} is a mesh: name it without a face"))
+            }
         }
     }
 
     fn material(&self, path: &str, m: &RawMaterial) -> R<IndexModel> {
         let model = match m {
-            RawMaterial::Constant { n } => IndexModel::Constant(self.finite(&format!("{path}.n"), *n)?),
+            RawMaterial::Constant { n } => {
+                IndexModel::Constant(self.finite(&format!("{path}.n"), *n)?)
+            }
             RawMaterial::Cauchy { a, b_um2, c_um4 } => IndexModel::Cauchy {
                 a: self.finite(&format!("{path}.a"), *a)?,
                 b: self.finite(&format!("{path}.b_um2"), *b_um2)?,
@@ -347,7 +489,10 @@ impl Ctx {
                 for (i, v) in c_um2.iter().enumerate() {
                     self.finite(&format!("{path}.c_um2[{i}]"), *v)?;
                 }
-                IndexModel::Sellmeier { b: b.clone(), c: c_um2.clone() }
+                IndexModel::Sellmeier {
+                    b: b.clone(),
+                    c: c_um2.clone(),
+                }
             }
         };
         // The index must be physical over the whole visible range.
@@ -355,7 +500,12 @@ impl Ctx {
             let l = 380.0 + 10.0 * k as f64;
             let n = model.n(l);
             if !(n.is_finite() && (1.0..=10.0).contains(&n)) {
-                return self.err(path, format!("refractive index must lie in [1, 10] over 380–780 nm; n({l} nm) = {n}"));
+                return self.err(
+                    path,
+                    format!(
+                        "refractive index must lie in [1, 10] over 380–780 nm; n({l} nm) = {n}"
+                    ),
+                );
             }
         }
         Ok(model)
@@ -366,14 +516,20 @@ impl Ctx {
             RawCoefficient::Constant(v) => Ok(Coefficient::Constant(self.non_negative(path, *v)?)),
             RawCoefficient::Table(t) => {
                 if t.lambda_nm.len() < 2 || t.lambda_nm.len() != t.per_mm.len() {
-                    return self.err(path, "lambda_nm and per_mm need the same length, at least 2");
+                    return self.err(
+                        path,
+                        "lambda_nm and per_mm need the same length, at least 2",
+                    );
                 }
                 let mut rows = Vec::new();
                 for (i, (&l, &v)) in t.lambda_nm.iter().zip(&t.per_mm).enumerate() {
                     self.positive(&format!("{path}.lambda_nm[{i}]"), l)?;
                     self.non_negative(&format!("{path}.per_mm[{i}]"), v)?;
                     if i > 0 && l <= t.lambda_nm[i - 1] {
-                        return self.err(format!("{path}.lambda_nm[{i}]"), "wavelengths must be strictly increasing");
+                        return self.err(
+                            format!("{path}.lambda_nm[{i}]"),
+                            "wavelengths must be strictly increasing",
+                        );
                     }
                     rows.push((l, v));
                 }
@@ -393,7 +549,10 @@ impl Ctx {
             RawPhase::Isotropic => Phase::Isotropic,
             RawPhase::HenyeyGreenstein { g } => {
                 if !(g.is_finite() && *g > -1.0 && *g < 1.0) {
-                    return self.err(format!("{ppath}.g"), format!("must lie in (−1, 1), got {g}"));
+                    return self.err(
+                        format!("{ppath}.g"),
+                        format!("must lie in (−1, 1), got {g}"),
+                    );
                 }
                 Phase::HenyeyGreenstein { g: *g }
             }
@@ -401,7 +560,12 @@ impl Ctx {
                 Phase::Tabulated(self.angular_table(&ppath, theta_deg, p)?)
             }
         };
-        Ok(Medium { name: name.to_string(), sigma_s, sigma_a, phase })
+        Ok(Medium {
+            name: name.to_string(),
+            sigma_s,
+            sigma_a,
+            phase,
+        })
     }
 
     fn angular_table(&self, path: &str, theta_deg: &[f64], value: &[f64]) -> R<AngularTable> {
@@ -410,10 +574,16 @@ impl Ctx {
         }
         for (i, (&t, &v)) in theta_deg.iter().zip(value).enumerate() {
             if !(t.is_finite() && (0.0..=180.0).contains(&t)) {
-                return self.err(path, format!("angle {} must lie in [0, 180] degrees, got {t}", i + 1));
+                return self.err(
+                    path,
+                    format!("angle {} must lie in [0, 180] degrees, got {t}", i + 1),
+                );
             }
             if i > 0 && t <= theta_deg[i - 1] {
-                return self.err(path, format!("angles must be strictly increasing (entry {})", i + 1));
+                return self.err(
+                    path,
+                    format!("angles must be strictly increasing (entry {})", i + 1),
+                );
             }
             if !(v.is_finite() && v >= 0.0) {
                 return self.err(path, format!("value {} must be ≥ 0, got {v}", i + 1));
@@ -433,9 +603,16 @@ impl Ctx {
                 for (i, v) in size.iter().enumerate() {
                     self.positive(&format!("{path}.size[{i}]"), *v)?;
                 }
-                Ok(Shape::Box(AaBox::from_center_size(c, DVec3::from_array(*size))))
+                Ok(Shape::Box(AaBox::from_center_size(
+                    c,
+                    DVec3::from_array(*size),
+                )))
             }
-            RawShape::Mesh { file, scale, translate } => {
+            RawShape::Mesh {
+                file,
+                scale,
+                translate,
+            } => {
                 let scale = match scale {
                     Some(s) => self.positive(&format!("{path}.scale"), *s)?,
                     None => 1.0,
@@ -449,23 +626,38 @@ impl Ctx {
                 let fpath = format!("{path}.file");
                 // tobj reads the whole file; refuse absurd sizes before that.
                 match std::fs::metadata(&full) {
-                    Ok(m) if m.len() > 2_000_000_000 => return self.err(fpath, format!("{shown}: file too large ({} bytes)", m.len())),
+                    Ok(m) if m.len() > 2_000_000_000 => {
+                        return self.err(
+                            fpath,
+                            format!("{shown}: file too large ({} bytes)", m.len()),
+                        );
+                    }
                     Ok(_) => {}
                     Err(e) => return self.err(fpath, format!("cannot read {shown}: {e}")),
                 }
-                let opts = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
-                let (models, _) = tobj::load_obj(&full, &opts).or_else(|e| self.err(&fpath, format!("{shown}: not a readable OBJ file: {e}")))?;
+                let opts = tobj::LoadOptions {
+                    triangulate: true,
+                    single_index: false,
+                    ..Default::default()
+                };
+                let (models, _) = tobj::load_obj(&full, &opts).or_else(|e| {
+                    self.err(&fpath, format!("{shown}: not a readable OBJ file: {e}"))
+                })?;
                 let mut tris = Vec::new();
                 for m in &models {
                     let p = &m.mesh.positions;
                     let idx = &m.mesh.indices;
                     if idx.len() / 3 + tris.len() > MAX_TRIANGLES {
-                        return self.err(&fpath, format!("{shown}: more than {MAX_TRIANGLES} triangles"));
+                        return self.err(
+                            &fpath,
+                            format!("{shown}: more than {MAX_TRIANGLES} triangles"),
+                        );
                     }
                     let vert = |k: u32| -> R<DVec3> {
                         let k = k as usize * 3;
                         if k + 2 >= p.len() {
-                            return self.err(&fpath, format!("{shown}: face references a missing vertex"));
+                            return self
+                                .err(&fpath, format!("{shown}: face references a missing vertex"));
                         }
                         let v = DVec3::new(p[k] as f64, p[k + 1] as f64, p[k + 2] as f64);
                         if !v.is_finite() {
@@ -481,7 +673,10 @@ impl Ctx {
                     return self.err(fpath, format!("{shown}: contains no faces"));
                 }
                 match Mesh::new(tris) {
-                    Some(mesh) => Ok(Shape::Mesh { mesh: Arc::new(mesh), file: file.clone() }),
+                    Some(mesh) => Ok(Shape::Mesh {
+                        mesh: Arc::new(mesh),
+                        file: file.clone(),
+                    }),
                     None => self.err(fpath, format!("{shown}: every triangle has zero area")),
                 }
             }
@@ -491,10 +686,12 @@ impl Ctx {
     fn finish(&self, path: &str, f: &RawFinish) -> R<Finish> {
         Ok(match f {
             RawFinish::Fresnel => Finish::Fresnel,
-            RawFinish::Mirror { reflectance } => Finish::Mirror { reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)? },
-            RawFinish::Lambertian { reflectance } => {
-                Finish::Lambertian { reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)? }
-            }
+            RawFinish::Mirror { reflectance } => Finish::Mirror {
+                reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)?,
+            },
+            RawFinish::Lambertian { reflectance } => Finish::Lambertian {
+                reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)?,
+            },
             RawFinish::Absorber => Finish::Absorber,
         })
     }
@@ -509,14 +706,22 @@ impl Ctx {
                     "warm" => WhiteLed::Warm,
                     "neutral" => WhiteLed::Neutral,
                     "cool" => WhiteLed::Cool,
-                    other => return self.err(format!("{path}.variant"), format!("unknown white LED {other:?}; valid: warm, neutral, cool")),
+                    other => {
+                        return self.err(
+                            format!("{path}.variant"),
+                            format!("unknown white LED {other:?}; valid: warm, neutral, cool"),
+                        );
+                    }
                 };
                 Ok(Spectrum::white_led(v))
             }
             RawSpectrum::Blackbody { temperature_k } => {
                 let t = self.positive(&format!("{path}.temperature_k"), *temperature_k)?;
                 if !(500.0..=100_000.0).contains(&t) {
-                    return self.err(format!("{path}.temperature_k"), format!("must lie in 500..100000 K, got {t}"));
+                    return self.err(
+                        format!("{path}.temperature_k"),
+                        format!("must lie in 500..100000 K, got {t}"),
+                    );
                 }
                 tab(Spectrum::blackbody(t))
             }
@@ -531,14 +736,19 @@ impl Ctx {
             RawSpectrum::Monochromatic { wavelength_nm } => {
                 let l = self.positive(&format!("{path}.wavelength_nm"), *wavelength_nm)?;
                 if !(200.0..=3000.0).contains(&l) {
-                    return self.err(format!("{path}.wavelength_nm"), format!("must lie in 200..3000 nm, got {l}"));
+                    return self.err(
+                        format!("{path}.wavelength_nm"),
+                        format!("must lie in 200..3000 nm, got {l}"),
+                    );
                 }
                 Ok(Spectrum::Monochromatic(l))
             }
             RawSpectrum::Csv { file } => {
                 let rows = self.csv2(&format!("{path}.file"), file)?;
                 let (l, v): (Vec<f64>, Vec<f64>) = rows.into_iter().unzip();
-                Tabulated::new(l, v).map(Spectrum::Tabulated).or_else(|e| self.err(format!("{path}.file"), format!("{file}: {e}")))
+                Tabulated::new(l, v)
+                    .map(Spectrum::Tabulated)
+                    .or_else(|e| self.err(format!("{path}.file"), format!("{file}: {e}")))
             }
         }
     }
@@ -550,7 +760,10 @@ impl Ctx {
                 let lm = self.positive(&format!("{path}.lm"), lm)?;
                 let k = spectrum.luminous_efficacy();
                 if !(k > 0.0) {
-                    return self.err(format!("{path}.lm"), "the spectrum has no visible light (efficacy 0 lm/W): give the flux in w");
+                    return self.err(
+                        format!("{path}.lm"),
+                        "the spectrum has no visible light (efficacy 0 lm/W): give the flux in w",
+                    );
                 }
                 Ok(lm / k)
             }
@@ -561,19 +774,39 @@ impl Ctx {
 
     fn source(&self, path: &str, s: &RawSource) -> R<Source> {
         match s {
-            RawSource::Led { name, position, direction, up, size, pattern, spectrum, flux, array } => {
+            RawSource::Led {
+                name,
+                position,
+                direction,
+                up,
+                size,
+                pattern,
+                spectrum,
+                flux,
+                array,
+            } => {
                 let pos = self.vec3(&format!("{path}.position"), *position)?;
                 let n = self.unit(&format!("{path}.direction"), *direction)?;
                 let up = match up {
                     Some(u) => self.unit(&format!("{path}.up"), *u)?,
-                    None => if n.z.abs() < 0.9 { DVec3::Z } else { DVec3::Y },
+                    None => {
+                        if n.z.abs() < 0.9 {
+                            DVec3::Z
+                        } else {
+                            DVec3::Y
+                        }
+                    }
                 };
                 let t = up - up.dot(n) * n;
                 if t.length() < 1e-6 {
                     return self.err(format!("{path}.up"), "must not be parallel to direction");
                 }
                 let t = t.normalize();
-                let frame = Frame { s: t.cross(n), t, n };
+                let frame = Frame {
+                    s: t.cross(n),
+                    t,
+                    n,
+                };
                 for (i, v) in size.iter().enumerate() {
                     self.non_negative(&format!("{path}.size[{i}]"), *v)?;
                 }
@@ -608,12 +841,31 @@ impl Ctx {
                             None => frame.s,
                         };
                         let mid = 0.5 * (a.count as f64 - 1.0);
-                        (0..a.count).map(|k| pos + axis * (pitch * (k as f64 - mid))).collect()
+                        (0..a.count)
+                            .map(|k| pos + axis * (pitch * (k as f64 - mid)))
+                            .collect()
                     }
                 };
-                Ok(Source { name: name.clone(), emitter: Emitter::Led { frame, size: *size, pattern }, spectrum, power_w, centers })
+                Ok(Source {
+                    name: name.clone(),
+                    emitter: Emitter::Led {
+                        frame,
+                        size: *size,
+                        pattern,
+                    },
+                    spectrum,
+                    power_w,
+                    centers,
+                })
             }
-            RawSource::Beam { name, position, direction, radius, spectrum, flux } => {
+            RawSource::Beam {
+                name,
+                position,
+                direction,
+                radius,
+                spectrum,
+                flux,
+            } => {
                 let pos = self.vec3(&format!("{path}.position"), *position)?;
                 let n = self.unit(&format!("{path}.direction"), *direction)?;
                 let radius = self.non_negative(&format!("{path}.radius"), *radius)?;
@@ -621,7 +873,10 @@ impl Ctx {
                 let power_w = self.flux(&format!("{path}.flux"), flux, &spectrum)?;
                 Ok(Source {
                     name: name.clone(),
-                    emitter: Emitter::Beam { frame: Frame::from_normal(n), radius },
+                    emitter: Emitter::Beam {
+                        frame: Frame::from_normal(n),
+                        radius,
+                    },
                     spectrum,
                     power_w,
                     centers: vec![pos],
@@ -634,10 +889,16 @@ impl Ctx {
         let rays = s.rays.unwrap_or(1_000_000);
         let batches = s.batches.unwrap_or(20);
         if !(2..=100_000).contains(&batches) {
-            return self.err("simulation.batches", format!("must lie in 2..100000 (standard errors need at least 2), got {batches}"));
+            return self.err(
+                "simulation.batches",
+                format!("must lie in 2..100000 (standard errors need at least 2), got {batches}"),
+            );
         }
         if rays < batches as u64 || rays > 1_000_000_000_000 {
-            return self.err("simulation.rays", format!("must lie in batches..1e12, got {rays}"));
+            return self.err(
+                "simulation.rays",
+                format!("must lie in batches..1e12, got {rays}"),
+            );
         }
         let max_events = s.max_events.unwrap_or(100_000);
         if max_events == 0 {
@@ -650,8 +911,20 @@ impl Ctx {
         let absorption = match s.absorption.as_deref() {
             None | Some("survival") => AbsorptionMode::Survival,
             Some("weight") => AbsorptionMode::Weight,
-            Some(o) => return self.err("simulation.absorption", format!("unknown mode {o:?}; valid: survival, weight")),
+            Some(o) => {
+                return self.err(
+                    "simulation.absorption",
+                    format!("unknown mode {o:?}; valid: survival, weight"),
+                );
+            }
         };
-        Ok(Simulation { rays, batches, seed: s.seed.unwrap_or(1), threads, max_events, absorption })
+        Ok(Simulation {
+            rays,
+            batches,
+            seed: s.seed.unwrap_or(1),
+            threads,
+            max_events,
+            absorption,
+        })
     }
 }

@@ -32,7 +32,10 @@ impl BoxFace {
     }
 
     pub fn from_name(s: &str) -> Option<BoxFace> {
-        Self::NAMES.iter().position(|&n| n == s).map(|i| Self::ALL[i])
+        Self::NAMES
+            .iter()
+            .position(|&n| n == s)
+            .map(|i| Self::ALL[i])
     }
 
     #[inline]
@@ -62,7 +65,10 @@ pub struct AaBox {
 
 impl AaBox {
     pub fn from_center_size(center: DVec3, size: DVec3) -> AaBox {
-        AaBox { min: center - 0.5 * size, max: center + 0.5 * size }
+        AaBox {
+            min: center - 0.5 * size,
+            max: center + 0.5 * size,
+        }
     }
 
     pub fn size(&self) -> DVec3 {
@@ -88,7 +94,10 @@ impl AaBox {
     }
 
     fn scale(&self, o: DVec3) -> f64 {
-        o.abs().max_element().max(self.min.abs().max_element()).max(self.max.abs().max_element())
+        o.abs()
+            .max_element()
+            .max(self.min.abs().max_element())
+            .max(self.max.abs().max_element())
     }
 
     /// Distance to the exit face of a ray that is inside (|d| = 1).
@@ -153,7 +162,10 @@ mod tests {
     use super::*;
 
     fn unit() -> AaBox {
-        AaBox { min: DVec3::ZERO, max: DVec3::ONE }
+        AaBox {
+            min: DVec3::ZERO,
+            max: DVec3::ONE,
+        }
     }
 
     #[test]

@@ -57,7 +57,13 @@ mod tests {
 
     #[test]
     fn frames_are_orthonormal_everywhere() {
-        for n in [DVec3::Z, -DVec3::Z, DVec3::X, DVec3::new(0.3, -0.4, -0.8).normalize(), DVec3::new(1e-9, 0.0, -1.0).normalize()] {
+        for n in [
+            DVec3::Z,
+            -DVec3::Z,
+            DVec3::X,
+            DVec3::new(0.3, -0.4, -0.8).normalize(),
+            DVec3::new(1e-9, 0.0, -1.0).normalize(),
+        ] {
             let f = Frame::from_normal(n);
             for (a, b) in [(f.s, f.t), (f.t, f.n), (f.s, f.n)] {
                 assert!(a.dot(b).abs() < 1e-12);

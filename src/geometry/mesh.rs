@@ -6,7 +6,10 @@
 use std::time::Duration;
 
 use glam::DVec3;
-use obvhs::{BvhBuildParams, bvh2::Bvh2, bvh2::builder::build_bvh2_from_tris, ray::Ray, ray::RayHit, triangle::Triangle};
+use obvhs::{
+    BvhBuildParams, bvh2::Bvh2, bvh2::builder::build_bvh2_from_tris, ray::Ray, ray::RayHit,
+    triangle::Triangle,
+};
 
 use super::rounding_bound;
 
@@ -27,7 +30,11 @@ pub struct Mesh {
 
 impl std::fmt::Debug for Mesh {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Mesh").field("triangles", &self.tris.len()).field("min", &self.min).field("max", &self.max).finish()
+        f.debug_struct("Mesh")
+            .field("triangles", &self.tris.len())
+            .field("min", &self.min)
+            .field("max", &self.max)
+            .finish()
     }
 }
 
@@ -92,13 +99,38 @@ impl Mesh {
         }
         let f32_tris: Vec<Triangle> = local
             .iter()
-            .map(|t| Triangle { v0: t[0].as_vec3a(), v1: t[1].as_vec3a(), v2: t[2].as_vec3a() })
+            .map(|t| Triangle {
+                v0: t[0].as_vec3a(),
+                v1: t[1].as_vec3a(),
+                v2: t[2].as_vec3a(),
+            })
             .collect();
-        let bvh = build_bvh2_from_tris(&f32_tris, BvhBuildParams::medium_build(), &mut Duration::default());
-        let tris = bvh.primitive_indices.iter().map(|&i| local[i as usize]).collect();
-        let source_index = bvh.primitive_indices.iter().map(|&i| source[i as usize]).collect();
+        let bvh = build_bvh2_from_tris(
+            &f32_tris,
+            BvhBuildParams::medium_build(),
+            &mut Duration::default(),
+        );
+        let tris = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| local[i as usize])
+            .collect();
+        let source_index = bvh
+            .primitive_indices
+            .iter()
+            .map(|&i| source[i as usize])
+            .collect();
         let extent = (max - min).max_element();
-        Some(Mesh { center, tris, source_index, bvh, min, max, degenerate, t_min: rounding_bound(extent) })
+        Some(Mesh {
+            center,
+            tris,
+            source_index,
+            bvh,
+            min,
+            max,
+            degenerate,
+            t_min: rounding_bound(extent),
+        })
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -111,7 +143,13 @@ impl Mesh {
 
     /// Nearest hit along o + t d, t > rounding bound, skipping `skip_prim`
     /// (the triangle the ray starts on).
-    pub fn intersect(&self, o: DVec3, d: DVec3, t_max: f64, skip_prim: Option<u32>) -> Option<MeshHit> {
+    pub fn intersect(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        t_max: f64,
+        skip_prim: Option<u32>,
+    ) -> Option<MeshHit> {
         let lo = o - self.center;
         let ray = Ray::new(lo.as_vec3a(), d.as_vec3a(), 0.0, f32::INFINITY);
         let mut best_t = t_max;
@@ -137,7 +175,11 @@ impl Mesh {
         }
         let v = &self.tris[best_prim as usize];
         let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
-        Some(MeshHit { t: best_t, prim: best_prim, normal })
+        Some(MeshHit {
+            t: best_t,
+            prim: best_prim,
+            normal,
+        })
     }
 
     /// Point-in-solid by ray parity along a fixed skew direction (load time).
@@ -147,21 +189,32 @@ impl Mesh {
         }
         let d = DVec3::new(0.577_215_664_9, 0.618_033_988_7, 0.533_791_224_5).normalize();
         let lo = p - self.center;
-        let crossings = self.tris.iter().filter(|t| intersect_tri(lo, d, t).is_some_and(|t| t > 0.0)).count();
+        let crossings = self
+            .tris
+            .iter()
+            .filter(|t| intersect_tri(lo, d, t).is_some_and(|t| t > 0.0))
+            .count();
         crossings % 2 == 1
     }
 
     /// Every vertex (world coordinates).
     pub fn vertices(&self) -> impl Iterator<Item = DVec3> + '_ {
-        self.tris.iter().flat_map(move |t| t.iter().map(move |v| *v + self.center))
+        self.tris
+            .iter()
+            .flat_map(move |t| t.iter().map(move |v| *v + self.center))
     }
 
     /// Enclosed volume by the divergence theorem (|Σ v0·(v1×v2)|/6).
     pub fn volume(&self) -> f64 {
-        (self.tris.iter().map(|t| t[0].dot(t[1].cross(t[2]))).sum::<f64>() / 6.0).abs()
+        (self
+            .tris
+            .iter()
+            .map(|t| t[0].dot(t[1].cross(t[2])))
+            .sum::<f64>()
+            / 6.0)
+            .abs()
     }
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -197,7 +250,11 @@ mod tests {
 
     #[test]
     fn cube_mesh_hits_contains_and_volume() {
-        for (o, s) in [(DVec3::ZERO, 1.0), (DVec3::splat(1e4), 1e-3), (DVec3::splat(-5e3), 1e4)] {
+        for (o, s) in [
+            (DVec3::ZERO, 1.0),
+            (DVec3::splat(1e4), 1e-3),
+            (DVec3::splat(-5e3), 1e4),
+        ] {
             let m = Mesh::new(cube(o, s)).unwrap();
             let c = o + DVec3::splat(0.5 * s);
             assert!(m.contains(c));
@@ -208,9 +265,14 @@ mod tests {
             assert!((h.t - 0.5 * s).abs() < 1e-9 * s, "{} vs {}", h.t, 0.5 * s);
             // Continue from that point, skipping the hit triangle: no more hits.
             let p = c + h.t * DVec3::Z;
-            assert!(m.intersect(p, DVec3::Z, f64::INFINITY, Some(h.prim)).is_none());
+            assert!(
+                m.intersect(p, DVec3::Z, f64::INFINITY, Some(h.prim))
+                    .is_none()
+            );
             // Reflected back down from it: the opposite face at distance s.
-            let h2 = m.intersect(p, -DVec3::Z, f64::INFINITY, Some(h.prim)).unwrap();
+            let h2 = m
+                .intersect(p, -DVec3::Z, f64::INFINITY, Some(h.prim))
+                .unwrap();
             assert!((h2.t - s).abs() < 1e-9 * s);
         }
     }

@@ -58,7 +58,10 @@ impl Medium {
         let s = self.sigma_s.at(lambda_nm);
         let a = self.sigma_a.at(lambda_nm);
         let t = s + a;
-        MediumAt { sigma_t: t, albedo: if t > 0.0 { s / t } else { 0.0 } }
+        MediumAt {
+            sigma_t: t,
+            albedo: if t > 0.0 { s / t } else { 0.0 },
+        }
     }
 }
 
@@ -66,7 +69,11 @@ impl MediumAt {
     /// Free path with density σ_t exp(−σ_t t) (METHOD.md §3): t = −ln ξ / σ_t.
     #[inline]
     pub fn sample_free_path(&self, rng: &mut Rng) -> f64 {
-        if self.sigma_t > 0.0 { -rng.uniform_open0().ln() / self.sigma_t } else { f64::INFINITY }
+        if self.sigma_t > 0.0 {
+            -rng.uniform_open0().ln() / self.sigma_t
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -76,7 +83,10 @@ mod tests {
 
     #[test]
     fn free_paths_have_mean_one_over_sigma_t() {
-        let m = MediumAt { sigma_t: 2.5, albedo: 0.9 };
+        let m = MediumAt {
+            sigma_t: 2.5,
+            albedo: 0.9,
+        };
         let mut rng = Rng::stream(11, 0, 0);
         let n = 200_000;
         let mean = (0..n).map(|_| m.sample_free_path(&mut rng)).sum::<f64>() / n as f64;

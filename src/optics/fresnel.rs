@@ -49,7 +49,14 @@ pub fn fresnel(cos_i: f64, n1: f64, n2: f64) -> Fresnel {
     if sin2_t >= 1.0 {
         // Total internal reflection (Hecht §4.7): |rs| = |rp| = 1; the phase
         // retardance is for the polarized tracer.
-        return Fresnel { rs: 1.0, rp: 1.0, ts: 0.0, tp: 0.0, cos_t: 0.0, tir: true };
+        return Fresnel {
+            rs: 1.0,
+            rp: 1.0,
+            ts: 0.0,
+            tp: 0.0,
+            cos_t: 0.0,
+            tir: true,
+        };
     }
     let cos_t = (1.0 - sin2_t).sqrt();
     let (a, b) = (n1 * cos_i, n2 * cos_t); // s: n1 cosθi, n2 cosθt
@@ -58,7 +65,14 @@ pub fn fresnel(cos_i: f64, n1: f64, n2: f64) -> Fresnel {
     let rp = (c - d) / (c + d); // eq. 4.43
     let ts = 2.0 * a / (a + b); // eq. 4.44
     let tp = 2.0 * n1 * cos_i / (c + d); // eq. 4.45
-    Fresnel { rs, rp, ts, tp, cos_t, tir: false }
+    Fresnel {
+        rs,
+        rp,
+        ts,
+        tp,
+        cos_t,
+        tir: false,
+    }
 }
 
 /// Refracted direction by Snell's law: t = η d + (η cosθi − cosθt) n, with n

@@ -5,9 +5,16 @@
 pub enum IndexModel {
     Constant(f64),
     /// Cauchy: n = A + B/λ² + C/λ⁴ (λ µm; B in µm², C in µm⁴).
-    Cauchy { a: f64, b: f64, c: f64 },
+    Cauchy {
+        a: f64,
+        b: f64,
+        c: f64,
+    },
     /// Sellmeier: n² = 1 + Σ Bᵢ λ²/(λ² − Cᵢ) (λ µm; Cᵢ in µm²).
-    Sellmeier { b: Vec<f64>, c: Vec<f64> },
+    Sellmeier {
+        b: Vec<f64>,
+        c: Vec<f64>,
+    },
     /// Standard air, Ciddor (1996) two-term form:
     /// n − 1 = 0.05792105/(238.0185 − λ⁻²) + 0.00167917/(57.362 − λ⁻²).
     Air,

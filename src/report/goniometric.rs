@@ -5,7 +5,12 @@ use crate::device::FarFieldDef;
 use crate::run::RunResult;
 use crate::tally::{FarFieldBins, Unit};
 
-pub fn csv(def: &FarFieldDef, bins: &FarFieldBins, r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
+pub fn csv(
+    def: &FarFieldDef,
+    bins: &FarFieldBins,
+    r: &RunResult,
+    k: usize,
+) -> Result<Vec<u8>, Error> {
     let mut out = Vec::new();
     let a = def.axis;
     let p = def.phi_zero;
@@ -21,12 +26,27 @@ pub fn csv(def: &FarFieldDef, bins: &FarFieldBins, r: &RunResult, k: usize) -> R
     {
         let mut w = csv::Writer::from_writer(&mut out);
         let e = |x: csv::Error| Error::Output(format!("goniometric.csv: {x}"));
-        w.write_record(["theta_deg", "phi_deg", "intensity_cd", "intensity_cd_std_err", "intensity_w_per_sr", "intensity_w_per_sr_std_err", "solid_angle_sr"]).map_err(e)?;
+        w.write_record([
+            "theta_deg",
+            "phi_deg",
+            "intensity_cd",
+            "intensity_cd_std_err",
+            "intensity_w_per_sr",
+            "intensity_w_per_sr_std_err",
+            "solid_angle_sr",
+        ])
+        .map_err(e)?;
         for b in 0..bins.len() {
             let (th, ph) = bins.centre_deg(b);
             let omega = bins.solid_angle(b);
-            let lm = r.stats.get(r.layout.far_field(k, Unit::Lm, b)).scaled(1.0 / omega);
-            let w_ = r.stats.get(r.layout.far_field(k, Unit::W, b)).scaled(1.0 / omega);
+            let lm = r
+                .stats
+                .get(r.layout.far_field(k, Unit::Lm, b))
+                .scaled(1.0 / omega);
+            let w_ = r
+                .stats
+                .get(r.layout.far_field(k, Unit::W, b))
+                .scaled(1.0 / omega);
             w.write_record([
                 format!("{th}"),
                 format!("{ph}"),
@@ -38,7 +58,8 @@ pub fn csv(def: &FarFieldDef, bins: &FarFieldBins, r: &RunResult, k: usize) -> R
             ])
             .map_err(e)?;
         }
-        w.flush().map_err(|x| Error::Output(format!("goniometric.csv: {x}")))?;
+        w.flush()
+            .map_err(|x| Error::Output(format!("goniometric.csv: {x}")))?;
     }
     Ok(out)
 }

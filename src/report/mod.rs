@@ -15,16 +15,32 @@ use crate::run::RunResult;
 use crate::scene::Scene;
 
 /// Write every output of a run into `dir` (created if needed).
-pub fn write_all(dir: &Path, device: &Device, scene: &Scene, result: &RunResult) -> Result<Vec<String>, Error> {
+pub fn write_all(
+    dir: &Path,
+    device: &Device,
+    scene: &Scene,
+    result: &RunResult,
+) -> Result<Vec<String>, Error> {
     // Build everything in memory first: nothing touches the disk if a step fails.
     let mut outputs: Vec<(String, Vec<u8>)> = Vec::new();
     let summary = summary::summary(device, scene, result);
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::Output(format!("summary.json: {e}")))?;
+    let text = serde_json::to_string_pretty(&summary)
+        .map_err(|e| Error::Output(format!("summary.json: {e}")))?;
     outputs.push(("summary.json".into(), (text + "\n").into_bytes()));
     for (k, ff) in device.far_fields.iter().enumerate() {
-        let stem = if k == 0 { "goniometric".to_string() } else { format!("goniometric-{}", ff.name) };
-        outputs.push((format!("{stem}.csv"), goniometric::csv(ff, &result.far_fields[k], result, k)?));
-        outputs.push((format!("{stem}.png"), plot::polar_png(&device.name, ff, &result.far_fields[k], result, k)?));
+        let stem = if k == 0 {
+            "goniometric".to_string()
+        } else {
+            format!("goniometric-{}", ff.name)
+        };
+        outputs.push((
+            format!("{stem}.csv"),
+            goniometric::csv(ff, &result.far_fields[k], result, k)?,
+        ));
+        outputs.push((
+            format!("{stem}.png"),
+            plot::polar_png(&device.name, ff, &result.far_fields[k], result, k)?,
+        ));
     }
     files::write_files_atomically(dir, &outputs)?;
     Ok(outputs.into_iter().map(|(n, _)| n).collect())

@@ -37,7 +37,13 @@ pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, Error> {
     Ok(out)
 }
 
-pub fn polar_png(device_name: &str, def: &FarFieldDef, bins: &FarFieldBins, r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
+pub fn polar_png(
+    device_name: &str,
+    def: &FarFieldDef,
+    bins: &FarFieldBins,
+    r: &RunResult,
+    k: usize,
+) -> Result<Vec<u8>, Error> {
     ensure_font();
     let (w, h) = (800u32, 800u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
@@ -46,7 +52,10 @@ pub fn polar_png(device_name: &str, def: &FarFieldDef, bins: &FarFieldBins, r: &
         r.stats.get(r.layout.far_field(k, Unit::Lm, b)).mean / bins.solid_angle(b)
     };
     let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % bins.n_phi;
-    let planes = [(kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)), (kp(90.0), kp(270.0), "C90–C270", RGBColor(30, 80, 200))];
+    let planes = [
+        (kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)),
+        (kp(90.0), kp(270.0), "C90–C270", RGBColor(30, 80, 200)),
+    ];
     let mut curves = Vec::new();
     let mut imax: f64 = 0.0;
     for &(a, b, name, color) in &planes {
@@ -75,33 +84,64 @@ pub fn polar_png(device_name: &str, def: &FarFieldDef, bins: &FarFieldBins, r: &
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let rr = imax * 1.1;
         let mut chart = ChartBuilder::on(&root)
-            .caption(format!("{device_name}: intensity (cd), far field {:?}", def.name), ("sans-serif", 22))
+            .caption(
+                format!("{device_name}: intensity (cd), far field {:?}", def.name),
+                ("sans-serif", 22),
+            )
             .margin(20)
             .build_cartesian_2d(-rr..rr, -rr..rr)
             .map_err(|x| e(x.to_string()))?;
         let grey = RGBColor(200, 200, 200);
         for f in [0.25, 0.5, 0.75, 1.0] {
             let rad = imax * f;
-            let circle: Vec<(f64, f64)> = (0..=180).map(|t| { let a = t as f64 * std::f64::consts::PI / 90.0; (rad * a.cos(), rad * a.sin()) }).collect();
-            chart.draw_series(LineSeries::new(circle, &grey)).map_err(|x| e(x.to_string()))?;
+            let circle: Vec<(f64, f64)> = (0..=180)
+                .map(|t| {
+                    let a = t as f64 * std::f64::consts::PI / 90.0;
+                    (rad * a.cos(), rad * a.sin())
+                })
+                .collect();
             chart
-                .draw_series(std::iter::once(Text::new(format!("{:.3}", rad), (0.0, rad), ("sans-serif", 14).into_font())))
+                .draw_series(LineSeries::new(circle, &grey))
+                .map_err(|x| e(x.to_string()))?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{:.3}", rad),
+                    (0.0, rad),
+                    ("sans-serif", 14).into_font(),
+                )))
                 .map_err(|x| e(x.to_string()))?;
         }
         for deg in (0..360).step_by(30) {
             let a = (deg as f64).to_radians();
-            chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (imax * a.sin(), imax * a.cos())], &grey)).map_err(|x| e(x.to_string()))?;
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(0.0, 0.0), (imax * a.sin(), imax * a.cos())],
+                    &grey,
+                ))
+                .map_err(|x| e(x.to_string()))?;
             let lab = if deg <= 180 { deg } else { 360 - deg };
             chart
-                .draw_series(std::iter::once(Text::new(format!("{lab}°"), (1.04 * imax * a.sin(), 1.04 * imax * a.cos()), ("sans-serif", 14).into_font())))
+                .draw_series(std::iter::once(Text::new(
+                    format!("{lab}°"),
+                    (1.04 * imax * a.sin(), 1.04 * imax * a.cos()),
+                    ("sans-serif", 14).into_font(),
+                )))
                 .map_err(|x| e(x.to_string()))?;
         }
         for (pts, name, color) in curves {
             chart
-                .draw_series(LineSeries::new(pts, ShapeStyle::from(&color).stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    pts,
+                    ShapeStyle::from(&color).stroke_width(2),
+                ))
                 .map_err(|x| e(x.to_string()))?
                 .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ShapeStyle::from(&color).stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 20, y)],
+                        ShapeStyle::from(&color).stroke_width(2),
+                    )
+                });
         }
         chart
             .configure_series_labels()

@@ -33,17 +33,37 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
             }
             Value::Object(m)
         };
-        flux.insert(format!("absorbed_{n}"), per_body(&|b| l.absorbed_total(u, b)));
-        flux.insert(format!("absorbed_volume_{n}"), per_body(&|b| l.absorbed_volume(u, b)));
-        flux.insert(format!("absorbed_surface_{n}"), per_body(&|b| l.absorbed_surface(u, b)));
+        flux.insert(
+            format!("absorbed_{n}"),
+            per_body(&|b| l.absorbed_total(u, b)),
+        );
+        flux.insert(
+            format!("absorbed_volume_{n}"),
+            per_body(&|b| l.absorbed_volume(u, b)),
+        );
+        flux.insert(
+            format!("absorbed_surface_{n}"),
+            per_body(&|b| l.absorbed_surface(u, b)),
+        );
         flux.insert(format!("truncated_{n}"), est(s.get(l.truncated(u))));
         flux.insert(format!("roulette_{n}"), est(s.get(l.roulette(u))));
         let emitted = s.get(l.emitted(u)).mean;
         let residual = l.balance_residual(s.means(), u);
-        flux.insert(format!("balance_relative_residual_{n}"), json!(if emitted > 0.0 { residual / emitted } else { 0.0 }));
+        flux.insert(
+            format!("balance_relative_residual_{n}"),
+            json!(if emitted > 0.0 {
+                residual / emitted
+            } else {
+                0.0
+            }),
+        );
     }
     let (eff, eff_lm, face) = match r.emitting_face {
-        Some(f) => (est(s.get(l.efficiency(Unit::W))), est(s.get(l.efficiency(Unit::Lm))), json!(scene.faces[f].name)),
+        Some(f) => (
+            est(s.get(l.efficiency(Unit::W))),
+            est(s.get(l.efficiency(Unit::Lm))),
+            json!(scene.faces[f].name),
+        ),
         None => (Value::Null, Value::Null, Value::Null),
     };
     let far: Vec<Value> = device

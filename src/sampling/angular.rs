@@ -44,7 +44,12 @@ impl AngularTable {
         for c in cdf.iter_mut() {
             *c /= last;
         }
-        let mut t = AngularTable { theta, p, cdf, mean_cos: 0.0 };
+        let mut t = AngularTable {
+            theta,
+            p,
+            cdf,
+            mean_cos: 0.0,
+        };
         // Mean cosine by fine quadrature (load time only).
         let n = 20_000;
         let mut acc = 0.0;
@@ -102,7 +107,16 @@ mod tests {
     fn integrate(t: &AngularTable) -> f64 {
         let n = 20_000;
         let pi = std::f64::consts::PI;
-        (0..n).map(|k| { let th = pi * (k as f64 + 0.5) / n as f64; t.eval_theta(th) * th.sin() }).sum::<f64>() * 2.0 * pi * pi / n as f64
+        (0..n)
+            .map(|k| {
+                let th = pi * (k as f64 + 0.5) / n as f64;
+                t.eval_theta(th) * th.sin()
+            })
+            .sum::<f64>()
+            * 2.0
+            * pi
+            * pi
+            / n as f64
     }
 
     #[test]
@@ -126,13 +140,26 @@ mod tests {
             h[(((1.0 - c) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1;
         }
         for (b, &count) in h.iter().enumerate() {
-            let (c_hi, c_lo) = (1.0 - 2.0 * b as f64 / bins as f64, 1.0 - 2.0 * (b + 1) as f64 / bins as f64);
+            let (c_hi, c_lo) = (
+                1.0 - 2.0 * b as f64 / bins as f64,
+                1.0 - 2.0 * (b + 1) as f64 / bins as f64,
+            );
             let k = 2000;
             let mass: f64 = (0..k)
-                .map(|j| { let c = c_lo + (c_hi - c_lo) * (j as f64 + 0.5) / k as f64; t.eval(c) })
-                .sum::<f64>() * (c_hi - c_lo) / k as f64 * 2.0 * pi;
+                .map(|j| {
+                    let c = c_lo + (c_hi - c_lo) * (j as f64 + 0.5) / k as f64;
+                    t.eval(c)
+                })
+                .sum::<f64>()
+                * (c_hi - c_lo)
+                / k as f64
+                * 2.0
+                * pi;
             let e = mass * m as f64;
-            assert!((count as f64 - e).abs() <= 4.0 * e.sqrt() + 3.0, "bin {b}: {count} vs {e}");
+            assert!(
+                (count as f64 - e).abs() <= 4.0 * e.sqrt() + 3.0,
+                "bin {b}: {count} vs {e}"
+            );
         }
     }
 

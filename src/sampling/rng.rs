@@ -43,9 +43,24 @@ mod tests {
 
     #[test]
     fn streams_are_reproducible_and_distinct() {
-        let a: Vec<f64> = (0..4).map({ let mut r = Rng::stream(7, 0, 3); move |_| r.uniform() }).collect();
-        let b: Vec<f64> = (0..4).map({ let mut r = Rng::stream(7, 0, 3); move |_| r.uniform() }).collect();
-        let c: Vec<f64> = (0..4).map({ let mut r = Rng::stream(7, 0, 4); move |_| r.uniform() }).collect();
+        let a: Vec<f64> = (0..4)
+            .map({
+                let mut r = Rng::stream(7, 0, 3);
+                move |_| r.uniform()
+            })
+            .collect();
+        let b: Vec<f64> = (0..4)
+            .map({
+                let mut r = Rng::stream(7, 0, 3);
+                move |_| r.uniform()
+            })
+            .collect();
+        let c: Vec<f64> = (0..4)
+            .map({
+                let mut r = Rng::stream(7, 0, 4);
+                move |_| r.uniform()
+            })
+            .collect();
         assert_eq!(a, b);
         assert_ne!(a, c);
         let mut r = Rng::stream(1, 0, 0);

@@ -14,7 +14,11 @@ pub use pattern::Pattern;
 pub enum Emitter {
     /// Rectangle of `size` (width along `frame.s`, height along `frame.t`),
     /// emitting about `frame.n` with the given pattern.
-    Led { frame: Frame, size: [f64; 2], pattern: Pattern },
+    Led {
+        frame: Frame,
+        size: [f64; 2],
+        pattern: Pattern,
+    },
     /// Collimated along `frame.n` from a disc of `radius` (0: a pencil beam).
     Beam { frame: Frame, radius: f64 },
 }
@@ -49,13 +53,21 @@ impl Source {
         let copy = ((u_copy * self.centers.len() as f64) as usize).min(self.centers.len() - 1);
         let c = self.centers[copy];
         match &self.emitter {
-            Emitter::Led { frame, size, pattern } => {
+            Emitter::Led {
+                frame,
+                size,
+                pattern,
+            } => {
                 let a = (rng.uniform() - 0.5) * size[0];
                 let b = (rng.uniform() - 0.5) * size[1];
                 let origin = c + frame.s * a + frame.t * b;
                 let cos_t = pattern.sample_cos(rng);
                 let phi = 2.0 * std::f64::consts::PI * rng.uniform();
-                Emission { origin, dir: frame.direction(cos_t, phi), copy }
+                Emission {
+                    origin,
+                    dir: frame.direction(cos_t, phi),
+                    copy,
+                }
             }
             Emitter::Beam { frame, radius } => {
                 let origin = if *radius > 0.0 {
@@ -65,7 +77,11 @@ impl Source {
                 } else {
                     c
                 };
-                Emission { origin, dir: frame.n, copy }
+                Emission {
+                    origin,
+                    dir: frame.n,
+                    copy,
+                }
             }
         }
     }

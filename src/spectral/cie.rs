@@ -20,7 +20,11 @@ fn parse_rows(text: &str, cols: usize) -> Vec<Vec<f64>> {
         .map(|l| {
             let row: Vec<f64> = l
                 .split(',')
-                .map(|c| c.trim().parse::<f64>().expect("embedded CIE table is valid"))
+                .map(|c| {
+                    c.trim()
+                        .parse::<f64>()
+                        .expect("embedded CIE table is valid")
+                })
                 .collect();
             assert_eq!(row.len(), cols, "embedded CIE table row width");
             row
@@ -52,7 +56,11 @@ fn lerp_table<T: Copy>(table: &[T], lambda_nm: f64, mix: impl Fn(T, T, f64) -> T
     }
     let i = x.floor() as usize;
     if i + 1 >= table.len() {
-        return if i + 1 == table.len() && x == i as f64 { table[i] } else { zero };
+        return if i + 1 == table.len() && x == i as f64 {
+            table[i]
+        } else {
+            zero
+        };
     }
     mix(table[i], table[i + 1], x - i as f64)
 }
@@ -68,7 +76,13 @@ pub fn xyz_bar(lambda_nm: f64) -> [f64; 3] {
     lerp_table(
         &tables().xyz,
         lambda_nm,
-        |a, b, f| [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f],
+        |a, b, f| {
+            [
+                a[0] + (b[0] - a[0]) * f,
+                a[1] + (b[1] - a[1]) * f,
+                a[2] + (b[2] - a[2]) * f,
+            ]
+        },
         [0.0; 3],
     )
 }

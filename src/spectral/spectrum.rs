@@ -114,7 +114,12 @@ impl Tabulated {
         for c in cdf.iter_mut() {
             *c /= integral;
         }
-        Ok(Tabulated { lambda, value, cdf, integral })
+        Ok(Tabulated {
+            lambda,
+            value,
+            cdf,
+            integral,
+        })
     }
 
     /// Tabulate f at 1 nm over 380–780 nm.
@@ -129,7 +134,10 @@ impl Tabulated {
         if l < self.lambda[0] || l > *self.lambda.last().unwrap_or(&0.0) {
             return 0.0;
         }
-        let i = self.lambda.partition_point(|&x| x <= l).clamp(1, self.lambda.len() - 1);
+        let i = self
+            .lambda
+            .partition_point(|&x| x <= l)
+            .clamp(1, self.lambda.len() - 1);
         let (l0, l1) = (self.lambda[i - 1], self.lambda[i]);
         let f = (l - l0) / (l1 - l0);
         self.value[i - 1] + (self.value[i] - self.value[i - 1]) * f
@@ -197,11 +205,15 @@ impl Spectrum {
     }
 
     pub fn blackbody(temperature_k: f64) -> Result<Spectrum, SpectrumError> {
-        Ok(Spectrum::Tabulated(Tabulated::from_fn(|l| planck(l, temperature_k))?))
+        Ok(Spectrum::Tabulated(Tabulated::from_fn(|l| {
+            planck(l, temperature_k)
+        })?))
     }
 
     pub fn gaussian(peak_nm: f64, fwhm_nm: f64) -> Result<Spectrum, SpectrumError> {
-        Ok(Spectrum::Tabulated(Tabulated::from_fn(|l| gaussian(l, peak_nm, fwhm_nm))?))
+        Ok(Spectrum::Tabulated(Tabulated::from_fn(|l| {
+            gaussian(l, peak_nm, fwhm_nm)
+        })?))
     }
 
     /// Sample a wavelength (nm) from u ∈ [0, 1).
@@ -255,7 +267,9 @@ mod tests {
         // Chi-square-like check on a two-peak spectrum: bin frequencies of
         // stratified samples against the piecewise-linear integral per bin.
         let s = Spectrum::white_led(WhiteLed::Neutral);
-        let Spectrum::Tabulated(t) = &s else { unreachable!() };
+        let Spectrum::Tabulated(t) = &s else {
+            unreachable!()
+        };
         let n = 200_000;
         let mut bins = vec![0usize; 40];
         for i in 0..n {
@@ -266,19 +280,31 @@ mod tests {
             let lo = 380.0 + 10.0 * b as f64;
             let p = t.mean_of(|l| if l >= lo && l < lo + 10.0 { 1.0 } else { 0.0 });
             let expect = p * n as f64;
-            assert!((count as f64 - expect).abs() <= 4.0 * expect.sqrt() + 2.0, "bin {b}: {count} vs {expect}");
+            assert!(
+                (count as f64 - expect).abs() <= 4.0 * expect.sqrt() + 2.0,
+                "bin {b}: {count} vs {expect}"
+            );
         }
     }
 
     #[test]
     fn rejects_bad_points() {
-        assert_eq!(Tabulated::new(vec![400.0], vec![1.0]).unwrap_err(), SpectrumError::TooFewPoints);
+        assert_eq!(
+            Tabulated::new(vec![400.0], vec![1.0]).unwrap_err(),
+            SpectrumError::TooFewPoints
+        );
         assert_eq!(
             Tabulated::new(vec![400.0, 400.0], vec![1.0, 1.0]).unwrap_err(),
             SpectrumError::NotIncreasing(1)
         );
-        assert_eq!(Tabulated::new(vec![400.0, 500.0], vec![1.0, -1.0]).unwrap_err(), SpectrumError::Negative(1));
-        assert_eq!(Tabulated::new(vec![400.0, 500.0], vec![0.0, 0.0]).unwrap_err(), SpectrumError::AllZero);
+        assert_eq!(
+            Tabulated::new(vec![400.0, 500.0], vec![1.0, -1.0]).unwrap_err(),
+            SpectrumError::Negative(1)
+        );
+        assert_eq!(
+            Tabulated::new(vec![400.0, 500.0], vec![0.0, 0.0]).unwrap_err(),
+            SpectrumError::AllZero
+        );
     }
 
     #[test]

@@ -47,7 +47,10 @@ impl FarFieldBins {
         let c = d.dot(self.axis).clamp(-1.0, 1.0);
         let theta = c.acos();
         let j = ((theta / self.theta_step + 0.5).floor() as usize).min(self.n_theta - 1);
-        let phi = d.dot(self.y).atan2(d.dot(self.x)).rem_euclid(2.0 * std::f64::consts::PI);
+        let phi = d
+            .dot(self.y)
+            .atan2(d.dot(self.x))
+            .rem_euclid(2.0 * std::f64::consts::PI);
         let k = ((phi / self.phi_step + 0.5).floor() as usize) % self.n_phi;
         j * self.n_phi + k
     }
@@ -55,7 +58,10 @@ impl FarFieldBins {
     /// (θ centre, φ centre) in degrees.
     pub fn centre_deg(&self, bin: usize) -> (f64, f64) {
         let (j, k) = (bin / self.n_phi, bin % self.n_phi);
-        ((j as f64 * self.theta_step).to_degrees(), (k as f64 * self.phi_step).to_degrees())
+        (
+            (j as f64 * self.theta_step).to_degrees(),
+            (k as f64 * self.phi_step).to_degrees(),
+        )
     }
 
     /// Solid angle of a bin (sr): (cos θlo − cos θhi)·Δφ.
@@ -73,7 +79,13 @@ mod tests {
 
     #[test]
     fn bins_cover_the_sphere() {
-        let def = FarFieldDef { name: "f".into(), axis: DVec3::Z, phi_zero: DVec3::X, theta_step_deg: 5.0, phi_step_deg: 15.0 };
+        let def = FarFieldDef {
+            name: "f".into(),
+            axis: DVec3::Z,
+            phi_zero: DVec3::X,
+            theta_step_deg: 5.0,
+            phi_step_deg: 15.0,
+        };
         let b = FarFieldBins::new(&def);
         let total: f64 = (0..b.len()).map(|i| b.solid_angle(i)).sum();
         assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-12);

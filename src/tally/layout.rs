@@ -34,7 +34,14 @@ impl Layout {
             base.push(len);
             len += 2 * b;
         }
-        Layout { n_faces, n_bodies, far_field_bins, far_field_base: base, per_unit, len }
+        Layout {
+            n_faces,
+            n_bodies,
+            far_field_bins,
+            far_field_base: base,
+            per_unit,
+            len,
+        }
     }
 
     pub fn len(&self) -> usize {

@@ -13,7 +13,10 @@ pub struct Estimate {
 
 impl Estimate {
     pub fn scaled(self, k: f64) -> Estimate {
-        Estimate { mean: self.mean * k, std_err: self.std_err * k.abs() }
+        Estimate {
+            mean: self.mean * k,
+            std_err: self.std_err * k.abs(),
+        }
     }
 }
 
@@ -26,7 +29,11 @@ pub struct BatchStats {
 
 impl BatchStats {
     pub fn new(len: usize) -> BatchStats {
-        BatchStats { n: 0, mean: vec![0.0; len], m2: vec![0.0; len] }
+        BatchStats {
+            n: 0,
+            mean: vec![0.0; len],
+            m2: vec![0.0; len],
+        }
     }
 
     pub fn batches(&self) -> u64 {
@@ -45,8 +52,15 @@ impl BatchStats {
     }
 
     pub fn get(&self, i: usize) -> Estimate {
-        let se = if self.n > 1 { (self.m2[i].max(0.0) / ((self.n - 1) as f64 * self.n as f64)).sqrt() } else { f64::NAN };
-        Estimate { mean: self.mean[i], std_err: se }
+        let se = if self.n > 1 {
+            (self.m2[i].max(0.0) / ((self.n - 1) as f64 * self.n as f64)).sqrt()
+        } else {
+            f64::NAN
+        };
+        Estimate {
+            mean: self.mean[i],
+            std_err: se,
+        }
     }
 
     pub fn means(&self) -> &[f64] {

@@ -66,7 +66,13 @@ impl Tally<'_> {
 }
 
 impl<'a> Forward<'a> {
-    pub fn new(scene: &'a Scene, layout: &'a Layout, far_fields: &'a [FarFieldBins], max_events: u32, absorption: AbsorptionMode) -> Self {
+    pub fn new(
+        scene: &'a Scene,
+        layout: &'a Layout,
+        far_fields: &'a [FarFieldBins],
+        max_events: u32,
+        absorption: AbsorptionMode,
+    ) -> Self {
         let mut acc = 0.0;
         let mut source_cdf: Vec<f64> = scene
             .sources
@@ -82,7 +88,14 @@ impl<'a> Forward<'a> {
         if let Some(last) = source_cdf.last_mut() {
             *last = 1.0;
         }
-        Forward { scene, layout, far_fields, max_events, absorption, source_cdf }
+        Forward {
+            scene,
+            layout,
+            far_fields,
+            max_events,
+            absorption,
+            source_cdf,
+        }
     }
 
     /// Trace one batch of `n_rays` from its own stream (seed, batch).
@@ -94,7 +107,10 @@ impl<'a> Forward<'a> {
         for i in 0..n_rays {
             // Stratified over the batch: source, copy and wavelength.
             let u = (i as f64 + rng.uniform()) / n_rays as f64;
-            let s = self.source_cdf.partition_point(|&x| x <= u).min(self.source_cdf.len() - 1);
+            let s = self
+                .source_cdf
+                .partition_point(|&x| x <= u)
+                .min(self.source_cdf.len() - 1);
             let lo = if s == 0 { 0.0 } else { self.source_cdf[s - 1] };
             let u_s = ((u - lo) / (self.source_cdf[s] - lo)).clamp(0.0, 1.0 - f64::EPSILON);
             let src = &self.scene.sources[s];
@@ -103,7 +119,9 @@ impl<'a> Forward<'a> {
             let lambda = src.source.spectrum.sample(u_lambda);
             let e = src.source.sample(u_s, &mut rng);
             let region = src.regions[e.copy];
-            self.trace(e.origin, e.dir, lambda, w0, region, &mut rng, &mut v, &mut c);
+            self.trace(
+                e.origin, e.dir, lambda, w0, region, &mut rng, &mut v, &mut c,
+            );
         }
         c.rays = n_rays;
         (v, c)
@@ -111,10 +129,23 @@ impl<'a> Forward<'a> {
 
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn trace(&self, mut pos: DVec3, mut dir: DVec3, lambda: f64, w0: f64, mut region: u32, rng: &mut Rng, v: &mut [f64], c: &mut Counters) {
+    fn trace(
+        &self,
+        mut pos: DVec3,
+        mut dir: DVec3,
+        lambda: f64,
+        w0: f64,
+        mut region: u32,
+        rng: &mut Rng,
+        v: &mut [f64],
+        c: &mut Counters,
+    ) {
         let l = self.layout;
         let scene = self.scene;
-        let mut t = Tally { v, k_lm: KM_LM_PER_W * photopic_v(lambda) };
+        let mut t = Tally {
+            v,
+            k_lm: KM_LM_PER_W * photopic_v(lambda),
+        };
         let mut w = w0;
         t.add(l.emitted(Unit::W), l.emitted(Unit::Lm), w);
         let mut here = scene.region_at(region, lambda);
@@ -140,16 +171,28 @@ impl<'a> Forward<'a> {
                     match self.absorption {
                         AbsorptionMode::Survival => {
                             if rng.uniform() >= m.albedo {
-                                t.add(l.absorbed_volume(Unit::W, body), l.absorbed_volume(Unit::Lm, body), w);
+                                t.add(
+                                    l.absorbed_volume(Unit::W, body),
+                                    l.absorbed_volume(Unit::Lm, body),
+                                    w,
+                                );
                                 return;
                             }
                         }
                         AbsorptionMode::Weight => {
                             let absorbed = w * (1.0 - m.albedo);
-                            t.add(l.absorbed_volume(Unit::W, body), l.absorbed_volume(Unit::Lm, body), absorbed);
+                            t.add(
+                                l.absorbed_volume(Unit::W, body),
+                                l.absorbed_volume(Unit::Lm, body),
+                                absorbed,
+                            );
                             w -= absorbed;
                             if w < roulette_weight {
-                                let after = if rng.uniform() * roulette_weight < w { roulette_weight } else { 0.0 };
+                                let after = if rng.uniform() * roulette_weight < w {
+                                    roulette_weight
+                                } else {
+                                    0.0
+                                };
                                 t.add(l.roulette(Unit::W), l.roulette(Unit::Lm), w - after);
                                 w = after;
                                 if w == 0.0 {
@@ -166,7 +209,10 @@ impl<'a> Forward<'a> {
             let Some(h) = hit else {
                 if region == AMBIENT {
                     let (iw, ilm) = match last_face {
-                        Some(f) => (l.escaped(Unit::W, f as usize), l.escaped(Unit::Lm, f as usize)),
+                        Some(f) => (
+                            l.escaped(Unit::W, f as usize),
+                            l.escaped(Unit::Lm, f as usize),
+                        ),
                         None => (l.lost(Unit::W), l.lost(Unit::Lm)),
                     };
                     t.add(iw, ilm, w);
@@ -208,7 +254,14 @@ impl<'a> Forward<'a> {
                     }
                 }
                 Finish::Mirror { reflectance } | Finish::Lambertian { reflectance } => {
-                    if !self.reflect_or_absorb(reflectance, &mut w, rng, &mut t, bi, roulette_weight) {
+                    if !self.reflect_or_absorb(
+                        reflectance,
+                        &mut w,
+                        rng,
+                        &mut t,
+                        bi,
+                        roulette_weight,
+                    ) {
                         return;
                     }
                     dir = match scene.faces[face as usize].finish {
@@ -217,16 +270,26 @@ impl<'a> Forward<'a> {
                     };
                 }
                 Finish::Absorber => {
-                    t.add(l.absorbed_surface(Unit::W, bi), l.absorbed_surface(Unit::Lm, bi), w);
+                    t.add(
+                        l.absorbed_surface(Unit::W, bi),
+                        l.absorbed_surface(Unit::Lm, bi),
+                        w,
+                    );
                     return;
                 }
             }
             skip = if is_mesh {
-                Skip { body: h.body, prim: h.prim }
+                Skip {
+                    body: h.body,
+                    prim: h.prim,
+                }
             } else if inside_after {
                 Skip::NONE
             } else {
-                Skip { body: h.body, prim: u32::MAX }
+                Skip {
+                    body: h.body,
+                    prim: u32::MAX,
+                }
             };
         }
     }
@@ -234,22 +297,42 @@ impl<'a> Forward<'a> {
     /// Opaque reflection with reflectance ρ: analog (survive with ρ) or by
     /// weight (w × ρ, roulette below the threshold). Returns false if the ray ended.
     #[inline]
-    fn reflect_or_absorb(&self, rho: f64, w: &mut f64, rng: &mut Rng, t: &mut Tally, body: usize, roulette_weight: f64) -> bool {
+    fn reflect_or_absorb(
+        &self,
+        rho: f64,
+        w: &mut f64,
+        rng: &mut Rng,
+        t: &mut Tally,
+        body: usize,
+        roulette_weight: f64,
+    ) -> bool {
         let l = self.layout;
         match self.absorption {
             AbsorptionMode::Survival => {
                 if rng.uniform() >= rho {
-                    t.add(l.absorbed_surface(Unit::W, body), l.absorbed_surface(Unit::Lm, body), *w);
+                    t.add(
+                        l.absorbed_surface(Unit::W, body),
+                        l.absorbed_surface(Unit::Lm, body),
+                        *w,
+                    );
                     return false;
                 }
                 true
             }
             AbsorptionMode::Weight => {
                 let absorbed = *w * (1.0 - rho);
-                t.add(l.absorbed_surface(Unit::W, body), l.absorbed_surface(Unit::Lm, body), absorbed);
+                t.add(
+                    l.absorbed_surface(Unit::W, body),
+                    l.absorbed_surface(Unit::Lm, body),
+                    absorbed,
+                );
                 *w -= absorbed;
                 if *w < roulette_weight {
-                    let after = if rng.uniform() * roulette_weight < *w { roulette_weight } else { 0.0 };
+                    let after = if rng.uniform() * roulette_weight < *w {
+                        roulette_weight
+                    } else {
+                        0.0
+                    };
                     t.add(l.roulette(Unit::W), l.roulette(Unit::Lm), *w - after);
                     *w = after;
                 }

@@ -72,7 +72,12 @@ mod tests {
 
     #[test]
     fn phase_functions_integrate_to_one_with_mean_cosine_g() {
-        for p in [Phase::Isotropic, Phase::HenyeyGreenstein { g: 0.7 }, Phase::HenyeyGreenstein { g: -0.3 }, Phase::HenyeyGreenstein { g: 0.0 }] {
+        for p in [
+            Phase::Isotropic,
+            Phase::HenyeyGreenstein { g: 0.7 },
+            Phase::HenyeyGreenstein { g: -0.3 },
+            Phase::HenyeyGreenstein { g: 0.0 },
+        ] {
             let (i0, i1) = integral_and_mean(&p);
             assert!((i0 - 1.0).abs() < 1e-6, "{p:?}: ∫p = {i0}");
             assert!((i1 - p.mean_cosine()).abs() < 1e-6, "{p:?}: <cos> = {i1}");
@@ -89,7 +94,10 @@ mod tests {
             assert!(cs.iter().all(|c| c.abs() <= 1.0 && c.is_finite()));
             let mean = cs.iter().sum::<f64>() / n as f64;
             let var = cs.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-            assert!((mean - g).abs() <= 4.0 * (var / n as f64).sqrt() + 1e-9, "g={g}: {mean}");
+            assert!(
+                (mean - g).abs() <= 4.0 * (var / n as f64).sqrt() + 1e-9,
+                "g={g}: {mean}"
+            );
         }
     }
 
@@ -98,7 +106,9 @@ mod tests {
         // 20 equal bins in cosθ; expected masses from the exact HG CDF.
         let g = 0.6;
         let p = Phase::HenyeyGreenstein { g };
-        let cdf = |c: f64| (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 + g * g - 2.0 * g * c).sqrt() - 1.0 / (1.0 + g));
+        let cdf = |c: f64| {
+            (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 + g * g - 2.0 * g * c).sqrt() - 1.0 / (1.0 + g))
+        };
         let mut rng = Rng::stream(9, 0, 0);
         let n = 100_000;
         let bins = 20;
@@ -109,7 +119,10 @@ mod tests {
         }
         let mut chi2 = 0.0;
         for b in 0..bins {
-            let (lo, hi) = (-1.0 + 2.0 * b as f64 / bins as f64, -1.0 + 2.0 * (b + 1) as f64 / bins as f64);
+            let (lo, hi) = (
+                -1.0 + 2.0 * b as f64 / bins as f64,
+                -1.0 + 2.0 * (b + 1) as f64 / bins as f64,
+            );
             let e = (cdf(hi) - cdf(lo)) * n as f64;
             chi2 += (h[b] - e).powi(2) / e;
         }

@@ -1,0 +1,326 @@
+//! Whole-device physics checks of the forward tracer: energy balance on
+//! every bundled device, lossless conservation, the far field of a
+//! Lambertian emitter, weight vs survival absorption, meshes vs boxes,
+//! scale invariance (1 µm … 10 m, far from the origin), determinism.
+
+mod common;
+
+use std::path::Path;
+
+use common::*;
+use lightguide::device::Device;
+use lightguide::run::{RunOptions, simulate};
+use lightguide::scene::Scene;
+use lightguide::tally::{Estimate, Unit};
+
+fn close(a: Estimate, b: Estimate, floor: f64) -> bool {
+    (a.mean - b.mean).abs() <= 4.0 * (a.std_err.powi(2) + b.std_err.powi(2)).sqrt() + floor
+}
+
+#[test]
+fn every_bundled_device_closes_its_flux_balance() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("devices");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
+        let device = Device::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let scene = Scene::build(&device, "x").unwrap();
+        let r = simulate(
+            &device,
+            &scene,
+            &RunOptions {
+                rays: Some(40_000),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let m = r.stats.means();
+        for u in [Unit::W, Unit::Lm] {
+            let rel = r.layout.balance_residual(m, u) / m[r.layout.emitted(u)];
+            assert!(rel.abs() < 1e-9, "{}: balance {rel:e}", path.display());
+        }
+        // Emitted flux equals the sources' nominal flux: exactly in W, and in lm
+        // within the stratified wavelength sampling's error.
+        let nominal_w: f64 = device.sources.iter().map(|s| s.total_power_w()).sum();
+        let nominal_lm: f64 = device
+            .sources
+            .iter()
+            .map(|s| s.total_power_w() * s.spectrum.luminous_efficacy())
+            .sum();
+        let e = r.stats.get(r.layout.emitted(Unit::W));
+        assert!((e.mean - nominal_w).abs() < 1e-9 * nominal_w);
+        let e = r.stats.get(r.layout.emitted(Unit::Lm));
+        assert!(
+            (e.mean - nominal_lm).abs() <= 4.0 * e.std_err + 1e-6 * nominal_lm,
+            "{}: {} vs {nominal_lm}",
+            path.display(),
+            e.mean
+        );
+        n += 1;
+    }
+    assert!(n >= 2, "expected the bundled devices");
+}
+
+const LOSSLESS: &str = r#"{
+  "name": "lossless", "ambient": "vacuum",
+  "media": { "m": { "sigma_s": 0.5, "phase": { "type": "hg", "g": 0.3 } } },
+  "bodies": [
+    { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 10, 2] }, "material": "pmma", "medium": "m" },
+    { "name": "mirror", "shape": { "type": "box", "center": [0, 0, -1.5], "size": [24, 14, 0.5] }, "finish": { "type": "mirror", "reflectance": 1 } }
+  ],
+  "sources": [ { "type": "led", "name": "led", "position": [-10.2, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1],
+                 "size": [2, 1], "pattern": { "type": "lambertian" }, "spectrum": { "type": "white_led", "variant": "cool" },
+                 "flux": { "lm": 10 } } ],
+  "emitting_face": "guide.+z",
+  "simulation": { "rays": 100000, "batches": 10, "seed": 3 }
+}"#;
+
+#[test]
+fn a_lossless_device_conserves_flux_ray_by_ray() {
+    let run = run_json(LOSSLESS, 0);
+    let l = &run.result.layout;
+    let m = run.result.stats.means();
+    let emitted = m[l.emitted(Unit::W)];
+    let escaped: f64 = (0..l.n_faces)
+        .map(|f| m[l.escaped(Unit::W, f)])
+        .sum::<f64>()
+        + m[l.lost(Unit::W)];
+    assert!(
+        ((escaped - emitted) / emitted).abs() < 1e-12,
+        "{escaped} vs {emitted}"
+    );
+    for b in 0..l.n_bodies {
+        assert_eq!(m[l.absorbed_volume(Unit::W, b)], 0.0);
+        assert_eq!(m[l.absorbed_surface(Unit::W, b)], 0.0);
+    }
+    assert_eq!(m[l.truncated(Unit::W)], 0.0);
+}
+
+#[test]
+fn lambertian_emitter_far_field_is_cosine() {
+    // A bare Lambertian LED facing +z: I(θ) = Φ cosθ / π for θ < 90°, 0 beyond.
+    // (A tiny absorber far away satisfies "at least one body".)
+    let json = r#"{
+      "name": "lamb", "ambient": "vacuum",
+      "bodies": [ { "name": "dot", "shape": { "type": "box", "center": [0, 0, -1000], "size": [0.001, 0.001, 0.001] }, "finish": { "type": "absorber" } } ],
+      "sources": [ { "type": "led", "name": "led", "position": [0, 0, 0], "direction": [0, 0, 1], "size": [1, 1],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 555 }, "flux": { "w": 1 } } ],
+      "observers": [ { "type": "far_field", "name": "ff", "axis": [0, 0, 1], "theta_step_deg": 10, "phi_step_deg": 30 } ],
+      "simulation": { "rays": 400000, "batches": 20, "seed": 5 }
+    }"#;
+    let run = run_json(json, 0);
+    let bins = &run.result.far_fields[0];
+    let mut worst: f64 = 0.0;
+    for b in 0..bins.len() {
+        let (th, _) = bins.centre_deg(b);
+        let omega = bins.solid_angle(b);
+        let sim = run
+            .result
+            .stats
+            .get(run.result.layout.far_field(0, Unit::W, b))
+            .scaled(1.0 / omega);
+        // Exact bin average of Φ cosθ/π over the bin's θ range.
+        let j = b / bins.n_phi;
+        let lo = ((j as f64 - 0.5) * 10f64).max(0.0).to_radians();
+        let hi = ((j as f64 + 0.5) * 10f64).min(90.0).to_radians();
+        let exact = if lo >= hi {
+            0.0
+        } else {
+            (hi.sin().powi(2) - lo.sin().powi(2)) / 2.0 * bins.phi_step
+                / std::f64::consts::PI
+                / omega
+        };
+        let z = (sim.mean - exact).abs() / (sim.std_err + 1e-12);
+        assert!(
+            (sim.mean - exact).abs() <= 4.0 * sim.std_err + 1e-9,
+            "θ={th}: {} ± {} vs {exact}",
+            sim.mean,
+            sim.std_err
+        );
+        if exact > 0.0 {
+            worst = worst.max(z);
+        }
+    }
+    assert!(worst > 0.0);
+}
+
+#[test]
+fn weight_and_survival_absorption_agree() {
+    let base = r#"{
+      "name": "absorb", "ambient": "air",
+      "media": { "m": { "sigma_s": 0.2, "sigma_a": 0.05, "phase": { "type": "hg", "g": 0.6 } } },
+      "bodies": [
+        { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [40, 20, 3] }, "material": "pc", "medium": "m" },
+        { "name": "sheet", "shape": { "type": "box", "center": [0, 0, -1.8], "size": [44, 24, 0.4] }, "finish": { "type": "lambertian", "reflectance": 0.9 } }
+      ],
+      "sources": [ { "type": "led", "name": "led", "position": [-20.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1],
+                     "size": [3, 2], "pattern": { "type": "cos_n", "n": 2 }, "spectrum": { "type": "blackbody", "temperature_k": 4000 },
+                     "flux": { "lm": 5 } } ],
+      "emitting_face": "guide.+z",
+      "simulation": { "rays": 200000, "batches": 20, "seed": 11, "absorption": "MODE" }
+    }"#;
+    let s = run_json(&base.replace("MODE", "survival"), 0);
+    let w = run_json(&base.replace("MODE", "weight"), 0);
+    let (bw, _) = w.balance();
+    assert!(
+        bw.abs() < 1e-9,
+        "weight-mode balance (with its roulette term) {bw:e}"
+    );
+    let roulette = w.result.stats.get(w.result.layout.roulette(Unit::W));
+    assert!(
+        roulette.mean.abs() <= 4.0 * roulette.std_err + 1e-12,
+        "roulette has zero mean: {roulette:?}"
+    );
+    for face in ["guide.+z", "guide.-z", "guide.+y", "guide.+x"] {
+        assert!(
+            close(s.escaped(face), w.escaped(face), 1e-9),
+            "{face}: {:?} vs {:?}",
+            s.escaped(face),
+            w.escaped(face)
+        );
+    }
+    let abs = |r: &Run| {
+        r.result
+            .stats
+            .get(r.result.layout.absorbed_volume(Unit::W, 0))
+    };
+    assert!(close(abs(&s), abs(&w), 1e-9));
+    // Implicit capture scores absorption on every collision: lower variance.
+    assert!(abs(&w).std_err < abs(&s).std_err);
+}
+
+fn cube_obj(dir: &Path, min: [f64; 3], max: [f64; 3]) -> std::path::PathBuf {
+    let p = dir.join("cube.obj");
+    let v = |i: usize| {
+        [
+            if i & 1 == 0 { min[0] } else { max[0] },
+            if i & 2 == 0 { min[1] } else { max[1] },
+            if i & 4 == 0 { min[2] } else { max[2] },
+        ]
+    };
+    let mut s = String::from("# cube\n");
+    for i in 0..8 {
+        let x = v(i);
+        s += &format!("v {} {} {}\n", x[0], x[1], x[2]);
+    }
+    // Quads as vertex indices (1-based), outward winding not required.
+    for q in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        s += &format!("f {} {} {} {}\n", q[0], q[1], q[2], q[3]);
+    }
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+fn slab_device(shape: &str, scale: f64, offset: f64, rays: u64) -> String {
+    // τ = 2 through the thickness whatever the scale: σ in 1/mm scales as 1/scale.
+    let t = 1.0 * scale;
+    let (ss, sa) = (1.8 / t, 0.2 / t);
+    format!(
+        r#"{{
+      "name": "scaled", "ambient": "vacuum",
+      "media": {{ "m": {{ "sigma_s": {ss:e}, "sigma_a": {sa:e}, "phase": {{ "type": "hg", "g": 0.5 }} }} }},
+      "bodies": [ {{ "name": "slab", "shape": {shape}, "material": "n-bk7", "medium": "m" }} ],
+      "sources": [ {{ "type": "beam", "name": "b", "position": [{offset}, {offset}, {z}], "direction": [0, 0, -1],
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+      "simulation": {{ "rays": {rays}, "batches": 20, "seed": 21 }}
+    }}"#,
+        z = offset + t
+    )
+}
+
+fn box_shape(scale: f64, offset: f64) -> String {
+    format!(
+        r#"{{ "type": "box", "center": [{offset}, {offset}, {offset}], "size": [{w:e}, {w:e}, {t:e}] }}"#,
+        w = 200.0 * scale,
+        t = scale
+    )
+}
+
+#[test]
+fn slab_results_are_scale_and_position_invariant_and_meshes_match_boxes() {
+    let rays = 100_000;
+    let reference = run_json(&slab_device(&box_shape(1.0, 0.0), 1.0, 0.0, rays), 0);
+    let (r0, t0) = (reference.escaped("slab.+z"), reference.escaped("slab.-z"));
+    // 1 µm thick, 10 m thick, and 1e4 mm from the origin.
+    for (scale, offset) in [(1e-3, 0.0), (1e4 / 200.0, 0.0), (1.0, 1e4), (1e-3, 1e4)] {
+        let run = run_json(
+            &slab_device(&box_shape(scale, offset), scale, offset, rays),
+            0,
+        );
+        let (r, t) = (run.escaped("slab.+z"), run.escaped("slab.-z"));
+        assert!(
+            close(r, r0, 0.0) && close(t, t0, 0.0),
+            "scale {scale} offset {offset}: R {r:?} vs {r0:?}, T {t:?} vs {t0:?}"
+        );
+        assert_eq!(run.result.counters.leaks, 0);
+    }
+    // The same slab as an OBJ mesh: top + bottom are one "slab" face, so compare R + T.
+    let dir = tempfile::tempdir().unwrap();
+    cube_obj(dir.path(), [-100.0, -100.0, -0.5], [100.0, 100.0, 0.5]);
+    let json = slab_device(r#"{ "type": "mesh", "file": "cube.obj" }"#, 1.0, 0.0, rays);
+    let device =
+        Device::from_json(&json, "mesh.json", dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    let scene = Scene::build(&device, "mesh.json").unwrap();
+    let r = simulate(&device, &scene, &RunOptions::default()).unwrap();
+    let escaped_mesh = r.stats.get(r.layout.escaped(Unit::W, 0));
+    let absorbed_mesh = r.stats.get(r.layout.absorbed_volume(Unit::W, 0));
+    let absorbed_box = reference
+        .result
+        .stats
+        .get(reference.result.layout.absorbed_volume(Unit::W, 0));
+    assert!(
+        close(absorbed_mesh, absorbed_box, 0.0),
+        "mesh {absorbed_mesh:?} vs box {absorbed_box:?}"
+    );
+    assert!((escaped_mesh.mean + absorbed_mesh.mean - 1.0).abs() < 1e-9);
+    assert_eq!(r.counters.leaks, 0);
+}
+
+#[test]
+fn same_seed_gives_identical_results_for_one_and_two_threads() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("devices/edge-lit-panel.json");
+    let device = Device::load(&path).unwrap();
+    let scene = Scene::build(&device, "x").unwrap();
+    let mut outputs = Vec::new();
+    for threads in [1, 2] {
+        let r = simulate(
+            &device,
+            &scene,
+            &RunOptions {
+                rays: Some(60_000),
+                threads: Some(threads),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        lightguide::report::write_all(dir.path(), &device, &scene, &r).unwrap();
+        let mut summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        for k in ["wall_s", "rays_per_s", "segments_per_s", "threads"] {
+            summary.as_object_mut().unwrap().remove(k);
+        }
+        let csv = std::fs::read(dir.path().join("goniometric.csv")).unwrap();
+        outputs.push((serde_json::to_string(&summary).unwrap(), csv));
+    }
+    assert_eq!(
+        outputs[0].0, outputs[1].0,
+        "summary.json differs between 1 and 2 threads"
+    );
+    assert_eq!(
+        outputs[0].1, outputs[1].1,
+        "goniometric.csv differs between 1 and 2 threads"
+    );
+}
