@@ -324,3 +324,47 @@ fn same_seed_gives_identical_results_for_one_and_two_threads() {
         "goniometric.csv differs between 1 and 2 threads"
     );
 }
+
+fn two_body_slab(bodies: &str, n: f64) -> String {
+    format!(
+        r#"{{
+      "name": "nest", "ambient": "vacuum",
+      "materials": {{ "glass": {{ "type": "constant", "n": {n} }} }},
+      "media": {{ "m": {{ "sigma_s": 1.5, "sigma_a": 0.3, "phase": {{ "type": "hg", "g": 0.4 }} }} }},
+      "bodies": [ {bodies} ],
+      "sources": [ {{ "type": "beam", "name": "b", "position": [0.3, 0.2, 2], "direction": [0, 0, -1],
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+      "simulation": {{ "rays": 100000, "batches": 20, "seed": 31 }}
+    }}"#
+    )
+}
+
+const WHOLE: &str = r#"{ "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [400, 400, 2] }, "material": "glass", "medium": "m" }"#;
+
+#[test]
+fn an_index_matched_nested_body_is_invisible() {
+    let whole = run_json(&two_body_slab(WHOLE, 1.49), 0);
+    // The same slab holding an inner box of the same glass and medium.
+    let inner = r#", { "name": "core", "shape": { "type": "box", "center": [0, 0, 0.2], "size": [3, 3, 1] }, "material": "glass", "medium": "m" }"#;
+    let nested = run_json(&two_body_slab(&format!("{WHOLE}{inner}"), 1.49), 0);
+    assert_eq!(nested.scene.bodies[1].parent, 1, "the core's parent region is the slab");
+    for f in ["slab.+z", "slab.-z"] {
+        assert!(close(whole.escaped(f), nested.escaped(f), 0.0), "{f}: {:?} vs {:?}", whole.escaped(f), nested.escaped(f));
+    }
+    // Light did cross the inner body (it absorbed some).
+    let core_abs = nested.result.stats.get(nested.result.layout.absorbed_volume(Unit::W, 1));
+    assert!(core_abs.mean > 10.0 * core_abs.std_err);
+}
+
+#[test]
+fn touching_bodies_matched_to_the_ambient_act_as_one() {
+    // With n = 1 everywhere the ambient gap between two touching halves is
+    // invisible: the pair must transmit and reflect like the whole slab.
+    let whole = run_json(&two_body_slab(WHOLE, 1.0), 0);
+    let halves = r#"{ "name": "top", "shape": { "type": "box", "center": [0, 0, 0.5], "size": [400, 400, 1] }, "material": "glass", "medium": "m" },
+                    { "name": "bottom", "shape": { "type": "box", "center": [0, 0, -0.5], "size": [400, 400, 1] }, "material": "glass", "medium": "m" }"#;
+    let split = run_json(&two_body_slab(halves, 1.0), 0);
+    assert!(close(whole.escaped("slab.+z"), split.escaped("top.+z"), 0.0));
+    assert!(close(whole.escaped("slab.-z"), split.escaped("bottom.-z"), 0.0));
+    assert_eq!(split.result.counters.leaks, 0);
+}
