@@ -26,7 +26,16 @@ fn bench_device(path: &Path, rays: u64, threads: usize, reps: usize) -> (f64, f6
     let mut sps = Vec::new();
     for _ in 0..reps {
         let t = Instant::now();
-        let r = simulate(&device, &scene, &RunOptions { rays: Some(rays), threads: Some(threads), ..Default::default() }).unwrap();
+        let r = simulate(
+            &device,
+            &scene,
+            &RunOptions {
+                rays: Some(rays),
+                threads: Some(threads),
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let s = t.elapsed().as_secs_f64();
         rps.push(rays as f64 / s);
         sps.push(r.counters.segments as f64 / s);
@@ -47,7 +56,11 @@ fn minimal_kernel(rays: u64, seed: u64) -> (u64, f64) {
     let mut out_top = 0.0;
     for _ in 0..rays {
         // Emit from the −x face (the 0.1 mm gap is empty space: start on the face).
-        let mut p = [-hx, (rng.uniform() - 0.5) * 2.0 * hy, (rng.uniform() - 0.5) * 2.0 * hz];
+        let mut p = [
+            -hx,
+            (rng.uniform() - 0.5) * 2.0 * hy,
+            (rng.uniform() - 0.5) * 2.0 * hz,
+        ];
         let ct = rng.uniform_open0().sqrt();
         let st_ = (1.0 - ct * ct).sqrt();
         let ph = 2.0 * std::f64::consts::PI * rng.uniform();
@@ -152,18 +165,37 @@ fn main() {
         kernel_eff = eff;
     }
     let kernel = median(kernel_sps);
-    println!("minimal scalar kernel, bare slab, 1 thread: {:.2} M segments/s (top-face fraction {kernel_eff:.4})", kernel / 1e6);
+    println!(
+        "minimal scalar kernel, bare slab, 1 thread: {:.2} M segments/s (top-face fraction {kernel_eff:.4})",
+        kernel / 1e6
+    );
 
-    for (name, rays) in [("bare-slab", 200_000u64 * scale as u64), ("edge-lit-panel", 100_000 * scale as u64)] {
+    for (name, rays) in [
+        ("bare-slab", 200_000u64 * scale as u64),
+        ("edge-lit-panel", 100_000 * scale as u64),
+    ] {
         let path = root.join("devices").join(format!("{name}.json"));
         let (r1, s1) = bench_device(&path, rays, 1, reps);
-        println!("{name:>15}, 1 thread : {:>8.3} M rays/s  {:>7.2} M segments/s", r1 / 1e6, s1 / 1e6);
+        println!(
+            "{name:>15}, 1 thread : {:>8.3} M rays/s  {:>7.2} M segments/s",
+            r1 / 1e6,
+            s1 / 1e6
+        );
         if cores > 1 {
             let (rn, sn) = bench_device(&path, rays, cores, reps);
-            println!("{name:>15}, {cores} threads: {:>8.3} M rays/s  {:>7.2} M segments/s  (scaling {:.2}x)", rn / 1e6, sn / 1e6, rn / r1);
+            println!(
+                "{name:>15}, {cores} threads: {:>8.3} M rays/s  {:>7.2} M segments/s  (scaling {:.2}x)",
+                rn / 1e6,
+                sn / 1e6,
+                rn / r1
+            );
         }
         if name == "bare-slab" {
-            println!("{:>15}  full tracer / minimal kernel (segments/s, 1 thread): {:.2}", "", s1 / kernel);
+            println!(
+                "{:>15}  full tracer / minimal kernel (segments/s, 1 thread): {:.2}",
+                "",
+                s1 / kernel
+            );
         }
     }
 }

@@ -347,12 +347,23 @@ fn an_index_matched_nested_body_is_invisible() {
     // The same slab holding an inner box of the same glass and medium.
     let inner = r#", { "name": "core", "shape": { "type": "box", "center": [0, 0, 0.2], "size": [3, 3, 1] }, "material": "glass", "medium": "m" }"#;
     let nested = run_json(&two_body_slab(&format!("{WHOLE}{inner}"), 1.49), 0);
-    assert_eq!(nested.scene.bodies[1].parent, 1, "the core's parent region is the slab");
+    assert_eq!(
+        nested.scene.bodies[1].parent, 1,
+        "the core's parent region is the slab"
+    );
     for f in ["slab.+z", "slab.-z"] {
-        assert!(close(whole.escaped(f), nested.escaped(f), 0.0), "{f}: {:?} vs {:?}", whole.escaped(f), nested.escaped(f));
+        assert!(
+            close(whole.escaped(f), nested.escaped(f), 0.0),
+            "{f}: {:?} vs {:?}",
+            whole.escaped(f),
+            nested.escaped(f)
+        );
     }
     // Light did cross the inner body (it absorbed some).
-    let core_abs = nested.result.stats.get(nested.result.layout.absorbed_volume(Unit::W, 1));
+    let core_abs = nested
+        .result
+        .stats
+        .get(nested.result.layout.absorbed_volume(Unit::W, 1));
     assert!(core_abs.mean > 10.0 * core_abs.std_err);
 }
 
@@ -364,7 +375,15 @@ fn touching_bodies_matched_to_the_ambient_act_as_one() {
     let halves = r#"{ "name": "top", "shape": { "type": "box", "center": [0, 0, 0.5], "size": [400, 400, 1] }, "material": "glass", "medium": "m" },
                     { "name": "bottom", "shape": { "type": "box", "center": [0, 0, -0.5], "size": [400, 400, 1] }, "material": "glass", "medium": "m" }"#;
     let split = run_json(&two_body_slab(halves, 1.0), 0);
-    assert!(close(whole.escaped("slab.+z"), split.escaped("top.+z"), 0.0));
-    assert!(close(whole.escaped("slab.-z"), split.escaped("bottom.-z"), 0.0));
+    assert!(close(
+        whole.escaped("slab.+z"),
+        split.escaped("top.+z"),
+        0.0
+    ));
+    assert!(close(
+        whole.escaped("slab.-z"),
+        split.escaped("bottom.-z"),
+        0.0
+    ));
     assert_eq!(split.result.counters.leaks, 0);
 }

@@ -45,6 +45,14 @@ pub enum Command {
     },
     /// Validate a device file and print its run plan, without running.
     Check { device: PathBuf },
+    /// Print what each medium amounts to per wavelength (σ_s, σ_a, σ_t,
+    /// albedo, g, mean free path; number density and size parameter for particles).
+    Media {
+        device: PathBuf,
+        /// JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn load(path: &Path) -> Result<(Device, Scene), Error> {
@@ -67,6 +75,18 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 d.far_fields.len()
             );
             print!("{plan}");
+            Ok(())
+        }
+        Command::Media { device, json } => {
+            let d = Device::load(&device)?;
+            let r = crate::report::media::media_report(&d);
+            if json {
+                let text =
+                    serde_json::to_string_pretty(&r).map_err(|e| Error::Output(e.to_string()))?;
+                println!("{text}");
+            } else {
+                print!("{}", crate::report::media::media_text(&r));
+            }
             Ok(())
         }
         Command::Simulate {

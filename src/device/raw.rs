@@ -67,13 +67,73 @@ pub struct RawCoefficientTable {
     pub per_mm: Vec<f64>,
 }
 
+/// Either coefficients and a phase function, or `particles` (then the
+/// scattering and the phase matrix come from Mie theory and `sigma_a` is the
+/// host's own absorption, added).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawMedium {
-    pub sigma_s: RawCoefficient,
+    #[serde(default)]
+    pub sigma_s: Option<RawCoefficient>,
     #[serde(default)]
     pub sigma_a: Option<RawCoefficient>,
-    pub phase: RawPhase,
+    #[serde(default)]
+    pub phase: Option<RawPhase>,
+    #[serde(default)]
+    pub particles: Option<RawParticles>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawParticles {
+    /// Particle refractive index: a number, a material name, {"n", "k"}, or {"material", "k"}.
+    pub index: RawParticleIndex,
+    #[serde(default)]
+    pub radius_um: Option<f64>,
+    #[serde(default)]
+    pub lognormal: Option<RawLogNormal>,
+    pub volume_fraction: f64,
+    /// Host material name (must be the material of the bodies using the medium).
+    pub host: String,
+    /// Wavelength node spacing of the Mie tables (default 10 nm).
+    #[serde(default)]
+    pub lambda_step_nm: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLogNormal {
+    pub median_um: f64,
+    /// Standard deviation of ln r.
+    pub sigma: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "expected a particle index: a number, a material name, {\"n\": 1.59, \"k\": 0}, or {\"material\": \"polystyrene\", \"k\": 0}"
+)]
+pub enum RawParticleIndex {
+    Real(f64),
+    Name(String),
+    Complex(RawComplexIndex),
+    Material(RawMaterialIndex),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawComplexIndex {
+    pub n: f64,
+    #[serde(default)]
+    pub k: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMaterialIndex {
+    pub material: String,
+    #[serde(default)]
+    pub k: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -89,6 +149,8 @@ pub enum RawPhase {
         theta_deg: Vec<f64>,
         p: Vec<f64>,
     },
+    /// 3/(16π)(1 + cos²θ), with the Rayleigh phase matrix.
+    Rayleigh,
 }
 
 #[derive(Debug, Deserialize)]

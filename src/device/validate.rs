@@ -13,12 +13,15 @@ use super::{
     materials,
 };
 use crate::geometry::{AaBox, BoxFace, Frame, Mesh};
+use crate::media::medium::ParticleMedium;
+use crate::media::particles::{ParticleIndex, Particles, SizeDistribution};
 use crate::media::{Coefficient, Medium, Phase};
 use crate::optics::{Finish, IndexModel};
 use crate::sampling::AngularTable;
 use crate::sources::{Emitter, Pattern, Source};
 use crate::spectral::spectrum::Tabulated;
 use crate::spectral::{Spectrum, WhiteLed};
+use num_complex::Complex64 as C;
 
 /// Most triangles a mesh may have (a guard against files that declare billions).
 const MAX_TRIANGLES: usize = 20_000_000;
@@ -223,13 +226,8 @@ impl Ctx {
         let ambient_name = raw.ambient.clone().unwrap_or_else(|| "air".into());
         let ambient = material("ambient", &ambient_name)?;
 
-        // Media.
+        // Media are resolved after the sources (Mie tables need their wavelengths).
         let medium_names: Vec<String> = raw.media.keys().cloned().collect();
-        let media = raw
-            .media
-            .iter()
-            .map(|(name, m)| self.medium(&format!("media.{name}"), name, m))
-            .collect::<R<Vec<_>>>()?;
 
         // Bodies.
         if raw.bodies.is_empty() {
@@ -418,6 +416,38 @@ impl Ctx {
             }
         }
 
+        // Media, on the wavelength range the sources emit.
+        let (mut l_min, mut l_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for src in &sources {
+            let (a, b) = src.spectrum.range();
+            l_min = l_min.min(a);
+            l_max = l_max.max(b);
+        }
+        let mut media = Vec::new();
+        for (k, (name, m)) in raw.media.iter().enumerate() {
+            let path = format!("media.{name}");
+            let medium = self.medium(&path, name, m, (l_min, l_max), &material)?;
+            // A particle medium is defined in its host: bodies must agree.
+            if let Some(pm) = &medium.particles {
+                for (i, b) in raw.bodies.iter().enumerate() {
+                    if b.medium.as_deref() == Some(name.as_str())
+                        && b.material.as_deref() != Some(pm.host_name.as_str())
+                    {
+                        return self.err(
+                            format!("bodies[{i}].material"),
+                            format!(
+                                "medium {name:?} is made of particles in {:?}, but this body's material is {:?}",
+                                pm.host_name,
+                                b.material.as_deref().unwrap_or("(none)")
+                            ),
+                        );
+                    }
+                }
+            }
+            debug_assert_eq!(medium_names[k], *name);
+            media.push(medium);
+        }
+
         let simulation = self.simulation(&raw.simulation)?;
         Ok(Device {
             name: raw.name,
@@ -538,15 +568,47 @@ impl Ctx {
         }
     }
 
-    fn medium(&self, path: &str, name: &str, m: &RawMedium) -> R<Medium> {
-        let sigma_s = self.coefficient(&format!("{path}.sigma_s"), &m.sigma_s)?;
+    fn medium(
+        &self,
+        path: &str,
+        name: &str,
+        m: &RawMedium,
+        lambda_range: (f64, f64),
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+    ) -> R<Medium> {
         let sigma_a = match &m.sigma_a {
             Some(c) => self.coefficient(&format!("{path}.sigma_a"), c)?,
             None => Coefficient::Constant(0.0),
         };
+        if let Some(p) = &m.particles {
+            for (field, present) in [
+                ("sigma_s", m.sigma_s.is_some()),
+                ("phase", m.phase.is_some()),
+            ] {
+                if present {
+                    return self.err(
+                        format!("{path}.{field}"),
+                        "not allowed with `particles`: scattering and the phase matrix come from Mie theory (sigma_a, if given, is the host's absorption)",
+                    );
+                }
+            }
+            return self.particle_medium(
+                &format!("{path}.particles"),
+                name,
+                p,
+                sigma_a,
+                lambda_range,
+                material,
+            );
+        }
+        let (Some(raw_s), Some(raw_phase)) = (&m.sigma_s, &m.phase) else {
+            return self.err(path, "give sigma_s and phase, or particles");
+        };
+        let sigma_s = self.coefficient(&format!("{path}.sigma_s"), raw_s)?;
         let ppath = format!("{path}.phase");
-        let phase = match &m.phase {
+        let phase = match raw_phase {
             RawPhase::Isotropic => Phase::Isotropic,
+            RawPhase::Rayleigh => Phase::Rayleigh,
             RawPhase::HenyeyGreenstein { g } => {
                 if !(g.is_finite() && *g > -1.0 && *g < 1.0) {
                     return self.err(
@@ -565,6 +627,116 @@ impl Ctx {
             sigma_s,
             sigma_a,
             phase,
+            particles: None,
+        })
+    }
+
+    fn particle_medium(
+        &self,
+        path: &str,
+        name: &str,
+        p: &RawParticles,
+        host_sigma_a: Coefficient,
+        (l_min, l_max): (f64, f64),
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+    ) -> R<Medium> {
+        let ipath = format!("{path}.index");
+        let index = match &p.index {
+            RawParticleIndex::Real(n) => {
+                ParticleIndex::Constant(C::new(self.positive(&ipath, *n)?, 0.0))
+            }
+            RawParticleIndex::Name(s) => ParticleIndex::Material {
+                model: material(&ipath, s)?,
+                k: 0.0,
+            },
+            RawParticleIndex::Complex(c) => {
+                let n = self.positive(&format!("{ipath}.n"), c.n)?;
+                let k = self.non_negative(&format!("{ipath}.k"), c.k)?;
+                ParticleIndex::Constant(C::new(n, k))
+            }
+            RawParticleIndex::Material(mi) => {
+                let model = material(&format!("{ipath}.material"), &mi.material)?;
+                ParticleIndex::Material {
+                    model,
+                    k: self.non_negative(&format!("{ipath}.k"), mi.k)?,
+                }
+            }
+        };
+        let size = match (p.radius_um, &p.lognormal) {
+            (Some(r), None) => {
+                let r = self.positive(&format!("{path}.radius_um"), r)?;
+                if r > 10_000.0 {
+                    return self.err(format!("{path}.radius_um"), "must be ≤ 10000 µm");
+                }
+                SizeDistribution::Single { radius_um: r }
+            }
+            (None, Some(ln)) => {
+                let median_um =
+                    self.positive(&format!("{path}.lognormal.median_um"), ln.median_um)?;
+                let sigma = self.positive(&format!("{path}.lognormal.sigma"), ln.sigma)?;
+                if sigma > 1.5 || median_um * (4.0 * sigma).exp() > 10_000.0 {
+                    return self.err(
+                        format!("{path}.lognormal"),
+                        "sigma must be ≤ 1.5 and the largest radius (median·e^{4σ}) ≤ 10000 µm",
+                    );
+                }
+                SizeDistribution::LogNormal { median_um, sigma }
+            }
+            _ => return self.err(path, "give exactly one of radius_um or lognormal"),
+        };
+        let fv = p.volume_fraction;
+        if !(fv.is_finite() && fv > 0.0 && fv < 0.74) {
+            return self.err(
+                format!("{path}.volume_fraction"),
+                format!("must lie in (0, 0.74) (0.74: closest packing of spheres), got {fv}"),
+            );
+        }
+        let host = material(&format!("{path}.host"), &p.host)?;
+        let step = match p.lambda_step_nm {
+            Some(s) => {
+                let s = self.positive(&format!("{path}.lambda_step_nm"), s)?;
+                if !(0.1..=100.0).contains(&s) {
+                    return self.err(format!("{path}.lambda_step_nm"), "must lie in 0.1..100 nm");
+                }
+                s
+            }
+            None => 10.0,
+        };
+        let lambdas: Vec<f64> = if l_min == l_max {
+            vec![l_min]
+        } else {
+            let a = (l_min / step).floor() * step;
+            let n = ((l_max - a) / step).ceil() as usize;
+            (0..=n).map(|i| a + step * i as f64).collect()
+        };
+        let particles = Particles {
+            index,
+            size,
+            volume_fraction: fv,
+            host,
+        };
+        let Some((nodes, table)) = particles.tabulate(&lambdas) else {
+            return self.err(path, "these particles do not scatter (zero Mie scattering)");
+        };
+        let sigma_s =
+            Coefficient::Tabulated(nodes.iter().map(|o| (o.lambda_nm, o.sigma_s)).collect());
+        let sigma_a = Coefficient::Tabulated(
+            nodes
+                .iter()
+                .map(|o| (o.lambda_nm, o.sigma_a + host_sigma_a.at(o.lambda_nm)))
+                .collect(),
+        );
+        Ok(Medium {
+            name: name.to_string(),
+            sigma_s,
+            sigma_a,
+            phase: Phase::Mie(table),
+            particles: Some(ParticleMedium {
+                particles,
+                host_name: p.host.clone(),
+                host_sigma_a,
+                nodes,
+            }),
         })
     }
 

@@ -2,6 +2,7 @@
 //! constant or piecewise linear over wavelength) and a phase function.
 
 use super::Phase;
+use super::particles::{ParticleOptics, Particles};
 use crate::sampling::Rng;
 
 #[derive(Clone, Debug)]
@@ -44,6 +45,17 @@ pub struct Medium {
     pub sigma_s: Coefficient,
     pub sigma_a: Coefficient,
     pub phase: Phase,
+    /// Set when the medium was computed from a particle description.
+    pub particles: Option<ParticleMedium>,
+}
+
+/// The description and what it gave at each wavelength node.
+#[derive(Clone, Debug)]
+pub struct ParticleMedium {
+    pub particles: Particles,
+    pub host_name: String,
+    pub host_sigma_a: Coefficient,
+    pub nodes: Vec<ParticleOptics>,
 }
 
 /// The medium's optical properties at one wavelength, cached per ray.

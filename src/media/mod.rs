@@ -4,6 +4,8 @@
 //! today and a `Phase::Mie` arm later.
 
 pub mod medium;
+pub mod mie;
+pub mod particles;
 pub mod phase;
 
 pub use medium::{Coefficient, Medium};

@@ -4,6 +4,7 @@
 
 pub mod files;
 pub mod goniometric;
+pub mod media;
 pub mod plot;
 pub mod summary;
 

@@ -201,7 +201,7 @@ impl<'a> Forward<'a> {
                             }
                         }
                     }
-                    dir = scene.media[mk].phase.sample(dir, rng);
+                    dir = scene.media[mk].phase.sample(dir, lambda, rng);
                     skip = Skip::NONE;
                     continue;
                 }

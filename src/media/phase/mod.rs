@@ -4,51 +4,76 @@
 
 mod hg;
 mod isotropic;
+pub mod mie_table;
+pub mod rayleigh;
+
+use std::sync::Arc;
 
 use glam::DVec3;
 
 use crate::geometry::Frame;
 use crate::sampling::{AngularTable, Rng};
+pub use mie_table::{MieNode, MieTable};
 
 #[derive(Clone, Debug)]
 pub enum Phase {
     Isotropic,
-    HenyeyGreenstein { g: f64 },
+    HenyeyGreenstein {
+        g: f64,
+    },
     Tabulated(AngularTable),
+    Rayleigh,
+    /// Computed from a particle description (media/particles.rs).
+    Mie(Arc<MieTable>),
 }
 
 impl Phase {
-    /// p(cosθ) in 1/sr.
-    pub fn eval(&self, cos_theta: f64) -> f64 {
+    /// p(cosθ) in 1/sr at wavelength λ (nm; only Mie depends on it).
+    pub fn eval(&self, lambda_nm: f64, cos_theta: f64) -> f64 {
         match self {
             Phase::Isotropic => isotropic::eval(),
             Phase::HenyeyGreenstein { g } => hg::eval(*g, cos_theta),
             Phase::Tabulated(t) => t.eval(cos_theta),
+            Phase::Rayleigh => rayleigh::eval(cos_theta),
+            Phase::Mie(t) => t.eval(lambda_nm, cos_theta),
         }
     }
 
-    /// ⟨cosθ⟩.
-    pub fn mean_cosine(&self) -> f64 {
+    /// ⟨cosθ⟩ at λ.
+    pub fn mean_cosine(&self, lambda_nm: f64) -> f64 {
         match self {
-            Phase::Isotropic => 0.0,
+            Phase::Isotropic | Phase::Rayleigh => 0.0,
             Phase::HenyeyGreenstein { g } => *g,
             Phase::Tabulated(t) => t.mean_cosine(),
+            Phase::Mie(t) => t.g(lambda_nm),
         }
     }
 
     #[inline]
-    pub fn sample_cos(&self, rng: &mut Rng) -> f64 {
+    pub fn sample_cos(&self, lambda_nm: f64, rng: &mut Rng) -> f64 {
         match self {
             Phase::Isotropic => isotropic::sample_cos(rng.uniform()),
             Phase::HenyeyGreenstein { g } => hg::sample_cos(*g, rng.uniform()),
             Phase::Tabulated(t) => t.sample_cos(rng),
+            Phase::Rayleigh => rayleigh::sample_cos(rng.uniform()),
+            Phase::Mie(t) => t.sample_cos(lambda_nm, rng),
+        }
+    }
+
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Phase::Isotropic => "isotropic",
+            Phase::HenyeyGreenstein { .. } => "Henyey-Greenstein",
+            Phase::Tabulated(_) => "tabulated",
+            Phase::Rayleigh => "Rayleigh",
+            Phase::Mie(_) => "Mie",
         }
     }
 
     /// New direction for a ray travelling along `wi` (unit).
     #[inline]
-    pub fn sample(&self, wi: DVec3, rng: &mut Rng) -> DVec3 {
-        let c = self.sample_cos(rng);
+    pub fn sample(&self, wi: DVec3, lambda_nm: f64, rng: &mut Rng) -> DVec3 {
+        let c = self.sample_cos(lambda_nm, rng);
         let phi = 2.0 * std::f64::consts::PI * rng.uniform();
         Frame::from_normal(wi).direction(c, phi)
     }
@@ -63,7 +88,7 @@ mod tests {
         let (mut i0, mut i1) = (0.0, 0.0);
         for k in 0..n {
             let c = -1.0 + 2.0 * (k as f64 + 0.5) / n as f64;
-            let v = p.eval(c) * 2.0 * std::f64::consts::PI * 2.0 / n as f64;
+            let v = p.eval(550.0, c) * 2.0 * std::f64::consts::PI * 2.0 / n as f64;
             i0 += v;
             i1 += v * c;
         }
@@ -77,10 +102,14 @@ mod tests {
             Phase::HenyeyGreenstein { g: 0.7 },
             Phase::HenyeyGreenstein { g: -0.3 },
             Phase::HenyeyGreenstein { g: 0.0 },
+            Phase::Rayleigh,
         ] {
             let (i0, i1) = integral_and_mean(&p);
             assert!((i0 - 1.0).abs() < 1e-6, "{p:?}: ∫p = {i0}");
-            assert!((i1 - p.mean_cosine()).abs() < 1e-6, "{p:?}: <cos> = {i1}");
+            assert!(
+                (i1 - p.mean_cosine(550.0)).abs() < 1e-6,
+                "{p:?}: <cos> = {i1}"
+            );
         }
     }
 
@@ -90,7 +119,7 @@ mod tests {
             let p = Phase::HenyeyGreenstein { g };
             let mut rng = Rng::stream(5, 0, 0);
             let n = 200_000;
-            let cs: Vec<f64> = (0..n).map(|_| p.sample_cos(&mut rng)).collect();
+            let cs: Vec<f64> = (0..n).map(|_| p.sample_cos(550.0, &mut rng)).collect();
             assert!(cs.iter().all(|c| c.abs() <= 1.0 && c.is_finite()));
             let mean = cs.iter().sum::<f64>() / n as f64;
             let var = cs.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
@@ -114,7 +143,7 @@ mod tests {
         let bins = 20;
         let mut h = vec![0f64; bins];
         for _ in 0..n {
-            let c = p.sample_cos(&mut rng);
+            let c = p.sample_cos(550.0, &mut rng);
             h[(((c + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1.0;
         }
         let mut chi2 = 0.0;
@@ -127,6 +156,30 @@ mod tests {
             chi2 += (h[b] - e).powi(2) / e;
         }
         // 19 degrees of freedom: P(χ² > 43.8) ≈ 1e-3.
+        assert!(chi2 < 43.8, "χ² = {chi2}");
+    }
+
+    #[test]
+    fn rayleigh_sampler_passes_chi_square() {
+        let p = Phase::Rayleigh;
+        let cdf = |c: f64| (c * c * c + 3.0 * c + 4.0) / 8.0;
+        let mut rng = Rng::stream(13, 0, 0);
+        let n = 100_000;
+        let bins = 20;
+        let mut h = vec![0f64; bins];
+        for _ in 0..n {
+            let c = p.sample_cos(550.0, &mut rng);
+            h[(((c + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1.0;
+        }
+        let mut chi2 = 0.0;
+        for b in 0..bins {
+            let (lo, hi) = (
+                -1.0 + 2.0 * b as f64 / bins as f64,
+                -1.0 + 2.0 * (b + 1) as f64 / bins as f64,
+            );
+            let e = (cdf(hi) - cdf(lo)) * n as f64;
+            chi2 += (h[b] - e).powi(2) / e;
+        }
         assert!(chi2 < 43.8, "χ² = {chi2}");
     }
 }
