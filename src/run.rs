@@ -60,7 +60,7 @@ pub fn simulate(
     let layout = Layout::new(
         scene.faces.len(),
         scene.bodies.len(),
-        far_fields.iter().map(|f| f.len()).collect(),
+        far_fields.iter().map(|f| (f.len(), f.n_theta)).collect(),
     );
     let emitting_face = device
         .emitting_face

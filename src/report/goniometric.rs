@@ -34,6 +34,10 @@ pub fn csv(
             "intensity_w_per_sr",
             "intensity_w_per_sr_std_err",
             "solid_angle_sr",
+            "cie_x",
+            "cie_x_std_err",
+            "cie_y",
+            "cie_y_std_err",
         ])
         .map_err(e)?;
         for b in 0..bins.len() {
@@ -55,11 +59,81 @@ pub fn csv(
                 format!("{:.6e}", w_.mean),
                 format!("{:.3e}", w_.std_err),
                 format!("{:.6e}", omega),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b)).mean),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b)).std_err),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b) + 1).mean),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b) + 1).std_err),
             ])
             .map_err(e)?;
         }
         w.flush()
             .map_err(|x| Error::Output(format!("goniometric.csv: {x}")))?;
+    }
+    Ok(out)
+}
+
+/// Chromaticity cell: empty where some batch had no light in the bin.
+fn fmt_xy(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.6}")
+    } else {
+        String::new()
+    }
+}
+
+/// colour_over_angle.csv: CIE x, y (± SE) and CCT per θ ring (all φ together).
+pub fn colour_csv(
+    def: &FarFieldDef,
+    bins: &FarFieldBins,
+    r: &RunResult,
+    k: usize,
+) -> Result<Vec<u8>, Error> {
+    let mut out = format!(
+        "# colour over angle, far field {:?}: CIE 1931 2° chromaticity of the flux in each theta ring (all phi); \
+         empty where some batch had no light there; CCT by the nearest Planckian point in CIE 1960 uv\n",
+        def.name
+    )
+    .into_bytes();
+    {
+        let mut w = csv::Writer::from_writer(&mut out);
+        let e = |x: csv::Error| Error::Output(format!("colour_over_angle.csv: {x}"));
+        w.write_record([
+            "theta_deg",
+            "flux_lm",
+            "cie_x",
+            "cie_x_std_err",
+            "cie_y",
+            "cie_y_std_err",
+            "cct_k",
+            "duv",
+        ])
+        .map_err(e)?;
+        let m = r.stats.means();
+        let n_phi = bins.n_phi;
+        for j in 0..bins.n_theta {
+            let sum = |u: Unit| {
+                (0..n_phi)
+                    .map(|p| m[r.layout.far_field(k, u, j * n_phi + p)])
+                    .sum::<f64>()
+            };
+            let xyz = [sum(Unit::X), sum(Unit::Lm), sum(Unit::Z)];
+            let cct = crate::spectral::colour::cct(xyz);
+            let i = r.layout.far_field_ring_xy(k, j);
+            let (x, y) = (r.stats.get(i), r.stats.get(i + 1));
+            w.write_record([
+                format!("{}", j as f64 * def.theta_step_deg),
+                format!("{:.6e}", xyz[1]),
+                fmt_xy(x.mean),
+                fmt_xy(x.std_err),
+                fmt_xy(y.mean),
+                fmt_xy(y.std_err),
+                cct.map_or(String::new(), |c| format!("{:.1}", c.cct_k)),
+                cct.map_or(String::new(), |c| format!("{:.5}", c.duv)),
+            ])
+            .map_err(e)?;
+        }
+        w.flush()
+            .map_err(|x| Error::Output(format!("colour_over_angle.csv: {x}")))?;
     }
     Ok(out)
 }

@@ -38,6 +38,15 @@ pub fn write_all(
             format!("{stem}.csv"),
             goniometric::csv(ff, &result.far_fields[k], result, k)?,
         ));
+        let cstem = if k == 0 {
+            "colour_over_angle".to_string()
+        } else {
+            format!("colour_over_angle-{}", ff.name)
+        };
+        outputs.push((
+            format!("{cstem}.csv"),
+            goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
+        ));
         outputs.push((
             format!("{stem}.png"),
             plot::polar_png(&device.name, ff, &result.far_fields[k], result, k)?,

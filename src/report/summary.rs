@@ -12,6 +12,20 @@ fn est(e: Estimate) -> Value {
     json!({ "mean": e.mean, "std_err": e.std_err })
 }
 
+/// Colour of a global score: x, y (batch mean ± SE) and CCT/Duv of the mean XYZ.
+fn colour(r: &RunResult, w_index: usize, xy_index: usize) -> Value {
+    let st = r.layout.stride();
+    let m = r.stats.means();
+    let xyz = [m[w_index + 2 * st], m[w_index + st], m[w_index + 3 * st]];
+    let cct = crate::spectral::colour::cct(xyz);
+    json!({
+        "x": est(r.stats.get(xy_index)),
+        "y": est(r.stats.get(xy_index + 1)),
+        "cct_k": cct.map(|c| c.cct_k),
+        "duv": cct.map(|c| c.duv),
+    })
+}
+
 pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
     let l = &r.layout;
     let s = &r.stats;
@@ -76,6 +90,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
             json!({
                 "name": ff.name,
                 "file": if k == 0 { "goniometric.csv".to_string() } else { format!("goniometric-{}.csv", ff.name) },
+                "colour_file": if k == 0 { "colour_over_angle.csv".to_string() } else { format!("colour_over_angle-{}.csv", ff.name) },
                 "axis": ff.axis.to_array(),
                 "phi_zero": ff.phi_zero.to_array(),
                 "theta_step_deg": ff.theta_step_deg,
@@ -120,5 +135,12 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
             "leaked_rays": r.counters.leaks,
         },
         "far_field": far,
+        "colour": {
+            "emitted": colour(r, l.emitted(Unit::W), l.emitted_xy()),
+            "emitting_face": match r.emitting_face {
+                Some(f) => colour(r, l.escaped(Unit::W, f), l.emitting_face_xy()),
+                None => Value::Null,
+            },
+        },
     })
 }

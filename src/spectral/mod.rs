@@ -2,6 +2,7 @@
 //! carries one continuous wavelength; photometric quantities use V(λ).
 
 pub mod cie;
+pub mod colour;
 pub mod spectrum;
 
 pub use cie::{KM_LM_PER_W, photopic_v, xyz_bar};

@@ -1,7 +1,10 @@
 //! Source spectra and exact wavelength sampling. Every analytic spectrum is
-//! tabulated at 1 nm over 380–780 nm and treated as piecewise linear; a CSV
-//! spectrum is piecewise linear through its own points. Sampling inverts the
-//! CDF of that piecewise-linear density exactly (no RGB, no snapping).
+//! tabulated at 1 nm over 380–780 nm; a CSV spectrum keeps its own points.
+//! Convention: each sample stands for the band around it, as in the CIE 015
+//! summation (Σ S(λᵢ) Δλ): the density is linear between samples and each end
+//! sample is held for half a step beyond the ends, so ∫S dλ equals the CIE sum
+//! exactly for evenly spaced data. Sampling inverts the CDF of that
+//! piecewise-linear density exactly (no RGB, no snapping).
 
 use super::{KM_LM_PER_W, LAMBDA_MAX_NM, LAMBDA_MIN_NM, photopic_v};
 
@@ -101,6 +104,18 @@ impl Tabulated {
                 return Err(SpectrumError::NotIncreasing(i));
             }
         }
+        // Hold each end sample for half a step (the CIE summation's end bands).
+        let (mut lambda, mut value) = (lambda, value);
+        let n = lambda.len();
+        let (h0, h1) = (
+            0.5 * (lambda[1] - lambda[0]),
+            0.5 * (lambda[n - 1] - lambda[n - 2]),
+        );
+        let (v0, v1) = (value[0], value[n - 1]);
+        lambda.insert(0, lambda[0] - h0);
+        value.insert(0, v0);
+        lambda.push(lambda[n] + h1);
+        value.push(v1);
         let mut cdf = Vec::with_capacity(lambda.len());
         cdf.push(0.0);
         for i in 1..lambda.len() {
@@ -235,6 +250,24 @@ impl Spectrum {
         }
     }
 
+    /// CIE 1931 XYZ of one watt of this radiation, in lm-scaled units
+    /// (Y = luminous efficacy, X and Z likewise scaled by Km).
+    pub fn xyz_per_w(&self) -> [f64; 3] {
+        match self {
+            Spectrum::Monochromatic(l) => {
+                let c = super::xyz_bar(*l);
+                [KM_LM_PER_W * c[0], KM_LM_PER_W * c[1], KM_LM_PER_W * c[2]]
+            }
+            Spectrum::Tabulated(t) => {
+                let mut out = [0.0; 3];
+                for (k, o) in out.iter_mut().enumerate() {
+                    *o = KM_LM_PER_W * t.mean_of(|l| super::xyz_bar(l)[k]);
+                }
+                out
+            }
+        }
+    }
+
     pub fn is_monochromatic(&self) -> bool {
         matches!(self, Spectrum::Monochromatic(_))
     }
@@ -253,11 +286,14 @@ mod tests {
 
     #[test]
     fn sampling_a_linear_ramp_matches_its_cdf() {
-        // Density ∝ λ−400 on [400, 500]: CDF = ((λ−400)/100)².
+        // Density ∝ λ−400 on [400, 500], then held at 1 up to 550 (the end band):
+        // mass 50 + 50; CDF = ((λ−400)/100)²/2 below 500.
         let t = Tabulated::new(vec![400.0, 500.0], vec![0.0, 1.0]).unwrap();
-        for u in [0.0, 0.1, 0.25, 0.5, 0.81, 0.999] {
+        assert_eq!(t.range(), (350.0, 550.0));
+        assert!((t.integral() - 100.0).abs() < 1e-12);
+        for u in [0.0, 0.1, 0.25, 0.3, 0.4999] {
             let l = t.sample(u);
-            let expect = 400.0 + 100.0 * u.sqrt();
+            let expect = 400.0 + 100.0 * (2.0 * u).sqrt();
             assert!((l - expect).abs() < 1e-9, "u={u}: {l} vs {expect}");
         }
     }

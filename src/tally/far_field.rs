@@ -15,6 +15,8 @@ pub struct FarFieldBins {
     pub y: DVec3,
     pub theta_step: f64,
     pub phi_step: f64,
+    theta_step_deg: f64,
+    phi_step_deg: f64,
     pub n_theta: usize,
     pub n_phi: usize,
 }
@@ -28,6 +30,8 @@ impl FarFieldBins {
             x: def.phi_zero,
             y: def.axis.cross(def.phi_zero),
             theta_step: def.theta_step_deg.to_radians(),
+            theta_step_deg: def.theta_step_deg,
+            phi_step_deg: def.phi_step_deg,
             phi_step: def.phi_step_deg.to_radians(),
             n_theta,
             n_phi,
@@ -58,10 +62,7 @@ impl FarFieldBins {
     /// (θ centre, φ centre) in degrees.
     pub fn centre_deg(&self, bin: usize) -> (f64, f64) {
         let (j, k) = (bin / self.n_phi, bin % self.n_phi);
-        (
-            (j as f64 * self.theta_step).to_degrees(),
-            (k as f64 * self.phi_step).to_degrees(),
-        )
+        (j as f64 * self.theta_step_deg, k as f64 * self.phi_step_deg)
     }
 
     /// Solid angle of a bin (sr): (cos θlo − cos θhi)·Δφ.

@@ -1,11 +1,18 @@
 //! Where each score lives in a batch's flat tally vector. Every flux score is
-//! kept twice: radiometric (W) and photometric (lm, weighted by Km·V(λ)).
+//! kept in four units: radiometric (W), photometric (lm, weight Km·V(λ)), and
+//! the CIE 1931 tristimulus X and Z on the same scale (Km·x̄(λ), Km·z̄(λ); Y is
+//! the lm score), so colour comes out of any tally.
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Unit {
     W = 0,
     Lm = 1,
+    X = 2,
+    Z = 3,
 }
+
+/// Number of units each score is kept in.
+pub const UNITS: usize = 4;
 
 #[derive(Clone, Debug)]
 pub struct Layout {
@@ -14,6 +21,8 @@ pub struct Layout {
     /// Bin counts of each far-field observer.
     pub far_field_bins: Vec<usize>,
     far_field_base: Vec<usize>,
+    /// θ rings of each far-field observer.
+    pub n_theta: Vec<usize>,
     per_unit: usize,
     len: usize,
 }
@@ -26,19 +35,23 @@ const LOST: usize = 3;
 const FIXED: usize = 4;
 
 impl Layout {
-    pub fn new(n_faces: usize, n_bodies: usize, far_field_bins: Vec<usize>) -> Layout {
+    /// `far_fields`: (bins, θ rings) of each far-field observer.
+    pub fn new(n_faces: usize, n_bodies: usize, far_fields: Vec<(usize, usize)>) -> Layout {
+        let far_field_bins: Vec<usize> = far_fields.iter().map(|f| f.0).collect();
+        let n_theta: Vec<usize> = far_fields.iter().map(|f| f.1).collect();
         let per_unit = FIXED + n_faces + 2 * n_bodies;
         let mut base = Vec::new();
-        let mut len = 2 * per_unit;
+        let mut len = UNITS * per_unit;
         for &b in &far_field_bins {
             base.push(len);
-            len += 2 * b;
+            len += UNITS * b;
         }
         Layout {
             n_faces,
             n_bodies,
             far_field_bins,
             far_field_base: base,
+            n_theta,
             per_unit,
             len,
         }
@@ -50,6 +63,18 @@ impl Layout {
 
     pub fn is_empty(&self) -> bool {
         self.len == 0
+    }
+
+    /// Distance between the units of one global score.
+    #[inline]
+    pub fn stride(&self) -> usize {
+        self.per_unit
+    }
+
+    /// Distance between the units of one far-field bin.
+    #[inline]
+    pub fn far_field_stride(&self, observer: usize) -> usize {
+        self.far_field_bins[observer]
     }
 
     #[inline]
@@ -90,23 +115,65 @@ impl Layout {
         self.far_field_base[observer] + u as usize * self.far_field_bins[observer] + bin
     }
 
+    fn derived_base(&self) -> usize {
+        self.len
+    }
+
     /// Length of a batch vector extended by `derive`.
     pub fn derived_len(&self) -> usize {
-        self.len + 2 * self.n_bodies + 2
+        self.chromaticity_base()
+            + 4
+            + self.far_field_bins.iter().map(|&b| 2 * b).sum::<usize>()
+            + 2 * self.n_theta.iter().sum::<usize>()
     }
 
     /// Total absorbed (volume + surface) in body b, after `derive`.
     pub fn absorbed_total(&self, u: Unit, body: usize) -> usize {
-        self.len + u as usize * self.n_bodies + body
+        assert!(matches!(u, Unit::W | Unit::Lm));
+        self.derived_base() + u as usize * self.n_bodies + body
     }
 
     /// Efficiency (escaped from the emitting face / emitted), after `derive`.
     pub fn efficiency(&self, u: Unit) -> usize {
-        self.len + 2 * self.n_bodies + u as usize
+        assert!(matches!(u, Unit::W | Unit::Lm));
+        self.derived_base() + 2 * self.n_bodies + u as usize
+    }
+
+    fn chromaticity_base(&self) -> usize {
+        self.derived_base() + 2 * self.n_bodies + 2
+    }
+
+    /// CIE x (y at +1) of the emitted flux, after `derive`.
+    pub fn emitted_xy(&self) -> usize {
+        self.chromaticity_base()
+    }
+
+    /// CIE x (y at +1) of the flux leaving the emitting face, after `derive`.
+    pub fn emitting_face_xy(&self) -> usize {
+        self.chromaticity_base() + 2
+    }
+
+    fn far_field_xy_base(&self, observer: usize) -> usize {
+        let mut b = self.chromaticity_base() + 4;
+        for o in 0..observer {
+            b += 2 * self.far_field_bins[o] + 2 * self.n_theta[o];
+        }
+        b
+    }
+
+    /// CIE x (y at +1) of a far-field bin, after `derive`.
+    pub fn far_field_bin_xy(&self, observer: usize, bin: usize) -> usize {
+        self.far_field_xy_base(observer) + 2 * bin
+    }
+
+    /// CIE x (y at +1) of a far-field θ ring (all φ), after `derive`.
+    pub fn far_field_ring_xy(&self, observer: usize, ring: usize) -> usize {
+        self.far_field_xy_base(observer) + 2 * self.far_field_bins[observer] + 2 * ring
     }
 
     /// Append per-batch derived quantities, so their standard errors come
-    /// from the batch spread like every other output.
+    /// from the batch spread like every other output. A chromaticity whose
+    /// batch has no flux is NaN (reported as null: not enough light to say).
     pub fn derive(&self, mut v: Vec<f64>, emitting_face: Option<usize>) -> Vec<f64> {
         for u in [Unit::W, Unit::Lm] {
             for b in 0..self.n_bodies {
@@ -120,6 +187,38 @@ impl Layout {
                 _ => 0.0,
             });
         }
+        let xy = |x: f64, y: f64, z: f64| -> [f64; 2] {
+            let s = x + y + z;
+            if s > 0.0 {
+                [x / s, y / s]
+            } else {
+                [f64::NAN; 2]
+            }
+        };
+        let st = self.per_unit;
+        let global = |v: &[f64], i: usize| xy(v[i + 2 * st], v[i + st], v[i + 3 * st]);
+        let e = global(&v, self.emitted(Unit::W));
+        v.extend(e);
+        let f = match emitting_face {
+            Some(f) => global(&v, self.escaped(Unit::W, f)),
+            None => [f64::NAN; 2],
+        };
+        v.extend(f);
+        for o in 0..self.far_field_bins.len() {
+            let nb = self.far_field_bins[o];
+            let n_phi = nb / self.n_theta[o];
+            let at = |v: &[f64], b: usize, u: Unit| v[self.far_field(o, u, b)];
+            for b in 0..nb {
+                let c = xy(at(&v, b, Unit::X), at(&v, b, Unit::Lm), at(&v, b, Unit::Z));
+                v.extend(c);
+            }
+            for j in 0..self.n_theta[o] {
+                let sum = |u: Unit| (0..n_phi).map(|k| at(&v, j * n_phi + k, u)).sum::<f64>();
+                let c = xy(sum(Unit::X), sum(Unit::Lm), sum(Unit::Z));
+                v.extend(c);
+            }
+        }
+        debug_assert_eq!(v.len(), self.derived_len());
         v
     }
 

@@ -16,7 +16,7 @@ use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
-use crate::spectral::{KM_LM_PER_W, photopic_v};
+use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
 use crate::tally::{FarFieldBins, Layout, Unit};
 
 /// Roulette starts below this fraction of the start weight (weight mode).
@@ -52,16 +52,19 @@ pub struct Forward<'a> {
     source_cdf: Vec<f64>,
 }
 
+/// A batch's tally seen from one ray: each score adds w × (1, Km V, Km x̄, Km z̄)
+/// at its W index and the three unit strides after it (tally/layout.rs).
 struct Tally<'t> {
     v: &'t mut [f64],
-    k_lm: f64,
+    k: [f64; 4],
 }
 
 impl Tally<'_> {
     #[inline]
-    fn add(&mut self, w_index: usize, lm_index: usize, w: f64) {
-        self.v[w_index] += w;
-        self.v[lm_index] += w * self.k_lm;
+    fn add(&mut self, w_index: usize, stride: usize, w: f64) {
+        for (u, k) in self.k.iter().enumerate() {
+            self.v[w_index + u * stride] += w * k;
+        }
     }
 }
 
@@ -142,12 +145,19 @@ impl<'a> Forward<'a> {
     ) {
         let l = self.layout;
         let scene = self.scene;
+        let c3 = xyz_bar(lambda);
         let mut t = Tally {
             v,
-            k_lm: KM_LM_PER_W * photopic_v(lambda),
+            k: [
+                1.0,
+                KM_LM_PER_W * photopic_v(lambda),
+                KM_LM_PER_W * c3[0],
+                KM_LM_PER_W * c3[2],
+            ],
         };
+        let st = l.stride();
         let mut w = w0;
-        t.add(l.emitted(Unit::W), l.emitted(Unit::Lm), w);
+        t.add(l.emitted(Unit::W), st, w);
         let mut here = scene.region_at(region, lambda);
         let mut skip = Skip::NONE;
         let mut last_face: Option<u32> = None;
@@ -155,7 +165,7 @@ impl<'a> Forward<'a> {
         let roulette_weight = w0 * ROULETTE_FRACTION;
         loop {
             if events >= self.max_events {
-                t.add(l.truncated(Unit::W), l.truncated(Unit::Lm), w);
+                t.add(l.truncated(Unit::W), st, w);
                 c.truncated_rays += 1;
                 return;
             }
@@ -171,21 +181,13 @@ impl<'a> Forward<'a> {
                     match self.absorption {
                         AbsorptionMode::Survival => {
                             if rng.uniform() >= m.albedo {
-                                t.add(
-                                    l.absorbed_volume(Unit::W, body),
-                                    l.absorbed_volume(Unit::Lm, body),
-                                    w,
-                                );
+                                t.add(l.absorbed_volume(Unit::W, body), st, w);
                                 return;
                             }
                         }
                         AbsorptionMode::Weight => {
                             let absorbed = w * (1.0 - m.albedo);
-                            t.add(
-                                l.absorbed_volume(Unit::W, body),
-                                l.absorbed_volume(Unit::Lm, body),
-                                absorbed,
-                            );
+                            t.add(l.absorbed_volume(Unit::W, body), st, absorbed);
                             w -= absorbed;
                             if w < roulette_weight {
                                 let after = if rng.uniform() * roulette_weight < w {
@@ -193,7 +195,7 @@ impl<'a> Forward<'a> {
                                 } else {
                                     0.0
                                 };
-                                t.add(l.roulette(Unit::W), l.roulette(Unit::Lm), w - after);
+                                t.add(l.roulette(Unit::W), st, w - after);
                                 w = after;
                                 if w == 0.0 {
                                     return;
@@ -208,21 +210,18 @@ impl<'a> Forward<'a> {
             }
             let Some(h) = hit else {
                 if region == AMBIENT {
-                    let (iw, ilm) = match last_face {
-                        Some(f) => (
-                            l.escaped(Unit::W, f as usize),
-                            l.escaped(Unit::Lm, f as usize),
-                        ),
-                        None => (l.lost(Unit::W), l.lost(Unit::Lm)),
+                    let iw = match last_face {
+                        Some(f) => l.escaped(Unit::W, f as usize),
+                        None => l.lost(Unit::W),
                     };
-                    t.add(iw, ilm, w);
+                    t.add(iw, st, w);
                     for (o, ff) in self.far_fields.iter().enumerate() {
                         let b = ff.bin(dir);
-                        t.add(l.far_field(o, Unit::W, b), l.far_field(o, Unit::Lm, b), w);
+                        t.add(l.far_field(o, Unit::W, b), l.far_field_stride(o), w);
                     }
                 } else {
                     c.leaks += 1;
-                    t.add(l.truncated(Unit::W), l.truncated(Unit::Lm), w);
+                    t.add(l.truncated(Unit::W), st, w);
                 }
                 return;
             };
@@ -270,11 +269,7 @@ impl<'a> Forward<'a> {
                     };
                 }
                 Finish::Absorber => {
-                    t.add(
-                        l.absorbed_surface(Unit::W, bi),
-                        l.absorbed_surface(Unit::Lm, bi),
-                        w,
-                    );
+                    t.add(l.absorbed_surface(Unit::W, bi), st, w);
                     return;
                 }
             }
@@ -307,25 +302,18 @@ impl<'a> Forward<'a> {
         roulette_weight: f64,
     ) -> bool {
         let l = self.layout;
+        let st = l.stride();
         match self.absorption {
             AbsorptionMode::Survival => {
                 if rng.uniform() >= rho {
-                    t.add(
-                        l.absorbed_surface(Unit::W, body),
-                        l.absorbed_surface(Unit::Lm, body),
-                        *w,
-                    );
+                    t.add(l.absorbed_surface(Unit::W, body), st, *w);
                     return false;
                 }
                 true
             }
             AbsorptionMode::Weight => {
                 let absorbed = *w * (1.0 - rho);
-                t.add(
-                    l.absorbed_surface(Unit::W, body),
-                    l.absorbed_surface(Unit::Lm, body),
-                    absorbed,
-                );
+                t.add(l.absorbed_surface(Unit::W, body), st, absorbed);
                 *w -= absorbed;
                 if *w < roulette_weight {
                     let after = if rng.uniform() * roulette_weight < *w {
@@ -333,7 +321,7 @@ impl<'a> Forward<'a> {
                     } else {
                         0.0
                     };
-                    t.add(l.roulette(Unit::W), l.roulette(Unit::Lm), *w - after);
+                    t.add(l.roulette(Unit::W), st, *w - after);
                     *w = after;
                 }
                 *w > 0.0
