@@ -10,6 +10,7 @@ pub mod geometry;
 pub mod media;
 pub mod optics;
 pub mod plan;
+pub mod polarization;
 pub mod report;
 pub mod run;
 pub mod sampling;

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::device::{AbsorptionMode, Device};
+use crate::device::{AbsorptionMode, Device, PolarizationMode};
 use crate::scene::Scene;
 
 #[derive(Clone, Debug, Serialize)]
@@ -14,7 +14,8 @@ pub struct Plan {
     pub backward_pass: bool,
     /// Bodies whose interior is a scattering/absorbing medium (free-flight code runs only there).
     pub volume_transport: Vec<String>,
-    /// "scalar": Fresnel s/p averaged per interaction (polarized tracing is issue 3).
+    /// Whether forward rays carry Stokes vectors, and why.
+    pub polarized: bool,
     pub polarization: String,
     /// "sampled" (continuous λ from each source spectrum) or "monochromatic λ nm".
     pub spectral: String,
@@ -58,6 +59,41 @@ impl Plan {
             })
             .collect();
         let mut notes = Vec::new();
+        // Polarization (METHOD.md §5–6): what in the device needs it.
+        let mut needs = Vec::new();
+        for m in &device.media {
+            if m.phase.is_polarizing() {
+                needs.push(format!(
+                    "{} phase matrix in medium {:?}",
+                    m.phase.describe(),
+                    m.name
+                ));
+            }
+        }
+        for s in &device.sources {
+            if s.is_polarized() {
+                needs.push(format!("polarized source {:?}", s.name));
+            }
+        }
+        for f in &device.far_fields {
+            if !f.analysers.is_empty() {
+                needs.push(format!("analysers on far field {:?}", f.name));
+            }
+        }
+        let (polarized, polarization) = match device.simulation.polarization {
+            PolarizationMode::On => (true, "Stokes vectors (simulation.polarization = on)".to_string()),
+            PolarizationMode::Off => {
+                if !needs.is_empty() {
+                    notes.push(format!("polarization is off although the device has {}: results approximate them", needs.join(", ")));
+                }
+                (false, "scalar (off: Fresnel reflectance (Rs+Rp)/2, scattering from p(θ) alone)".to_string())
+            }
+            PolarizationMode::Auto if needs.is_empty() => (
+                false,
+                "scalar (auto: nothing polarizing; Fresnel reflectance (Rs+Rp)/2, an approximation below 1e-3 for depolarizing scatterers)".to_string(),
+            ),
+            PolarizationMode::Auto => (true, format!("Stokes vectors (auto: {})", needs.join(", "))),
+        };
         for b in &device.bodies {
             if let crate::device::Shape::Mesh { mesh, file } = &b.shape {
                 if mesh.degenerate > 0 {
@@ -75,7 +111,8 @@ impl Plan {
             forward_pass: true,
             backward_pass: false,
             volume_transport,
-            polarization: "scalar (Fresnel reflectance (Rs+Rp)/2 at each interface)".into(),
+            polarized,
+            polarization,
             spectral,
             dispersion,
             mesh_bvh,

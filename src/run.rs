@@ -60,12 +60,22 @@ pub fn simulate(
     let layout = Layout::new(
         scene.faces.len(),
         scene.bodies.len(),
-        far_fields.iter().map(|f| (f.len(), f.n_theta)).collect(),
+        far_fields
+            .iter()
+            .map(|f| (f.len(), f.n_theta, f.analysers.len()))
+            .collect(),
     );
     let emitting_face = device
         .emitting_face
         .map(|f| scene.bodies[f.body].face_base as usize + f.local);
-    let fwd = Forward::new(scene, &layout, &far_fields, sim.max_events, sim.absorption);
+    let fwd = Forward::new(
+        scene,
+        &layout,
+        &far_fields,
+        sim.max_events,
+        sim.absorption,
+        plan.polarized,
+    );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

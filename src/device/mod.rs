@@ -70,6 +70,15 @@ pub struct Simulation {
     pub threads: usize,
     pub max_events: u32,
     pub absorption: AbsorptionMode,
+    pub polarization: PolarizationMode,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PolarizationMode {
+    Auto,
+    On,
+    Off,
 }
 
 #[derive(Clone, Debug)]
@@ -79,6 +88,8 @@ pub struct FarFieldDef {
     pub phi_zero: DVec3,
     pub theta_step_deg: f64,
     pub phi_step_deg: f64,
+    /// Transmission axes of ideal linear analysers (unit vectors ⊥ axis).
+    pub analysers: Vec<(f64, DVec3)>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

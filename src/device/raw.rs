@@ -266,6 +266,8 @@ pub enum RawSource {
         flux: RawFlux,
         #[serde(default)]
         array: Option<RawArray>,
+        #[serde(default)]
+        polarization: Option<RawPolarization>,
     },
     Beam {
         name: String,
@@ -273,9 +275,40 @@ pub enum RawSource {
         direction: Vec3,
         #[serde(default)]
         radius: f64,
+        /// Reference for the polarization angle (default +z, or +y along ±z).
+        #[serde(default)]
+        up: Option<Vec3>,
         spectrum: RawSpectrum,
         flux: RawFlux,
+        #[serde(default)]
+        polarization: Option<RawPolarization>,
     },
+}
+
+/// "unpolarized", "right_circular", "left_circular", {"linear_deg": a} (the
+/// direction of E, from the width axis toward `up`), or {"stokes": [I, Q, U, V]}
+/// referred to the width axis.
+#[derive(Debug, Deserialize, Clone)]
+#[serde(
+    untagged,
+    expecting = "expected \"unpolarized\", \"right_circular\", \"left_circular\", {\"linear_deg\": angle} or {\"stokes\": [I, Q, U, V]}"
+)]
+pub enum RawPolarization {
+    Named(String),
+    Linear(RawLinear),
+    Stokes(RawStokes),
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RawLinear {
+    pub linear_deg: f64,
+}
+
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RawStokes {
+    pub stokes: [f64; 4],
 }
 
 #[derive(Debug, Deserialize)]
@@ -291,6 +324,10 @@ pub enum RawObserver {
         theta_step_deg: Option<f64>,
         #[serde(default)]
         phi_step_deg: Option<f64>,
+        /// Ideal linear analysers: transmission-axis angles (degrees) in the
+        /// plane ⊥ axis, from phi_zero toward axis × phi_zero.
+        #[serde(default)]
+        analysers_deg: Vec<f64>,
     },
 }
 
@@ -311,6 +348,10 @@ pub struct RawSimulation {
     /// "survival" (analog) or "weight" (implicit capture + roulette).
     #[serde(default)]
     pub absorption: Option<String>,
+    /// "auto" (trace Stokes vectors when the device has a polarizing element
+    /// or output), "on", or "off" (scalar: Fresnel averaged).
+    #[serde(default)]
+    pub polarization: Option<String>,
 }
 
 /// Accept 1000000 or 1e6 (a whole, non-negative number below 2^53) as u64.

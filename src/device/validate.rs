@@ -7,6 +7,8 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
+use crate::device::PolarizationMode;
+
 use super::raw::*;
 use super::{
     AbsorptionMode, BodyDef, Device, DeviceError, FaceRef, FarFieldDef, Shape, Simulation,
@@ -352,6 +354,7 @@ impl Ctx {
                     phi_zero,
                     theta_step_deg,
                     phi_step_deg,
+                    analysers_deg,
                 } => {
                     if !seen.insert(name.clone()) || name.is_empty() {
                         return self.err(
@@ -405,12 +408,22 @@ impl Ctx {
                     )?;
                     let phi_step_deg =
                         step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
+                    let mut analysers = Vec::new();
+                    for (k, &a) in analysers_deg.iter().enumerate() {
+                        let a = self.finite(&format!("{path}.analysers_deg[{k}]"), a)?;
+                        let r = a.to_radians();
+                        analysers.push((a, r.cos() * phi_zero + r.sin() * axis.cross(phi_zero)));
+                    }
+                    if analysers.len() > 16 {
+                        return self.err(format!("{path}.analysers_deg"), "at most 16 analysers");
+                    }
                     far_fields.push(FarFieldDef {
                         name: name.clone(),
                         axis,
                         phi_zero,
                         theta_step_deg,
                         phi_step_deg,
+                        analysers,
                     });
                 }
             }
@@ -956,6 +969,7 @@ impl Ctx {
                 spectrum,
                 flux,
                 array,
+                polarization,
             } => {
                 let pos = self.vec3(&format!("{path}.position"), *position)?;
                 let n = self.unit(&format!("{path}.direction"), *direction)?;
@@ -1028,6 +1042,8 @@ impl Ctx {
                     spectrum,
                     power_w,
                     centers,
+                    stokes: self
+                        .polarization(&format!("{path}.polarization"), polarization.as_ref())?,
                 })
             }
             RawSource::Beam {
@@ -1035,26 +1051,79 @@ impl Ctx {
                 position,
                 direction,
                 radius,
+                up,
                 spectrum,
                 flux,
+                polarization,
             } => {
                 let pos = self.vec3(&format!("{path}.position"), *position)?;
                 let n = self.unit(&format!("{path}.direction"), *direction)?;
+                let up = match up {
+                    Some(u) => self.unit(&format!("{path}.up"), *u)?,
+                    None => {
+                        if n.z.abs() < 0.9 {
+                            DVec3::Z
+                        } else {
+                            DVec3::Y
+                        }
+                    }
+                };
+                let t = up - up.dot(n) * n;
+                if t.length() < 1e-6 {
+                    return self.err(format!("{path}.up"), "must not be parallel to direction");
+                }
+                let t = t.normalize();
                 let radius = self.non_negative(&format!("{path}.radius"), *radius)?;
                 let spectrum = self.spectrum(&format!("{path}.spectrum"), spectrum)?;
                 let power_w = self.flux(&format!("{path}.flux"), flux, &spectrum)?;
                 Ok(Source {
                     name: name.clone(),
                     emitter: Emitter::Beam {
-                        frame: Frame::from_normal(n),
+                        frame: Frame {
+                            s: t.cross(n),
+                            t,
+                            n,
+                        },
                         radius,
                     },
                     spectrum,
                     power_w,
                     centers: vec![pos],
+                    stokes: self
+                        .polarization(&format!("{path}.polarization"), polarization.as_ref())?,
                 })
             }
         }
+    }
+
+    /// Source polarization as a normalized Stokes vector referred to the
+    /// width axis s, with e⊥ = s × n = −up (polarization/mod.rs): a linear
+    /// polarization at angle α from s toward up has Q = cos 2α, U = −sin 2α.
+    fn polarization(&self, path: &str, p: Option<&RawPolarization>) -> R<[f64; 4]> {
+        Ok(match p {
+            None => [1.0, 0.0, 0.0, 0.0],
+            Some(RawPolarization::Named(n)) => match n.as_str() {
+                "unpolarized" => [1.0, 0.0, 0.0, 0.0],
+                "right_circular" => [1.0, 0.0, 0.0, 1.0],
+                "left_circular" => [1.0, 0.0, 0.0, -1.0],
+                o => return self.err(path, format!("unknown polarization {o:?}; valid: unpolarized, right_circular, left_circular, {{\"linear_deg\": a}}, {{\"stokes\": [I, Q, U, V]}}")),
+            },
+            Some(RawPolarization::Linear(l)) => {
+                let a = self.finite(&format!("{path}.linear_deg"), l.linear_deg)?.to_radians();
+                [1.0, (2.0 * a).cos(), -(2.0 * a).sin(), 0.0]
+            }
+            Some(RawPolarization::Stokes(st)) => {
+                let v = st.stokes;
+                for (i, c) in v.iter().enumerate() {
+                    self.finite(&format!("{path}.stokes[{i}]"), *c)?;
+                }
+                let p = (v[1] * v[1] + v[2] * v[2] + v[3] * v[3]).sqrt();
+                if !(v[0] > 0.0) || p > v[0] * (1.0 + 1e-9) {
+                    return self.err(format!("{path}.stokes"), "needs I > 0 and I ≥ √(Q² + U² + V²)");
+                }
+                [1.0, v[1] / v[0], v[2] / v[0], v[3] / v[0]]
+            }
+        })
     }
 
     fn simulation(&self, s: &RawSimulation) -> R<Simulation> {
@@ -1090,6 +1159,17 @@ impl Ctx {
                 );
             }
         };
+        let polarization = match s.polarization.as_deref() {
+            None | Some("auto") => PolarizationMode::Auto,
+            Some("on") => PolarizationMode::On,
+            Some("off") => PolarizationMode::Off,
+            Some(o) => {
+                return self.err(
+                    "simulation.polarization",
+                    format!("unknown mode {o:?}; valid: auto, on, off"),
+                );
+            }
+        };
         Ok(Simulation {
             rays,
             batches,
@@ -1097,6 +1177,7 @@ impl Ctx {
             threads,
             max_events,
             absorption,
+            polarization,
         })
     }
 }

@@ -137,3 +137,54 @@ mod tests {
         assert!((t.length() - 1.0).abs() < 1e-14);
     }
 }
+
+/// Complex amplitudes (r_p, r_s) for the polarized tracer. Under total
+/// internal reflection cosθt = +i√(η² sin²θi − 1) (the evanescent wave decays
+/// for e^{−iωt}), so |r| = 1 and r_p, r_s carry the TIR phase shifts whose
+/// difference is the retardance (Born & Wolf §1.5.4, eq. 60).
+pub fn reflection_amplitudes(
+    cos_i: f64,
+    n1: f64,
+    n2: f64,
+    f: &Fresnel,
+) -> (num_complex::Complex64, num_complex::Complex64) {
+    use num_complex::Complex64 as C;
+    if !f.tir {
+        return (C::new(f.rp, 0.0), C::new(f.rs, 0.0));
+    }
+    let eta = n1 / n2;
+    let sin2 = 1.0 - cos_i * cos_i;
+    let ct = C::new(0.0, (eta * eta * sin2 - 1.0).max(0.0).sqrt());
+    let rs = (n1 * cos_i - n2 * ct) / (n1 * cos_i + n2 * ct);
+    let rp = (n2 * cos_i - n1 * ct) / (n2 * cos_i + n1 * ct);
+    (rp, rs)
+}
+
+#[cfg(test)]
+mod tir_tests {
+    use super::*;
+
+    #[test]
+    fn tir_retardance_matches_the_textbook() {
+        // Born & Wolf eq. 60: tan(δ/2) = cosθ √(sin²θ − n²) / sin²θ, n = n2/n1.
+        let (n1, n2) = (1.5f64, 1.0f64);
+        let n = n2 / n1;
+        for deg in [42.0f64, 45.0, 50.0, 60.0, 75.0, 89.0] {
+            let th = deg.to_radians();
+            if th.sin() <= n {
+                continue;
+            }
+            let f = fresnel(th.cos(), n1, n2);
+            assert!(f.tir);
+            let (rp, rs) = reflection_amplitudes(th.cos(), n1, n2, &f);
+            assert!((rp.norm() - 1.0).abs() < 1e-14 && (rs.norm() - 1.0).abs() < 1e-14);
+            let delta = (rp * rs.conj()).arg().abs();
+            let expect =
+                2.0 * (th.cos() * (th.sin().powi(2) - n * n).sqrt() / th.sin().powi(2)).atan();
+            assert!(
+                (delta - expect).abs() < 1e-12,
+                "{deg}°: δ {delta} vs {expect}"
+            );
+        }
+    }
+}

@@ -32,6 +32,22 @@ pub struct Source {
     pub power_w: f64,
     /// Centres of each emitter (one, or an array row).
     pub centers: Vec<DVec3>,
+    /// Stokes vector (I = 1) referred to the emitter's width axis `frame.s`
+    /// (projected ⊥ each ray), e⊥ = e∥ × d (polarization/mod.rs).
+    pub stokes: [f64; 4],
+}
+
+impl Source {
+    pub fn is_polarized(&self) -> bool {
+        self.stokes[1..].iter().any(|&c| c != 0.0)
+    }
+
+    /// The frame hint for the Stokes reference of emitted rays.
+    pub fn reference_axis(&self) -> DVec3 {
+        match &self.emitter {
+            Emitter::Led { frame, .. } | Emitter::Beam { frame, .. } => frame.s,
+        }
+    }
 }
 
 /// One emitted ray before it knows its region.

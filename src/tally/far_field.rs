@@ -19,6 +19,8 @@ pub struct FarFieldBins {
     phi_step_deg: f64,
     pub n_theta: usize,
     pub n_phi: usize,
+    /// Transmission axes of the observer's ideal linear analysers.
+    pub analysers: Vec<DVec3>,
 }
 
 impl FarFieldBins {
@@ -35,6 +37,7 @@ impl FarFieldBins {
             phi_step: def.phi_step_deg.to_radians(),
             n_theta,
             n_phi,
+            analysers: def.analysers.iter().map(|a| a.1).collect(),
         }
     }
 
@@ -57,6 +60,18 @@ impl FarFieldBins {
             .rem_euclid(2.0 * std::f64::consts::PI);
         let k = ((phi / self.phi_step + 0.5).floor() as usize) % self.n_phi;
         j * self.n_phi + k
+    }
+
+    /// e_θ of a direction: the Stokes e∥ of far-field bins (e⊥ = e_θ × d = −e_φ).
+    #[inline]
+    pub fn e_theta(&self, d: DVec3) -> DVec3 {
+        let v = d.dot(self.axis) * d - self.axis;
+        let l2 = v.length_squared();
+        if l2 > 1e-24 {
+            v / l2.sqrt()
+        } else {
+            crate::polarization::stokes::perpendicular(d, self.x)
+        }
     }
 
     /// (θ centre, φ centre) in degrees.
@@ -86,6 +101,7 @@ mod tests {
             phi_zero: DVec3::X,
             theta_step_deg: 5.0,
             phi_step_deg: 15.0,
+            analysers: vec![],
         };
         let b = FarFieldBins::new(&def);
         let total: f64 = (0..b.len()).map(|i| b.solid_angle(i)).sum();

@@ -23,6 +23,8 @@ pub struct Layout {
     far_field_base: Vec<usize>,
     /// θ rings of each far-field observer.
     pub n_theta: Vec<usize>,
+    /// Analysers of each far-field observer.
+    pub n_analysers: Vec<usize>,
     per_unit: usize,
     len: usize,
 }
@@ -35,16 +37,19 @@ const LOST: usize = 3;
 const FIXED: usize = 4;
 
 impl Layout {
-    /// `far_fields`: (bins, θ rings) of each far-field observer.
-    pub fn new(n_faces: usize, n_bodies: usize, far_fields: Vec<(usize, usize)>) -> Layout {
+    /// `far_fields`: (bins, θ rings, analysers) of each far-field observer.
+    /// A far-field block holds the four units, then Stokes Q, U, V (W, in each
+    /// bin's e∥ = e_θ frame), then the flux passed by each analyser (W).
+    pub fn new(n_faces: usize, n_bodies: usize, far_fields: Vec<(usize, usize, usize)>) -> Layout {
         let far_field_bins: Vec<usize> = far_fields.iter().map(|f| f.0).collect();
         let n_theta: Vec<usize> = far_fields.iter().map(|f| f.1).collect();
+        let n_analysers: Vec<usize> = far_fields.iter().map(|f| f.2).collect();
         let per_unit = FIXED + n_faces + 2 * n_bodies;
         let mut base = Vec::new();
         let mut len = UNITS * per_unit;
-        for &b in &far_field_bins {
+        for f in &far_fields {
             base.push(len);
-            len += UNITS * b;
+            len += (UNITS + 3 + f.2) * f.0;
         }
         Layout {
             n_faces,
@@ -52,6 +57,7 @@ impl Layout {
             far_field_bins,
             far_field_base: base,
             n_theta,
+            n_analysers,
             per_unit,
             len,
         }
@@ -119,12 +125,45 @@ impl Layout {
         self.len
     }
 
-    /// Length of a batch vector extended by `derive`.
-    pub fn derived_len(&self) -> usize {
+    /// Stokes component k (0: Q, 1: U, 2: V) of a far-field bin, in W.
+    #[inline]
+    pub fn far_field_stokes(&self, observer: usize, k: usize, bin: usize) -> usize {
+        self.far_field_base[observer] + (UNITS + k) * self.far_field_bins[observer] + bin
+    }
+
+    /// Flux (W) passed by analyser a in a far-field bin.
+    #[inline]
+    pub fn far_field_analyser(&self, observer: usize, a: usize, bin: usize) -> usize {
+        self.far_field_base[observer] + (UNITS + 3 + a) * self.far_field_bins[observer] + bin
+    }
+
+    fn colour_len(&self) -> usize {
         self.chromaticity_base()
             + 4
             + self.far_field_bins.iter().map(|&b| 2 * b).sum::<usize>()
             + 2 * self.n_theta.iter().sum::<usize>()
+    }
+
+    fn pol_base(&self, observer: usize) -> usize {
+        self.colour_len()
+            + (0..observer)
+                .map(|o| 4 * self.far_field_bins[o] + self.n_analysers[o])
+                .sum::<usize>()
+    }
+
+    /// q = Q/I, u, v, DoLP of a far-field bin (4 consecutive), after `derive`.
+    pub fn far_field_bin_pol(&self, observer: usize, bin: usize) -> usize {
+        self.pol_base(observer) + 4 * bin
+    }
+
+    /// Fraction of the observer's flux passed by analyser a, after `derive`.
+    pub fn analyser_fraction(&self, observer: usize, a: usize) -> usize {
+        self.pol_base(observer) + 4 * self.far_field_bins[observer] + a
+    }
+
+    /// Length of a batch vector extended by `derive`.
+    pub fn derived_len(&self) -> usize {
+        self.pol_base(self.far_field_bins.len())
     }
 
     /// Total absorbed (volume + surface) in body b, after `derive`.
@@ -216,6 +255,32 @@ impl Layout {
                 let sum = |u: Unit| (0..n_phi).map(|k| at(&v, j * n_phi + k, u)).sum::<f64>();
                 let c = xy(sum(Unit::X), sum(Unit::Lm), sum(Unit::Z));
                 v.extend(c);
+            }
+        }
+        for o in 0..self.far_field_bins.len() {
+            let nb = self.far_field_bins[o];
+            for b in 0..nb {
+                let i = v[self.far_field(o, Unit::W, b)];
+                let st: [f64; 3] = std::array::from_fn(|k| v[self.far_field_stokes(o, k, b)]);
+                if i > 0.0 {
+                    v.extend([
+                        st[0] / i,
+                        st[1] / i,
+                        st[2] / i,
+                        (st[0] * st[0] + st[1] * st[1]).sqrt() / i,
+                    ]);
+                } else {
+                    v.extend([f64::NAN; 4]);
+                }
+            }
+            let total: f64 = (0..nb).map(|b| v[self.far_field(o, Unit::W, b)]).sum();
+            for a in 0..self.n_analysers[o] {
+                let passed: f64 = (0..nb).map(|b| v[self.far_field_analyser(o, a, b)]).sum();
+                v.push(if total > 0.0 {
+                    passed / total
+                } else {
+                    f64::NAN
+                });
             }
         }
         debug_assert_eq!(v.len(), self.derived_len());

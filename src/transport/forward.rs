@@ -11,9 +11,11 @@
 
 use glam::DVec3;
 
+use super::polarization::{PolState, Scalar};
 use crate::device::AbsorptionMode;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
+use crate::polarization::Stokes;
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
@@ -48,6 +50,8 @@ pub struct Forward<'a> {
     pub far_fields: &'a [FarFieldBins],
     pub max_events: u32,
     pub absorption: AbsorptionMode,
+    /// Trace Stokes vectors (the plan's decision).
+    pub polarized: bool,
     /// Cumulative power fraction of each source (last = 1).
     source_cdf: Vec<f64>,
 }
@@ -75,6 +79,7 @@ impl<'a> Forward<'a> {
         far_fields: &'a [FarFieldBins],
         max_events: u32,
         absorption: AbsorptionMode,
+        polarized: bool,
     ) -> Self {
         let mut acc = 0.0;
         let mut source_cdf: Vec<f64> = scene
@@ -97,12 +102,26 @@ impl<'a> Forward<'a> {
             far_fields,
             max_events,
             absorption,
+            polarized,
             source_cdf,
         }
     }
 
     /// Trace one batch of `n_rays` from its own stream (seed, batch).
     pub fn run_batch(&self, seed: u64, batch: u64, n_rays: u64) -> (Vec<f64>, Counters) {
+        if self.polarized {
+            self.run_batch_with::<Stokes>(seed, batch, n_rays)
+        } else {
+            self.run_batch_with::<Scalar>(seed, batch, n_rays)
+        }
+    }
+
+    fn run_batch_with<P: PolState>(
+        &self,
+        seed: u64,
+        batch: u64,
+        n_rays: u64,
+    ) -> (Vec<f64>, Counters) {
         let mut v = vec![0.0; self.layout.len()];
         let mut c = Counters::default();
         let mut rng = Rng::stream(seed, 0, batch);
@@ -122,8 +141,9 @@ impl<'a> Forward<'a> {
             let lambda = src.source.spectrum.sample(u_lambda);
             let e = src.source.sample(u_s, &mut rng);
             let region = src.regions[e.copy];
+            let pol = P::new(e.dir, src.source.stokes, src.source.reference_axis());
             self.trace(
-                e.origin, e.dir, lambda, w0, region, &mut rng, &mut v, &mut c,
+                e.origin, e.dir, pol, lambda, w0, region, &mut rng, &mut v, &mut c,
             );
         }
         c.rays = n_rays;
@@ -132,10 +152,11 @@ impl<'a> Forward<'a> {
 
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn trace(
+    fn trace<P: PolState>(
         &self,
         mut pos: DVec3,
         mut dir: DVec3,
+        mut pol: P,
         lambda: f64,
         w0: f64,
         mut region: u32,
@@ -203,7 +224,7 @@ impl<'a> Forward<'a> {
                             }
                         }
                     }
-                    dir = scene.media[mk].phase.sample(dir, lambda, rng);
+                    dir = pol.scatter(&scene.media[mk].phase, lambda, dir, rng);
                     skip = Skip::NONE;
                     continue;
                 }
@@ -218,6 +239,25 @@ impl<'a> Forward<'a> {
                     for (o, ff) in self.far_fields.iter().enumerate() {
                         let b = ff.bin(dir);
                         t.add(l.far_field(o, Unit::W, b), l.far_field_stride(o), w);
+                        match pol.stokes() {
+                            Some(st) => {
+                                let mut st = *st;
+                                st.rotate_to(ff.e_theta(dir), dir);
+                                for k in 0..3 {
+                                    t.v[l.far_field_stokes(o, k, b)] += w * st.s[k + 1];
+                                }
+                                for (a, axis) in ff.analysers.iter().enumerate() {
+                                    t.v[l.far_field_analyser(o, a, b)] +=
+                                        w * st.analyser_pass(*axis, dir);
+                                }
+                            }
+                            // Scalar tracing: the light is taken as unpolarized.
+                            None => {
+                                for a in 0..ff.analysers.len() {
+                                    t.v[l.far_field_analyser(o, a, b)] += 0.5 * w;
+                                }
+                            }
+                        }
                     }
                 } else {
                     c.leaks += 1;
@@ -243,10 +283,17 @@ impl<'a> Forward<'a> {
                     let other = if h.exiting { body.parent } else { body.region };
                     let there = scene.region_at(other, lambda);
                     let f = fresnel(cos_i, here.n, there.n);
-                    if rng.uniform() < f.r_unpolarized() {
-                        dir = reflect(dir, n_facing);
+                    let (r, plane) =
+                        pol.fresnel_reflectance(dir, n_facing, &f, cos_i, here.n, there.n);
+                    let reflected = rng.uniform() < r;
+                    let d_new = if reflected {
+                        reflect(dir, n_facing)
                     } else {
-                        dir = refract(dir, n_facing, here.n / there.n, cos_i, f.cos_t);
+                        refract(dir, n_facing, here.n / there.n, cos_i, f.cos_t)
+                    };
+                    pol.fresnel_apply(plane, d_new, reflected, &f, cos_i, here.n, there.n);
+                    dir = d_new;
+                    if !reflected {
                         region = other;
                         here = there;
                         inside_after = !h.exiting;
@@ -263,10 +310,14 @@ impl<'a> Forward<'a> {
                     ) {
                         return;
                     }
-                    dir = match scene.faces[face as usize].finish {
-                        Finish::Mirror { .. } => reflect(dir, n_facing),
-                        _ => sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform()),
-                    };
+                    if let Finish::Mirror { .. } = scene.faces[face as usize].finish {
+                        let d_new = reflect(dir, n_facing);
+                        pol.mirror(dir, n_facing, d_new);
+                        dir = d_new;
+                    } else {
+                        dir = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
+                        pol.depolarize(dir);
+                    }
                 }
                 Finish::Absorber => {
                     t.add(l.absorbed_surface(Unit::W, bi), st, w);

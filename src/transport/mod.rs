@@ -2,5 +2,6 @@
 //! pass from observers (issue 4). Batches are the unit of parallel work.
 
 pub mod forward;
+pub mod polarization;
 
 pub use forward::{Counters, Forward};

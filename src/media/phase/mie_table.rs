@@ -62,6 +62,31 @@ impl MieTable {
         }
     }
 
+    /// cosθ and the ratios at it, from the node picked for this event.
+    pub fn sample_polarized(&self, lambda_nm: f64, rng: &mut Rng) -> (f64, [f64; 3]) {
+        let (i, f) = self.locate(lambda_nm);
+        let k = if f > 0.0 && rng.uniform() < f {
+            i + 1
+        } else {
+            i
+        };
+        let node = &self.nodes[k];
+        let c = node.p.sample_cos(rng);
+        let th = c.clamp(-1.0, 1.0).acos();
+        let n = self.theta.len();
+        let j = self.theta.partition_point(|&x| x <= th).clamp(1, n - 1);
+        let w = ((th - self.theta[j - 1]) / (self.theta[j] - self.theta[j - 1])).clamp(0.0, 1.0);
+        let (a, b) = (node.ratios[j - 1], node.ratios[j]);
+        (
+            c,
+            [
+                a[0] + (b[0] - a[0]) * w,
+                a[1] + (b[1] - a[1]) * w,
+                a[2] + (b[2] - a[2]) * w,
+            ],
+        )
+    }
+
     #[inline]
     pub fn sample_cos(&self, lambda_nm: f64, rng: &mut Rng) -> f64 {
         let (i, f) = self.locate(lambda_nm);

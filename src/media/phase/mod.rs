@@ -60,6 +60,25 @@ impl Phase {
         }
     }
 
+    /// cosθ and the normalized Mueller elements (S12/S11, S33/S11, S34/S11)
+    /// at it, for phase functions that carry polarization (Rayleigh, Mie);
+    /// None for the scalar ones.
+    #[inline]
+    pub fn sample_polarized(&self, lambda_nm: f64, rng: &mut Rng) -> Option<(f64, [f64; 3])> {
+        match self {
+            Phase::Rayleigh => {
+                let c = rayleigh::sample_cos(rng.uniform());
+                Some((c, rayleigh::ratios(c)))
+            }
+            Phase::Mie(t) => Some(t.sample_polarized(lambda_nm, rng)),
+            _ => None,
+        }
+    }
+
+    pub fn is_polarizing(&self) -> bool {
+        matches!(self, Phase::Rayleigh | Phase::Mie(_))
+    }
+
     pub fn describe(&self) -> &'static str {
         match self {
             Phase::Isotropic => "isotropic",
