@@ -12,7 +12,15 @@ use common::*;
 
 const FLOOR: f64 = 1e-3;
 
-fn slab_json(n: f64, sigma_s: f64, sigma_a: f64, g: f64, rays: u64, seed: u64) -> String {
+fn slab_json_pol(
+    n: f64,
+    sigma_s: f64,
+    sigma_a: f64,
+    g: f64,
+    rays: u64,
+    seed: u64,
+    pol: &str,
+) -> String {
     format!(
         r#"{{
   "name": "slab", "ambient": "vacuum",
@@ -22,7 +30,7 @@ fn slab_json(n: f64, sigma_s: f64, sigma_a: f64, g: f64, rays: u64, seed: u64) -
                 "material": "slab_n", "medium": "m" }} ],
   "sources": [ {{ "type": "beam", "name": "beam", "position": [0, 0, 1], "direction": [0, 0, -1],
                  "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
-  "simulation": {{ "rays": {rays}, "batches": 20, "seed": {seed} }}
+  "simulation": {{ "rays": {rays}, "batches": 20, "seed": {seed}, "polarization": "{pol}" }}
 }}"#
     )
 }
@@ -34,10 +42,13 @@ struct Rt {
 }
 
 fn run_slab(n: f64, albedo: f64, tau: f64, g: f64, rays: u64, seed: u64) -> Rt {
-    let run = run_json(
-        &slab_json(n, albedo * tau, (1.0 - albedo) * tau, g, rays, seed),
-        0,
-    );
+    run_slab_pol(n, albedo, tau, g, rays, seed, "auto")
+}
+
+fn run_slab_pol(n: f64, albedo: f64, tau: f64, g: f64, rays: u64, seed: u64, pol: &str) -> Rt {
+    let json = slab_json_pol(n, albedo * tau, (1.0 - albedo) * tau, g, rays, seed, pol);
+    let run = run_json(&json, 0);
+    assert_eq!(run.result.plan.polarized, pol == "on");
     let (bw, blm) = run.balance();
     assert!(
         bw.abs() < 1e-9 && blm.abs() < 1e-9,
@@ -133,5 +144,25 @@ fn slab_unscattered_light_matches_the_closed_forms() {
         assert!((r_spec - f("R_spec")).abs() < 1e-6);
     }
     assert_eq!(seen.len(), 8);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn slab_with_polarized_fresnel_tracing_matches_the_table() {
+    // Stokes vectors through every Fresnel event (HG depolarizes), unpolarized
+    // input: the reference README bounds the effect below 4e-4, inside the floor.
+    let rays = env_u64("LIGHTGUIDE_SLAB_POL_RAYS", 200_000);
+    let mut failures = Vec::new();
+    for (i, row) in read_csv(&reference("slab_rt.csv")).iter().enumerate() {
+        let f = |k: &str| row[k].parse::<f64>().unwrap();
+        let (n, a, tau, g) = (f("n_slab"), f("albedo"), f("tau"), f("g"));
+        if n == 1.0 {
+            continue;
+        }
+        let rt = run_slab_pol(n, a, tau, g, rays, 5000 + i as u64, "on");
+        let tag = format!("polarized n={n} a={a} tau={tau} g={g}");
+        check(&format!("{tag} R_total"), rt.r, f("R_total"), &mut failures);
+        check(&format!("{tag} T_total"), rt.t, f("T_total"), &mut failures);
+    }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

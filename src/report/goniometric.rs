@@ -18,7 +18,8 @@ pub fn csv(
         format!(
             "# far field {:?}: theta from axis ({}, {}, {}), phi from ({}, {}, {}) toward axis x phi_zero; \
              bins centred on theta = j*{} deg (caps at 0 and 180), phi = k*{} deg; intensity = bin flux / bin solid angle; \
-             std_err over {} batches\n",
+             CIE x, y of the bin; Stokes q = Q/I, u = U/I, v = V/I and DoLP referred to e_par = e_theta, e_perp = e_theta x d = -e_phi \
+             (zero when polarization is not traced); empty cells: some batch had no light in the bin; std_err over {} batches\n",
             def.name, a.x, a.y, a.z, p.x, p.y, p.z, def.theta_step_deg, def.phi_step_deg, r.batches
         )
         .as_bytes(),
@@ -38,6 +39,14 @@ pub fn csv(
             "cie_x_std_err",
             "cie_y",
             "cie_y_std_err",
+            "stokes_q",
+            "stokes_q_std_err",
+            "stokes_u",
+            "stokes_u_std_err",
+            "stokes_v",
+            "stokes_v_std_err",
+            "dolp",
+            "dolp_std_err",
         ])
         .map_err(e)?;
         for b in 0..bins.len() {
@@ -63,6 +72,14 @@ pub fn csv(
                 fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b)).std_err),
                 fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b) + 1).mean),
                 fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b) + 1).std_err),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b)).mean),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b)).std_err),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 1).mean),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 1).std_err),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 2).mean),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 2).std_err),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 3).mean),
+                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 3).std_err),
             ])
             .map_err(e)?;
         }

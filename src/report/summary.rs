@@ -97,6 +97,12 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
                 "phi_step_deg": ff.phi_step_deg,
                 "flux_w": total(Unit::W),
                 "flux_lm": total(Unit::Lm),
+                "analysers": ff.analysers.iter().enumerate().map(|(a, (deg, axis))| json!({
+                    "transmission_axis_deg": deg,
+                    "transmission_axis": axis.to_array(),
+                    "passed_fraction": est(s.get(l.analyser_fraction(k, a))),
+                    "passed_w": (0..bins.len()).map(|b| s.get(l.far_field_analyser(k, a, b)).mean).sum::<f64>(),
+                })).collect::<Vec<_>>(),
             })
         })
         .collect();

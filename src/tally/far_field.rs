@@ -62,6 +62,18 @@ impl FarFieldBins {
         j * self.n_phi + k
     }
 
+    /// The E direction an analyser passes for light travelling along d. The
+    /// analyser is an ideal O-type sheet polarizer lying ⊥ the observer axis:
+    /// it absorbs E along its absorption axis a = axis × t (t its transmission
+    /// axis), so it passes E along d × a. Off-axis, crossed sheets leak, as
+    /// real ones do. None when d ∥ a (the sheet absorbs nothing of that ray).
+    #[inline]
+    pub fn analyser_passed_axis(&self, a: usize, d: DVec3) -> Option<DVec3> {
+        let p = d.cross(self.axis.cross(self.analysers[a]));
+        let l2 = p.length_squared();
+        (l2 > 1e-24).then(|| p / l2.sqrt())
+    }
+
     /// e_θ of a direction: the Stokes e∥ of far-field bins (e⊥ = e_θ × d = −e_φ).
     #[inline]
     pub fn e_theta(&self, d: DVec3) -> DVec3 {

@@ -246,9 +246,12 @@ impl<'a> Forward<'a> {
                                 for k in 0..3 {
                                     t.v[l.far_field_stokes(o, k, b)] += w * st.s[k + 1];
                                 }
-                                for (a, axis) in ff.analysers.iter().enumerate() {
-                                    t.v[l.far_field_analyser(o, a, b)] +=
-                                        w * st.analyser_pass(*axis, dir);
+                                for a in 0..ff.analysers.len() {
+                                    let pass = match ff.analyser_passed_axis(a, dir) {
+                                        Some(p) => st.analyser_pass(p, dir),
+                                        None => 1.0,
+                                    };
+                                    t.v[l.far_field_analyser(o, a, b)] += w * pass;
                                 }
                             }
                             // Scalar tracing: the light is taken as unpolarized.

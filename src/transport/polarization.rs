@@ -198,3 +198,140 @@ impl PolState for Stokes {
         Some(self)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optics::fresnel;
+
+    fn unpolarized(d: DVec3) -> Stokes {
+        Stokes::unpolarized(d)
+    }
+
+    #[test]
+    fn brewster_reflection_is_purely_s_polarized() {
+        let (n1, n2) = (1.0f64, 1.5f64);
+        let th = (n2 / n1).atan();
+        let d = DVec3::new(th.sin(), 0.0, -th.cos());
+        let n = DVec3::Z;
+        let f = fresnel(th.cos(), n1, n2);
+        let mut st = unpolarized(d);
+        let (r, plane) = st.fresnel_reflectance(d, n, &f, th.cos(), n1, n2);
+        assert!((r - 0.5 * f.r_s()).abs() < 1e-15, "only s is reflected");
+        let d_new = crate::geometry::frame::reflect(d, n);
+        st.fresnel_apply(plane, d_new, true, &f, th.cos(), n1, n2);
+        assert!((st.dolp() - 1.0).abs() < 1e-12);
+        // E along s = y (perpendicular to the plane of incidence x–z): an analyser along y passes all.
+        assert!((st.analyser_pass(DVec3::Y, d_new) - 1.0).abs() < 1e-12);
+        assert!(st.analyser_pass(DVec3::X, d_new) < 1e-12);
+    }
+
+    #[test]
+    fn tir_turns_45_degree_linear_into_elliptical_with_the_retardance() {
+        let (n1, n2) = (1.5f64, 1.0f64);
+        let th = 60f64.to_radians();
+        let d = DVec3::new(th.sin(), 0.0, th.cos());
+        let n_facing = -DVec3::Z; // inside the dense medium, hitting the top face
+        let f = fresnel(th.cos(), n1, n2);
+        assert!(f.tir);
+        // Linear at 45° between p and s: U = 1 in the incidence-plane frame.
+        let perp = d.cross(n_facing).normalize();
+        let mut st = Stokes {
+            s: [1.0, 0.0, 1.0, 0.0],
+            par: d.cross(perp),
+        };
+        let (r, plane) = st.fresnel_reflectance(d, n_facing, &f, th.cos(), n1, n2);
+        assert!((r - 1.0).abs() < 1e-15);
+        let d_new = crate::geometry::frame::reflect(d, n_facing);
+        st.fresnel_apply(plane, d_new, true, &f, th.cos(), n1, n2);
+        let nn = n2 / n1;
+        let delta =
+            2.0 * (th.cos() * (th.sin().powi(2) - nn * nn).sqrt() / th.sin().powi(2)).atan();
+        assert!(
+            (st.s[2] - delta.cos()).abs() < 1e-12,
+            "U = cos δ: {:?}",
+            st.s
+        );
+        assert!(
+            (st.s[3].abs() - delta.sin()).abs() < 1e-12,
+            "|V| = sin δ: {:?}",
+            st.s
+        );
+        assert!(
+            (st.dop() - 1.0).abs() < 1e-12,
+            "TIR keeps the light fully polarized"
+        );
+    }
+
+    #[test]
+    fn single_rayleigh_scattering_at_90_degrees_is_fully_polarized() {
+        let [r12, r33, r34] = crate::media::phase::rayleigh::ratios(0.0);
+        let mut st = unpolarized(DVec3::Z);
+        let out = st.apply(&PlaneMueller::from_ratios([r12, r33, r34]), DVec3::X);
+        assert!((out - 1.0).abs() < 1e-15);
+        assert!((st.dolp() - 1.0).abs() < 1e-15);
+        assert_eq!(
+            st.s[1], -1.0,
+            "polarized perpendicular to the scattering plane"
+        );
+    }
+
+    #[test]
+    fn stokes_vectors_stay_physical_through_many_random_interactions() {
+        use crate::media::Phase;
+        let mut rng = Rng::stream(77, 0, 0);
+        let phases = [Phase::Rayleigh, Phase::HenyeyGreenstein { g: 0.5 }];
+        let mut st = Stokes {
+            s: [1.0, 0.6, 0.0, 0.8],
+            par: DVec3::X,
+        };
+        let mut d = DVec3::Z;
+        let mut worst: f64 = 0.0;
+        for k in 0..20_000 {
+            match k % 4 {
+                0 | 1 => {
+                    // A random dielectric interface, reflect or refract.
+                    let n = crate::geometry::frame::sample_cosine_hemisphere(
+                        -d,
+                        rng.uniform(),
+                        rng.uniform(),
+                    );
+                    let cos_i = -d.dot(n);
+                    let (n1, n2) = if rng.uniform() < 0.5 {
+                        (1.0, 1.0 + 2.0 * rng.uniform())
+                    } else {
+                        (1.0 + 2.0 * rng.uniform(), 1.0)
+                    };
+                    let f = fresnel(cos_i, n1, n2);
+                    let (r, plane) = st.fresnel_reflectance(d, n, &f, cos_i, n1, n2);
+                    let refl = rng.uniform() < r;
+                    let d_new = if refl {
+                        crate::geometry::frame::reflect(d, n)
+                    } else {
+                        crate::optics::refract(d, n, n1 / n2, cos_i, f.cos_t)
+                    };
+                    st.fresnel_apply(plane, d_new, refl, &f, cos_i, n1, n2);
+                    d = d_new;
+                }
+                2 => {
+                    let n = crate::geometry::frame::sample_cosine_hemisphere(
+                        -d,
+                        rng.uniform(),
+                        rng.uniform(),
+                    );
+                    let d_new = crate::geometry::frame::reflect(d, n);
+                    st.mirror(d, n, d_new);
+                    d = d_new;
+                }
+                _ => d = st.scatter(&phases[(k / 4) % 2], 550.0, d, &mut rng),
+            }
+            assert!(
+                st.par.dot(d).abs() < 1e-9 && (st.par.length() - 1.0).abs() < 1e-9,
+                "frame stays ⊥ d"
+            );
+            assert!(st.s.iter().all(|c| c.is_finite()));
+            worst = worst.max(st.dop());
+        }
+        assert!(worst <= 1.0 + 1e-12, "degree of polarization {worst}");
+    }
+}

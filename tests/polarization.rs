@@ -1,0 +1,115 @@
+//! End-to-end polarization checks through the whole tracer: Fresnel with
+//! polarized beams at Brewster's angle, the degree of polarization of single
+//! Rayleigh scattering at 90°, and the analyser (Malus) tallies.
+
+mod common;
+
+use common::*;
+use lightguide::tally::Unit;
+
+fn brewster_device(pol: &str) -> String {
+    // A beam in the x–z plane hits a glass block's top face at Brewster's angle.
+    let n: f64 = 1.5;
+    let th = n.atan();
+    let (dx, dz) = (th.sin(), -th.cos());
+    format!(
+        r#"{{
+      "name": "brewster", "ambient": "vacuum",
+      "materials": {{ "glass": {{ "type": "constant", "n": {n} }} }},
+      "bodies": [ {{ "name": "block", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 100, 10] }}, "material": "glass",
+                    "faces": {{ "-z": {{ "type": "absorber" }}, "+x": {{ "type": "absorber" }}, "-x": {{ "type": "absorber" }} }} }} ],
+      "sources": [ {{ "type": "beam", "name": "b", "position": [{px}, 0, {pz}], "direction": [{dx}, 0, {dz}], "up": [0, 1, 0],
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }}, "polarization": {pol} }} ],
+      "observers": [ {{ "type": "far_field", "name": "ff", "axis": [0, 0, 1], "phi_zero": [1, 0, 0], "analysers_deg": [0, 90] }} ],
+      "simulation": {{ "rays": 20000, "batches": 10, "seed": 4, "polarization": "on" }}
+    }}"#,
+        px = -dx * 10.0,
+        pz = 5.0 - dz * 10.0
+    )
+}
+
+#[test]
+fn p_polarized_light_is_not_reflected_at_brewsters_angle() {
+    // Width axis s = up × direction lies in the plane of incidence: linear at
+    // 0° is p, at 90° (along up = y) is s.
+    let p = run_json(&brewster_device(r#"{ "linear_deg": 0 }"#), 0);
+    let r_p = p.escaped("block.+z");
+    assert_eq!(r_p.mean, 0.0, "p at Brewster: nothing reflected");
+    let s = run_json(&brewster_device(r#"{ "linear_deg": 90 }"#), 0);
+    let r_s = s.escaped("block.+z");
+    let (n, th) = (1.5f64, 1.5f64.atan());
+    let f = lightguide::optics::fresnel(th.cos(), 1.0, n);
+    assert!(
+        (r_s.mean - f.r_s()).abs() <= 4.0 * r_s.std_err + 1e-9,
+        "{r_s:?} vs Rs = {}",
+        f.r_s()
+    );
+    // The reflected s light (E along y) passes an analyser with its
+    // transmission axis along y and none passes the one along x.
+    let l = &s.result.layout;
+    let total: f64 = (0..s.result.far_fields[0].len())
+        .map(|b| s.result.stats.get(l.far_field(0, Unit::W, b)).mean)
+        .sum();
+    let up = s.result.stats.get(l.analyser_fraction(0, 1)).mean;
+    let across = s.result.stats.get(l.analyser_fraction(0, 0)).mean;
+    assert!(
+        total > 0.0 && (up - 1.0).abs() < 1e-12 && across.abs() < 1e-12,
+        "{up} {across}"
+    );
+    let u = run_json(&brewster_device(r#""unpolarized""#), 0);
+    let r_u = u.escaped("block.+z");
+    assert!((r_u.mean - 0.5 * f.r_s()).abs() <= 4.0 * r_u.std_err + 1e-9);
+}
+
+#[test]
+fn single_rayleigh_scattering_polarizes_fully_at_90_degrees_and_analysers_obey_malus() {
+    // A thin Rayleigh cloud (τ = 0.01) in index-matched "vacuum glass" lit along +z;
+    // light scattered once to θ = 90° is polarized perpendicular to the
+    // scattering plane, i.e. along e⊥ = −e_φ: q = Q/I = −1 in the e_θ frame.
+    let json = r#"{
+      "name": "rayleigh", "ambient": "vacuum",
+      "media": { "r": { "sigma_s": 0.001, "phase": { "type": "rayleigh" } } },
+      "bodies": [ { "name": "cloud", "shape": { "type": "box", "center": [0, 0, 0], "size": [10, 10, 10] }, "material": "vacuum", "medium": "r" } ],
+      "sources": [ { "type": "beam", "name": "b", "position": [0, 0, -6], "direction": [0, 0, 1],
+                     "spectrum": { "type": "monochromatic", "wavelength_nm": 450 }, "flux": { "w": 1 } } ],
+      "observers": [ { "type": "far_field", "name": "ff", "axis": [0, 0, 1], "theta_step_deg": 10, "phi_step_deg": 30, "analysers_deg": [0, 90] } ],
+      "simulation": { "rays": 2000000, "batches": 20, "seed": 8 }
+    }"#;
+    let run = run_json(json, 0);
+    assert!(
+        run.result.plan.polarized,
+        "auto switches Stokes on for a Rayleigh medium"
+    );
+    let l = &run.result.layout;
+    let bins = &run.result.far_fields[0];
+    let j = 9; // θ = 90°
+    for k in 0..bins.n_phi {
+        let b = j * bins.n_phi + k;
+        let q = run.result.stats.get(l.far_field_bin_pol(0, b));
+        let dolp = run.result.stats.get(l.far_field_bin_pol(0, b) + 3);
+        // The ±5° bin width mixes in θ ≠ 90°: DoLP = sin²θ/(1+cos²θ) averaged ≥ 0.99.
+        assert!(
+            q.mean < -0.985 && dolp.mean > 0.985,
+            "φ bin {k}: q {q:?}, DoLP {dolp:?}"
+        );
+    }
+    // Analysers along x and y: the unscattered beam (θ = 0) is unpolarized and
+    // passes half through each.
+    for a in 0..2 {
+        let passed: f64 = (0..bins.n_phi)
+            .map(|k| run.result.stats.get(l.far_field_analyser(0, a, k)).mean)
+            .sum();
+        let all: f64 = (0..bins.n_phi)
+            .map(|k| run.result.stats.get(l.far_field(0, Unit::W, k)).mean)
+            .sum();
+        // (a few rays scattered by < 5° share the bin and are slightly polarized)
+        assert!(
+            (passed / all - 0.5).abs() < 1e-6,
+            "analyser {a}: {passed} of {all}"
+        );
+    }
+    let total = (0..bins.len())
+        .map(|b| run.result.stats.get(l.far_field(0, Unit::W, b)).mean)
+        .sum::<f64>();
+    assert!((total - 1.0).abs() < 1e-9);
+}
