@@ -20,7 +20,18 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Runs `device` `reps` times with `threads`; returns (median rays/s, median segments/s).
 fn bench_device(path: &Path, rays: u64, threads: usize, reps: usize) -> (f64, f64) {
-    let device = Device::load(path).unwrap_or_else(|e| panic!("{e}"));
+    bench_device_with(path, rays, threads, reps, |_| {})
+}
+
+fn bench_device_with(
+    path: &Path,
+    rays: u64,
+    threads: usize,
+    reps: usize,
+    edit: impl Fn(&mut Device),
+) -> (f64, f64) {
+    let mut device = Device::load(path).unwrap_or_else(|e| panic!("{e}"));
+    edit(&mut device);
     let scene = Scene::build(&device, "bench").unwrap();
     let mut rps = Vec::new();
     let mut sps = Vec::new();
@@ -197,5 +208,42 @@ fn main() {
                 s1 / kernel
             );
         }
+    }
+
+    // What polarization costs: the same devices with Stokes tracing forced on
+    // and off, 1 thread, side by side (HG: Fresnel Mueller chains only;
+    // Rayleigh: the phase matrix too).
+    use lightguide::device::PolarizationMode;
+    use lightguide::media::Phase;
+    for (name, rayleigh) in [
+        ("bare-slab", false),
+        ("bare-slab", true),
+        ("edge-lit-panel", false),
+    ] {
+        let path = root.join("devices").join(format!("{name}.json"));
+        let rays = 100_000u64 * scale as u64;
+        let mut rates = Vec::new();
+        for mode in [PolarizationMode::Off, PolarizationMode::On] {
+            let (r, _) = bench_device_with(&path, rays, 1, reps, |d| {
+                d.simulation.polarization = mode;
+                if rayleigh {
+                    for m in d.media.iter_mut() {
+                        m.phase = Phase::Rayleigh;
+                    }
+                }
+            });
+            rates.push(r);
+        }
+        let label = if rayleigh {
+            format!("{name} (Rayleigh)")
+        } else {
+            name.to_string()
+        };
+        println!(
+            "{label:>26}: scalar {:.3} M rays/s, Stokes {:.3} M rays/s, Stokes costs {:.2}x",
+            rates[0] / 1e6,
+            rates[1] / 1e6,
+            rates[0] / rates[1]
+        );
     }
 }

@@ -279,3 +279,56 @@ fn check_validates_without_writing() {
     );
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }
+
+#[test]
+fn non_physical_particles_are_refused() {
+    let particles = |fields: &str| {
+        bad(
+            "\"diffuser\": { \"sigma_s\": 0.05, \"sigma_a\": 0.001, \"phase\": { \"type\": \"hg\", \"g\": 0.7 } }",
+            &format!("\"diffuser\": {{ \"particles\": {{ {fields}, \"host\": \"pmma\" }} }}"),
+        )
+    };
+    let ok = "\"index\": 1.59, \"radius_um\": 1.0, \"volume_fraction\": 1e-3";
+    // The good particle medium runs.
+    let dir = tempfile::tempdir().unwrap();
+    let (good, e) = run(dir.path(), &particles(ok), &dir.path().join("r"));
+    assert!(good, "{e}");
+    expect_error(
+        &particles("\"index\": 1.59, \"radius_um\": -1.0, \"volume_fraction\": 1e-3"),
+        &["media.diffuser.particles.radius_um", "positive"],
+        |_| {},
+    );
+    expect_error(
+        &particles("\"index\": 1.59, \"radius_um\": 1.0, \"volume_fraction\": 0.74"),
+        &["media.diffuser.particles.volume_fraction", "0.74"],
+        |_| {},
+    );
+    expect_error(
+        &particles("\"index\": 1.59, \"radius_um\": 1.0, \"volume_fraction\": 0"),
+        &["media.diffuser.particles.volume_fraction"],
+        |_| {},
+    );
+    expect_error(
+        &particles(
+            "\"index\": { \"n\": 1.59, \"k\": -0.01 }, \"radius_um\": 1.0, \"volume_fraction\": 1e-3",
+        ),
+        &["media.diffuser.particles.index.k", "≥ 0"],
+        |_| {},
+    );
+    expect_error(
+        &particles("\"index\": \"unobtainium\", \"radius_um\": 1.0, \"volume_fraction\": 1e-3"),
+        &["media.diffuser.particles.index", "no material named"],
+        |_| {},
+    );
+    expect_error(
+        &particles("\"index\": 1.59, \"volume_fraction\": 1e-3"),
+        &["media.diffuser.particles", "radius_um or lognormal"],
+        |_| {},
+    );
+    // Host and body material must agree.
+    expect_error(
+        &particles(ok).replace("\"host\": \"pmma\"", "\"host\": \"pc\""),
+        &["bodies[0].material", "particles in \"pc\""],
+        |_| {},
+    );
+}

@@ -239,6 +239,10 @@ pub enum RawPattern {
     Table {
         file: String,
     },
+    /// An IES LM-63 file (Type C); I(γ) averaged over its C-planes.
+    Ies {
+        file: String,
+    },
 }
 
 #[derive(Debug, Deserialize)]

@@ -1005,6 +1005,17 @@ impl Ctx {
                         }
                         Pattern::CosN(n)
                     }
+                    RawPattern::Ies { file } => {
+                        let p = format!("{path}.pattern.file");
+                        let full = self.resolve_file(file);
+                        let text = std::fs::read_to_string(&full).or_else(|e| {
+                            self.err(&p, format!("cannot read {}: {e}", full.display()))
+                        })?;
+                        let phot = crate::report::photometric::parse_ies(&text)
+                            .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
+                        let mean = phot.mean_over_c();
+                        Pattern::Table(self.angular_table(&p, &phot.gamma_deg, &mean)?)
+                    }
                     RawPattern::Table { file } => {
                         let p = format!("{path}.pattern.file");
                         let rows = self.csv2(&p, file)?;

@@ -5,6 +5,7 @@
 pub mod files;
 pub mod goniometric;
 pub mod media;
+pub mod photometric;
 pub mod plot;
 pub mod summary;
 
@@ -46,6 +47,23 @@ pub fn write_all(
         outputs.push((
             format!("{cstem}.csv"),
             goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
+        ));
+        let phot = photometric::Photometry::from_far_field(ff, &result.far_fields[k], result, k);
+        let m = result.stats.means();
+        let l = &result.layout;
+        let emitted_lm = m[l.emitted(crate::tally::Unit::Lm)];
+        let st = l.stride();
+        let e = l.emitted(crate::tally::Unit::W);
+        let cct = crate::spectral::colour::cct([m[e + 2 * st], m[e + st], m[e + 3 * st]])
+            .map(|c| c.cct_k);
+        // Electrical input power is unknown to an optical simulation: 0.
+        outputs.push((
+            format!("{stem}.ies"),
+            photometric::ies(device, ff, &phot, emitted_lm, 0.0).into_bytes(),
+        ));
+        outputs.push((
+            format!("{stem}.ldt"),
+            photometric::ldt(device, ff, &phot, emitted_lm, 0.0, cct).into_bytes(),
         ));
         outputs.push((
             format!("{stem}.png"),
