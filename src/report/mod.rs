@@ -65,6 +65,10 @@ pub fn write_all(
             format!("{stem}.ldt"),
             photometric::ldt(device, ff, &phot, emitted_lm, 0.0, cct).into_bytes(),
         ));
+        if result.plan.polarized {
+            let pstem = if k == 0 { "polarization".to_string() } else { format!("polarization-{}", ff.name) };
+            outputs.push((format!("{pstem}.png"), plot::dolp_png(&device.name, ff, &result.far_fields[k], result, k)?));
+        }
         outputs.push((
             format!("{stem}.png"),
             plot::polar_png(&device.name, ff, &result.far_fields[k], result, k)?,
