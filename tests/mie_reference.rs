@@ -147,3 +147,35 @@ fn tabulated_mie_phase_function_is_interpolated_and_sampled_faithfully() {
         mie.g
     );
 }
+
+#[test]
+fn wavelength_nodes_are_fine_enough() {
+    // σ_s and g of 2 µm polystyrene beads in PMMA interpolated between the
+    // default 10 nm nodes, against Mie at the midpoints: the interpolation
+    // error stays below 1e-3 relative (under the noise of any practical run).
+    let json = r#"{
+      "name": "beads",
+      "media": { "beads": { "particles": { "index": "polystyrene", "radius_um": 2.0, "volume_fraction": 1e-4, "host": "pmma" } } },
+      "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 100, 2] }, "material": "pmma", "medium": "beads" } ],
+      "sources": [ { "type": "beam", "name": "b", "position": [0, 0, 2], "direction": [0, 0, -1],
+                     "spectrum": { "type": "white_led", "variant": "neutral" }, "flux": { "w": 1 } } ]
+    }"#;
+    let d =
+        lightguide::device::Device::from_json(json, "t.json", std::path::Path::new(".")).unwrap();
+    let m = &d.media[0];
+    let pm = m.particles.as_ref().unwrap();
+    let theta = lightguide::media::particles::theta_grid(60.0);
+    for l in [405.0, 455.0, 555.0, 655.0, 755.0] {
+        let (direct, _) = pm.particles.at(l, &theta);
+        let s = m.sigma_s.at(l);
+        assert!(
+            (s / direct.sigma_s - 1.0).abs() < 1e-3,
+            "λ {l}: σ_s {s} vs {}",
+            direct.sigma_s
+        );
+        assert!(
+            (m.phase.mean_cosine(l) / direct.g - 1.0).abs() < 1e-3,
+            "λ {l}: g"
+        );
+    }
+}

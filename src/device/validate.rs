@@ -728,6 +728,12 @@ impl Ctx {
             volume_fraction: fv,
             host,
         };
+        // Midpoint checks refine the nodes where σ or g is not linear enough.
+        let lambdas = if lambdas.len() > 1 {
+            particles.refine_nodes(&lambdas, 2e-4)
+        } else {
+            lambdas
+        };
         let Some((nodes, table)) = particles.tabulate(&lambdas) else {
             return self.err(path, "these particles do not scatter (zero Mie scattering)");
         };

@@ -180,6 +180,51 @@ impl Particles {
         (optics, node)
     }
 
+    /// Refine wavelength nodes until linear interpolation of σ_s, σ_a and g
+    /// between neighbours matches Mie at every midpoint within `tol`
+    /// (relative for σ, absolute for g): monodisperse spheres have ripples
+    /// that a fixed 10 nm grid misses by a few 1e-3. Intervals stop halving
+    /// at 0.25 nm.
+    pub fn refine_nodes(&self, lambdas: &[f64], tol: f64) -> Vec<f64> {
+        use rayon::prelude::*;
+        let optics = |l: f64| self.at(l, &[]).0;
+        let mut nodes: Vec<(f64, ParticleOptics)> =
+            lambdas.par_iter().map(|&l| (l, optics(l))).collect();
+        loop {
+            let mids: Vec<(usize, f64)> = nodes
+                .windows(2)
+                .enumerate()
+                .filter(|(_, w)| w[1].0 - w[0].0 > 0.5)
+                .map(|(i, w)| (i, 0.5 * (w[0].0 + w[1].0)))
+                .collect();
+            let checked: Vec<(usize, f64, ParticleOptics, bool)> = mids
+                .par_iter()
+                .map(|&(i, l)| {
+                    let o = optics(l);
+                    let (a, b) = (&nodes[i].1, &nodes[i + 1].1);
+                    let rel =
+                        |x: f64, y: f64, z: f64| (0.5 * (x + y) - z).abs() / z.abs().max(1e-300);
+                    let bad = rel(a.sigma_s, b.sigma_s, o.sigma_s) > tol
+                        || (a.sigma_a + b.sigma_a > 0.0
+                            && rel(a.sigma_a, b.sigma_a, o.sigma_a) > tol)
+                        || (0.5 * (a.g + b.g) - o.g).abs() > tol;
+                    (i, l, o, bad)
+                })
+                .collect();
+            let mut inserted = 0;
+            for (i, l, o, bad) in checked {
+                if bad {
+                    nodes.insert(i + 1 + inserted, (l, o));
+                    inserted += 1;
+                }
+            }
+            if inserted == 0 || nodes.len() > 4000 {
+                break;
+            }
+        }
+        nodes.into_iter().map(|n| n.0).collect()
+    }
+
     /// Tabulate σ_s(λ), σ_a(λ) and the phase matrix on wavelength nodes.
     pub fn tabulate(&self, lambdas: &[f64]) -> Option<(Vec<ParticleOptics>, Arc<MieTable>)> {
         let r_max = self.radii().iter().map(|p| p.0).fold(0.0, f64::max) * 1e-3;

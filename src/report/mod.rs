@@ -66,8 +66,15 @@ pub fn write_all(
             photometric::ldt(device, ff, &phot, emitted_lm, 0.0, cct).into_bytes(),
         ));
         if result.plan.polarized {
-            let pstem = if k == 0 { "polarization".to_string() } else { format!("polarization-{}", ff.name) };
-            outputs.push((format!("{pstem}.png"), plot::dolp_png(&device.name, ff, &result.far_fields[k], result, k)?));
+            let pstem = if k == 0 {
+                "polarization".to_string()
+            } else {
+                format!("polarization-{}", ff.name)
+            };
+            outputs.push((
+                format!("{pstem}.png"),
+                plot::dolp_png(&device.name, ff, &result.far_fields[k], result, k)?,
+            ));
         }
         outputs.push((
             format!("{stem}.png"),

@@ -158,18 +158,33 @@ pub fn polar_png(
 
 /// Degree of linear polarization over θ in the C0/C180 and C90/C270 planes
 /// (signed θ: negative on the 180°/270° side), with ±1 SE bars.
-pub fn dolp_png(device_name: &str, def: &FarFieldDef, bins: &FarFieldBins, r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
+pub fn dolp_png(
+    device_name: &str,
+    def: &FarFieldDef,
+    bins: &FarFieldBins,
+    r: &RunResult,
+    k: usize,
+) -> Result<Vec<u8>, Error> {
     ensure_font();
     let (w, h) = (900u32, 560u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     let e = |x: String| Error::Output(format!("DoLP plot: {x}"));
     let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % bins.n_phi;
-    let planes = [(kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)), (kp(90.0), kp(270.0), "C90–C270", RGBColor(30, 80, 200))];
+    let planes = [
+        (kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)),
+        (kp(90.0), kp(270.0), "C90–C270", RGBColor(30, 80, 200)),
+    ];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(format!("{device_name}: degree of linear polarization, far field {:?}", def.name), ("sans-serif", 20))
+            .caption(
+                format!(
+                    "{device_name}: degree of linear polarization, far field {:?}",
+                    def.name
+                ),
+                ("sans-serif", 20),
+            )
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(55)
@@ -193,17 +208,32 @@ pub fn dolp_png(device_name: &str, def: &FarFieldDef, bins: &FarFieldBins, r: &R
             let vals: Vec<(f64, f64, f64)> = pts
                 .iter()
                 .filter_map(|&(th, kphi, j)| {
-                    let est = r.stats.get(r.layout.far_field_bin_pol(k, j * bins.n_phi + kphi) + 3);
+                    let est = r
+                        .stats
+                        .get(r.layout.far_field_bin_pol(k, j * bins.n_phi + kphi) + 3);
                     est.mean.is_finite().then_some((th, est.mean, est.std_err))
                 })
                 .collect();
             chart
-                .draw_series(LineSeries::new(vals.iter().map(|v| (v.0, v.1)), ShapeStyle::from(&color).stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    vals.iter().map(|v| (v.0, v.1)),
+                    ShapeStyle::from(&color).stroke_width(2),
+                ))
                 .map_err(|x| e(x.to_string()))?
                 .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], ShapeStyle::from(&color).stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(
+                        vec![(x, y), (x + 20, y)],
+                        ShapeStyle::from(&color).stroke_width(2),
+                    )
+                });
             chart
-                .draw_series(vals.iter().map(|v| PathElement::new(vec![(v.0, (v.1 - v.2).max(0.0)), (v.0, (v.1 + v.2).min(1.0))], color)))
+                .draw_series(vals.iter().map(|v| {
+                    PathElement::new(
+                        vec![(v.0, (v.1 - v.2).max(0.0)), (v.0, (v.1 + v.2).min(1.0))],
+                        color,
+                    )
+                }))
                 .map_err(|x| e(x.to_string()))?;
         }
         chart
