@@ -24,6 +24,8 @@ pub struct Plan {
     pub absorption: AbsorptionMode,
     pub max_events: u32,
     pub far_fields: Vec<String>,
+    /// Luminance maps: estimators, radius, σ_t·R.
+    pub luminance_maps: Vec<String>,
     pub notes: Vec<String>,
 }
 
@@ -107,9 +109,43 @@ impl Plan {
         if device.emitting_face.is_none() {
             notes.push("no emitting_face given: efficiency is not computed".into());
         }
+        let luminance_maps: Vec<String> = crate::run::map_geometry(device, scene)
+            .iter()
+            .map(|g| {
+                let body = &scene.bodies[g.def.face.body];
+                let sigma = scene.regions[body.region as usize].medium.map(|k| {
+                    scene.media[k]
+                        .at(crate::transport::backward::LAMBDA_REF)
+                        .sigma_t
+                });
+                let est = match (g.point, g.beam) {
+                    (true, true) => "point–point and point–beam",
+                    (true, false) => "point–point",
+                    (false, true) => "point–beam",
+                    (false, false) => "none (no medium in the body)",
+                };
+                format!(
+                    "{} ({}×{} cells, {} queries/cell/batch, R = {} mm, σ_t·R = {}): {est}{}",
+                    g.def.name,
+                    g.def.cells[0],
+                    g.def.cells[1],
+                    g.def.queries_per_cell,
+                    g.def.radius_mm,
+                    sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.def.radius_mm)),
+                    g.cone.map_or(String::new(), |_| format!(
+                        ", forward-only within {}°",
+                        g.def.forward_cone_deg
+                    ))
+                )
+            })
+            .collect();
+        if !luminance_maps.is_empty() {
+            notes.push("luminance maps: one fixed radius per run (no progressive shrinking yet): the maps are blurred over R; Lambertian surfaces are seen through backward bounces (surface_depth), not by estimator (2)".into());
+        }
         Plan {
             forward_pass: true,
-            backward_pass: false,
+            backward_pass: !luminance_maps.is_empty(),
+            luminance_maps,
             volume_transport,
             polarized,
             polarization,

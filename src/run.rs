@@ -10,6 +10,7 @@ use crate::device::Device;
 use crate::plan::Plan;
 use crate::scene::Scene;
 use crate::tally::{BatchStats, FarFieldBins, Layout};
+use crate::transport::forward::MapGeom;
 use crate::transport::{Counters, Forward};
 
 #[derive(Clone, Debug, Default)]
@@ -33,6 +34,10 @@ pub struct RunResult {
     pub threads: usize,
     pub wall_s: f64,
     pub emitting_face: Option<usize>,
+    pub maps: Vec<MapGeom>,
+    /// Per map, per batch: the primary estimator's luminance per cell
+    /// (lm/(mm² sr)), kept for jackknife errors of the uniformity figures.
+    pub map_batches: Vec<Vec<Vec<f64>>>,
 }
 
 /// Rays in batch b when `rays` are split over `batches` as evenly as possible.
@@ -57,18 +62,22 @@ pub fn simulate(
     };
     let plan = Plan::new(device, scene);
     let far_fields: Vec<FarFieldBins> = device.far_fields.iter().map(FarFieldBins::new).collect();
-    let layout = Layout::new(
+    let maps = map_geometry(device, scene);
+    let layout = Layout::with_maps(
         scene.faces.len(),
         scene.bodies.len(),
         far_fields
             .iter()
             .map(|f| (f.len(), f.n_theta, f.analysers.len()))
             .collect(),
+        maps.iter()
+            .map(|g| g.def.cells[0] * g.def.cells[1])
+            .collect(),
     );
     let emitting_face = device
         .emitting_face
         .map(|f| scene.bodies[f.body].face_base as usize + f.local);
-    let fwd = Forward::new(
+    let mut fwd = Forward::new(
         scene,
         &layout,
         &far_fields,
@@ -76,6 +85,8 @@ pub fn simulate(
         sim.absorption,
         plan.polarized,
     );
+    fwd.maps = maps.clone();
+    let mut map_batches: Vec<Vec<Vec<f64>>> = vec![Vec::new(); maps.len()];
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -109,6 +120,15 @@ pub fn simulate(
                 .collect()
         });
         for (v, c) in results {
+            for (m, g) in maps.iter().enumerate() {
+                let e = primary_estimator(g);
+                let cells = g.def.cells[0] * g.def.cells[1];
+                map_batches[m].push(
+                    (0..cells)
+                        .map(|k| v[layout.map(m, e, crate::tally::Unit::Lm, k)])
+                        .collect(),
+                );
+            }
             stats.push(&layout.derive(v, emitting_face));
             counters.add(&c);
         }
@@ -130,5 +150,66 @@ pub fn simulate(
         threads,
         wall_s,
         emitting_face,
+        maps,
+        map_batches,
     })
+}
+
+/// The estimator whose map the uniformity figures use: point–beam when it
+/// runs, else point–point, else the forward-only estimate.
+pub fn primary_estimator(g: &MapGeom) -> usize {
+    if g.beam {
+        crate::transport::forward::EST_BEAM
+    } else if g.point {
+        crate::transport::forward::EST_POINT
+    } else {
+        crate::transport::forward::EST_FORWARD
+    }
+}
+
+/// σ_t·R below which `auto` picks point–beam (METHOD.md §3: the track-length
+/// estimator wins when spheres are optically thin; at large σ_t·R both are
+/// alike and point–point is cheaper).
+pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 1.0;
+
+/// What the forward pass needs of each luminance map, estimators resolved.
+pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
+    use crate::device::EstimatorChoice;
+    device
+        .luminance_maps
+        .iter()
+        .map(|def| {
+            let body = &scene.bodies[def.face.body];
+            let medium = scene.regions[body.region as usize].medium;
+            let sigma_t_r = medium.map(|k| {
+                scene.media[k]
+                    .at(crate::transport::backward::LAMBDA_REF)
+                    .sigma_t
+                    * def.radius_mm
+            });
+            let (point, beam) = match (medium, def.estimator) {
+                (None, _) => (false, false),
+                (_, EstimatorChoice::Point) => (true, false),
+                (_, EstimatorChoice::Beam) => (false, true),
+                (_, EstimatorChoice::Both) => (true, true),
+                (_, EstimatorChoice::Auto) => {
+                    let beam = sigma_t_r.unwrap_or(0.0) < AUTO_BEAM_BELOW_SIGMA_T_R;
+                    (!beam, beam)
+                }
+            };
+            let cone = (def.forward_cone_deg > 0.0).then(|| {
+                let c = def.forward_cone_deg.to_radians().cos();
+                (c, 2.0 * std::f64::consts::PI * (1.0 - c))
+            });
+            let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
+            MapGeom {
+                def: def.clone(),
+                face: body.face_base + def.face.local as u32,
+                point,
+                beam,
+                cone,
+                cell_area,
+            }
+        })
+        .collect()
 }

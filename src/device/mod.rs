@@ -92,6 +92,36 @@ pub struct FarFieldDef {
     pub analysers: Vec<(f64, DVec3)>,
 }
 
+/// Which volume estimators a luminance map runs (METHOD.md §3, eqs. 3–4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorChoice {
+    Auto,
+    Point,
+    Beam,
+    Both,
+}
+
+/// A luminance map of a box face: cells on the face rectangle spanned by
+/// `u` (cells[0]) and `v` (cells[1]) from `origin`.
+#[derive(Clone, Debug)]
+pub struct LuminanceMapDef {
+    pub name: String,
+    pub face: FaceRef,
+    pub origin: DVec3,
+    /// Face axes scaled to the full face extent (mm).
+    pub u: DVec3,
+    pub v: DVec3,
+    pub normal: DVec3,
+    pub view: DVec3,
+    pub cells: [usize; 2],
+    pub radius_mm: f64,
+    pub queries_per_cell: u32,
+    pub estimator: EstimatorChoice,
+    pub forward_cone_deg: f64,
+    pub surface_depth: u32,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FaceRef {
     pub body: usize,
@@ -108,6 +138,7 @@ pub struct Device {
     pub bodies: Vec<BodyDef>,
     pub sources: Vec<Source>,
     pub far_fields: Vec<FarFieldDef>,
+    pub luminance_maps: Vec<LuminanceMapDef>,
     pub emitting_face: Option<FaceRef>,
     pub simulation: Simulation,
 }

@@ -318,6 +318,33 @@ pub struct RawStokes {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawObserver {
+    /// Luminance of a box face seen from a direction, on a grid of cells
+    /// (the bidirectional estimators, METHOD.md §3).
+    LuminanceMap {
+        name: String,
+        /// "<body>.<face>" of a box.
+        face: String,
+        /// Direction toward the observer (default: the face's outward normal).
+        #[serde(default)]
+        view: Option<Vec3>,
+        /// Cells along the face's first and second axis (see devices/README.md).
+        cells: [u32; 2],
+        /// Query-sphere radius in mm (default: half the smaller cell pitch).
+        #[serde(default)]
+        radius_mm: Option<f64>,
+        /// Backward rays per cell per batch (default 4).
+        #[serde(default)]
+        queries_per_cell: Option<u32>,
+        /// "auto", "point", "beam" or "both".
+        #[serde(default)]
+        estimator: Option<String>,
+        /// Half-angle of the forward-only cross-check cone (default 10°; 0: off).
+        #[serde(default)]
+        forward_cone_deg: Option<f64>,
+        /// Backward bounces off diffuse (Lambertian) surfaces (default 2).
+        #[serde(default)]
+        surface_depth: Option<u32>,
+    },
     FarField {
         name: String,
         #[serde(default)]

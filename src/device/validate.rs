@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
-use crate::device::PolarizationMode;
+use crate::device::{EstimatorChoice, LuminanceMapDef, PolarizationMode};
 
 use super::raw::*;
 use super::{
@@ -345,9 +345,117 @@ impl Ctx {
             .unwrap_or(DVec3::Z);
         let mut seen = HashSet::new();
         let mut far_fields = Vec::new();
+        let mut luminance_maps = Vec::new();
         for (i, o) in raw.observers.iter().enumerate() {
             let path = format!("observers[{i}]");
             match o {
+                RawObserver::LuminanceMap {
+                    name,
+                    face,
+                    view,
+                    cells,
+                    radius_mm,
+                    queries_per_cell,
+                    estimator,
+                    forward_cone_deg,
+                    surface_depth,
+                } => {
+                    if !seen.insert(name.clone()) || name.is_empty() {
+                        return self.err(
+                            format!("{path}.name"),
+                            format!("observer names must be unique and non-empty: {name:?}"),
+                        );
+                    }
+                    let f = self.face_ref(&format!("{path}.face"), face, &bodies)?;
+                    let Shape::Box(bx) = &bodies[f.body].shape else {
+                        return self.err(format!("{path}.face"), "luminance maps are of box faces");
+                    };
+                    let bf = BoxFace::ALL[f.local];
+                    let normal = bf.normal();
+                    // Face axes: the two box axes other than the normal's, in x, y, z order.
+                    let axis_n = f.local / 2;
+                    let (a0, a1) = match axis_n {
+                        0 => (1, 2),
+                        1 => (0, 2),
+                        _ => (0, 1),
+                    };
+                    let size = bx.size();
+                    let unit = |k: usize| {
+                        let mut e = DVec3::ZERO;
+                        e[k] = 1.0;
+                        e
+                    };
+                    let mut origin = bx.min;
+                    origin[axis_n] = if normal[axis_n] > 0.0 {
+                        bx.max[axis_n]
+                    } else {
+                        bx.min[axis_n]
+                    };
+                    let u = unit(a0) * size[a0];
+                    let v = unit(a1) * size[a1];
+                    let view = match view {
+                        Some(w) => self.unit(&format!("{path}.view"), *w)?,
+                        None => normal,
+                    };
+                    if view.dot(normal) < 0.05 {
+                        return self.err(
+                            format!("{path}.view"),
+                            "must look at the face from outside, less than ~87° from its normal",
+                        );
+                    }
+                    let cells_u = [cells[0] as usize, cells[1] as usize];
+                    if cells_u[0] == 0 || cells_u[1] == 0 || cells_u[0] * cells_u[1] > 4_000_000 {
+                        return self.err(format!("{path}.cells"), "need 1..4e6 cells in all");
+                    }
+                    let pitch = (size[a0] / cells_u[0] as f64).min(size[a1] / cells_u[1] as f64);
+                    let radius_mm = match radius_mm {
+                        Some(r) => self.positive(&format!("{path}.radius_mm"), *r)?,
+                        None => 0.5 * pitch,
+                    };
+                    let queries_per_cell = queries_per_cell.unwrap_or(4);
+                    if !(1..=10_000).contains(&queries_per_cell) {
+                        return self
+                            .err(format!("{path}.queries_per_cell"), "must lie in 1..10000");
+                    }
+                    let estimator = match estimator.as_deref() {
+                        None | Some("auto") => EstimatorChoice::Auto,
+                        Some("point") => EstimatorChoice::Point,
+                        Some("beam") => EstimatorChoice::Beam,
+                        Some("both") => EstimatorChoice::Both,
+                        Some(o) => {
+                            return self.err(
+                                format!("{path}.estimator"),
+                                format!("unknown estimator {o:?}; valid: auto, point, beam, both"),
+                            );
+                        }
+                    };
+                    let forward_cone_deg = forward_cone_deg.unwrap_or(10.0);
+                    if !(forward_cone_deg.is_finite() && (0.0..=60.0).contains(&forward_cone_deg)) {
+                        return self.err(
+                            format!("{path}.forward_cone_deg"),
+                            "must lie in 0..60 degrees",
+                        );
+                    }
+                    let surface_depth = surface_depth.unwrap_or(2);
+                    if surface_depth > 16 {
+                        return self.err(format!("{path}.surface_depth"), "must be ≤ 16");
+                    }
+                    luminance_maps.push(LuminanceMapDef {
+                        name: name.clone(),
+                        face: f,
+                        origin,
+                        u,
+                        v,
+                        normal,
+                        view,
+                        cells: cells_u,
+                        radius_mm,
+                        queries_per_cell,
+                        estimator,
+                        forward_cone_deg,
+                        surface_depth,
+                    });
+                }
                 RawObserver::FarField {
                     name,
                     axis,
@@ -471,6 +579,7 @@ impl Ctx {
             bodies,
             sources,
             far_fields,
+            luminance_maps,
             emitting_face,
             simulation,
         })

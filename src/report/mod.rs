@@ -4,6 +4,7 @@
 
 pub mod files;
 pub mod goniometric;
+pub mod luminance;
 pub mod media;
 pub mod photometric;
 pub mod plot;
@@ -79,6 +80,16 @@ pub fn write_all(
         outputs.push((
             format!("{stem}.png"),
             plot::polar_png(&device.name, ff, &result.far_fields[k], result, k)?,
+        ));
+    }
+    for (m, g) in result.maps.iter().enumerate() {
+        outputs.push((
+            format!("luminance-{}.csv", g.def.name),
+            luminance::csv(g, result, m)?,
+        ));
+        outputs.push((
+            format!("luminance-{}.png", g.def.name),
+            luminance::png(&device.name, g, result, m)?,
         ));
     }
     files::write_files_atomically(dir, &outputs)?;

@@ -25,6 +25,9 @@ pub struct Layout {
     pub n_theta: Vec<usize>,
     /// Analysers of each far-field observer.
     pub n_analysers: Vec<usize>,
+    /// Cells of each luminance map.
+    pub map_cells: Vec<usize>,
+    map_base: Vec<usize>,
     per_unit: usize,
     len: usize,
 }
@@ -41,6 +44,17 @@ impl Layout {
     /// A far-field block holds the four units, then Stokes Q, U, V (W, in each
     /// bin's e∥ = e_θ frame), then the flux passed by each analyser (W).
     pub fn new(n_faces: usize, n_bodies: usize, far_fields: Vec<(usize, usize, usize)>) -> Layout {
+        Self::with_maps(n_faces, n_bodies, far_fields, Vec::new())
+    }
+
+    /// As `new`, plus luminance maps (cells of each): per map three estimator
+    /// blocks (point–point, point–beam, forward-only), each in the four units.
+    pub fn with_maps(
+        n_faces: usize,
+        n_bodies: usize,
+        far_fields: Vec<(usize, usize, usize)>,
+        maps: Vec<usize>,
+    ) -> Layout {
         let far_field_bins: Vec<usize> = far_fields.iter().map(|f| f.0).collect();
         let n_theta: Vec<usize> = far_fields.iter().map(|f| f.1).collect();
         let n_analysers: Vec<usize> = far_fields.iter().map(|f| f.2).collect();
@@ -51,6 +65,11 @@ impl Layout {
             base.push(len);
             len += (UNITS + 3 + f.2) * f.0;
         }
+        let mut map_base = Vec::new();
+        for &c in &maps {
+            map_base.push(len);
+            len += 3 * UNITS * c;
+        }
         Layout {
             n_faces,
             n_bodies,
@@ -58,6 +77,8 @@ impl Layout {
             far_field_base: base,
             n_theta,
             n_analysers,
+            map_cells: maps,
+            map_base,
             per_unit,
             len,
         }
@@ -123,6 +144,14 @@ impl Layout {
 
     fn derived_base(&self) -> usize {
         self.len
+    }
+
+    /// Radiance score of a luminance-map cell for estimator e (0 point–point,
+    /// 1 point–beam, 2 forward-only), W/(mm² sr) in unit W (lm/(mm² sr) in Lm);
+    /// the units of one cell lie `map_cells[m]` apart.
+    #[inline]
+    pub fn map(&self, m: usize, estimator: usize, u: Unit, cell: usize) -> usize {
+        self.map_base[m] + (estimator * UNITS + u as usize) * self.map_cells[m] + cell
     }
 
     /// Stokes component k (0: Q, 1: U, 2: V) of a far-field bin, in W.

@@ -6,6 +6,7 @@
 pub mod far_field;
 pub mod layout;
 pub mod stats;
+pub mod visibility;
 
 pub use far_field::FarFieldBins;
 pub use layout::{Layout, Unit};

@@ -13,12 +13,14 @@ use glam::DVec3;
 
 use super::polarization::{PolState, Scalar};
 use crate::device::AbsorptionMode;
+use crate::device::LuminanceMapDef;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::polarization::Stokes;
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
+use crate::tally::visibility::VisibilityMap;
 use crate::tally::{FarFieldBins, Layout, Unit};
 
 /// Roulette starts below this fraction of the start weight (weight mode).
@@ -54,7 +56,27 @@ pub struct Forward<'a> {
     pub polarized: bool,
     /// Cumulative power fraction of each source (last = 1).
     source_cdf: Vec<f64>,
+    /// Luminance maps (bidirectional estimators, METHOD.md §3).
+    pub maps: Vec<MapGeom>,
 }
+
+/// What the forward pass needs of a luminance map.
+#[derive(Clone, Debug)]
+pub struct MapGeom {
+    pub def: LuminanceMapDef,
+    /// Global id of the map's face.
+    pub face: u32,
+    pub point: bool,
+    pub beam: bool,
+    /// cos of the forward-only cone half-angle (None: off) and its solid angle.
+    pub cone: Option<(f64, f64)>,
+    pub cell_area: f64,
+}
+
+/// Estimator block indices in the layout (tally/layout.rs `map`).
+pub const EST_POINT: usize = 0;
+pub const EST_BEAM: usize = 1;
+pub const EST_FORWARD: usize = 2;
 
 /// A batch's tally seen from one ray: each score adds w × (1, Km V, Km x̄, Km z̄)
 /// at its W index and the three unit strides after it (tally/layout.rs).
@@ -104,6 +126,7 @@ impl<'a> Forward<'a> {
             absorption,
             polarized,
             source_cdf,
+            maps: Vec::new(),
         }
     }
 
@@ -124,6 +147,19 @@ impl<'a> Forward<'a> {
     ) -> (Vec<f64>, Counters) {
         let mut v = vec![0.0; self.layout.len()];
         let mut c = Counters::default();
+        // Backward pass first: each batch its own query points (stream 1 + map).
+        let vis: Vec<VisibilityMap> = self
+            .maps
+            .iter()
+            .enumerate()
+            .map(|(m, g)| {
+                let mut r = Rng::stream(seed, 1 + m as u64, batch);
+                VisibilityMap::new(
+                    super::backward::trace_queries(self.scene, &g.def, &mut r),
+                    g.def.radius_mm,
+                )
+            })
+            .collect();
         let mut rng = Rng::stream(seed, 0, batch);
         let w0 = self.scene.total_power_w / n_rays as f64;
         for i in 0..n_rays {
@@ -143,7 +179,7 @@ impl<'a> Forward<'a> {
             let region = src.regions[e.copy];
             let pol = P::new(e.dir, src.source.stokes, src.source.reference_axis());
             self.trace(
-                e.origin, e.dir, pol, lambda, w0, region, &mut rng, &mut v, &mut c,
+                e.origin, e.dir, pol, lambda, w0, region, &mut rng, &mut v, &mut c, &vis,
             );
         }
         c.rays = n_rays;
@@ -163,6 +199,7 @@ impl<'a> Forward<'a> {
         rng: &mut Rng,
         v: &mut [f64],
         c: &mut Counters,
+        vis: &[VisibilityMap],
     ) {
         let l = self.layout;
         let scene = self.scene;
@@ -195,9 +232,48 @@ impl<'a> Forward<'a> {
             // Free flight in a medium (METHOD.md §3).
             if let Some((mk, m)) = here.medium {
                 let t_free = m.sample_free_path(rng);
-                if hit.is_none_or(|h| t_free < h.t) {
+                let collides = hit.is_none_or(|h| t_free < h.t);
+                // Point–beam deposits along the travelled part of the segment (eq. 4).
+                if !self.maps.is_empty() {
+                    let len = if collides {
+                        t_free
+                    } else {
+                        hit.map_or(0.0, |h| h.t)
+                    };
+                    let phase = &scene.media[mk].phase;
+                    for (mi, g) in self.maps.iter().enumerate() {
+                        if g.beam {
+                            let cells = l.map_cells[mi];
+                            vis[mi].for_segment(pos, dir, len, region, |q, geo| {
+                                let c = q.beta_at(lambda)
+                                    * pol.phase_weight(phase, lambda, dir, q.wo)
+                                    * w
+                                    * geo;
+                                t.add(l.map(mi, EST_BEAM, Unit::W, q.cell as usize), cells, c);
+                            });
+                        }
+                    }
+                }
+                if collides {
                     pos += t_free * dir;
                     events += 1;
+                    // Point–point deposits at the collision, before absorb/scatter (eq. 3).
+                    if !self.maps.is_empty() {
+                        let phase = &scene.media[mk].phase;
+                        for (mi, g) in self.maps.iter().enumerate() {
+                            if g.point {
+                                let cells = l.map_cells[mi];
+                                vis[mi].for_point(pos, region, |q, geo| {
+                                    let c = q.beta_at(lambda)
+                                        * pol.phase_weight(phase, lambda, dir, q.wo)
+                                        * w
+                                        * geo
+                                        / m.sigma_t;
+                                    t.add(l.map(mi, EST_POINT, Unit::W, q.cell as usize), cells, c);
+                                });
+                            }
+                        }
+                    }
                     let body = (region - 1) as usize;
                     match self.absorption {
                         AbsorptionMode::Survival => {
@@ -236,6 +312,28 @@ impl<'a> Forward<'a> {
                         None => l.lost(Unit::W),
                     };
                     t.add(iw, st, w);
+                    // Forward-only luminance: escapes through a map's face within its cone.
+                    for (mi, g) in self.maps.iter().enumerate() {
+                        if let (Some((cos_cone, omega)), Some(f)) = (g.cone, last_face) {
+                            if f == g.face && dir.dot(g.def.view) >= cos_cone {
+                                let rel = pos - g.def.origin;
+                                let a = rel.dot(g.def.u) / g.def.u.length_squared();
+                                let b = rel.dot(g.def.v) / g.def.v.length_squared();
+                                let [nu, nv] = g.def.cells;
+                                let (i, j) = ((a * nu as f64).floor(), (b * nv as f64).floor());
+                                if i >= 0.0 && j >= 0.0 && (i as usize) < nu && (j as usize) < nv {
+                                    let cell = j as usize * nu + i as usize;
+                                    // L = dΦ / (dA cosθ dω).
+                                    let c = w / (dir.dot(g.def.normal) * g.cell_area * omega);
+                                    t.add(
+                                        l.map(mi, EST_FORWARD, Unit::W, cell),
+                                        l.map_cells[mi],
+                                        c,
+                                    );
+                                }
+                            }
+                        }
+                    }
                     for (o, ff) in self.far_fields.iter().enumerate() {
                         let b = ff.bin(dir);
                         t.add(l.far_field(o, Unit::W, b), l.far_field_stride(o), w);

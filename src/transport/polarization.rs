@@ -45,6 +45,11 @@ pub trait PolState: Copy {
     fn depolarize(&mut self, d_new: DVec3);
     fn scatter(&mut self, phase: &Phase, lambda: f64, d: DVec3, rng: &mut Rng) -> DVec3;
     fn stokes(&self) -> Option<&Stokes>;
+    /// The phase function toward `wo` for light travelling along d, times the
+    /// polarized intensity ratio (1 + (S12/S11) Q') where the state polarizes
+    /// (Q' referred to the plane of d and wo): the first row of the phase
+    /// matrix applied to the Stokes vector (METHOD.md §5).
+    fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64;
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -82,6 +87,10 @@ impl PolState for Scalar {
     #[inline]
     fn stokes(&self) -> Option<&Stokes> {
         None
+    }
+    #[inline]
+    fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64 {
+        phase.eval(lambda, d.dot(wo))
     }
 }
 
@@ -196,6 +205,22 @@ impl PolState for Stokes {
     #[inline]
     fn stokes(&self) -> Option<&Stokes> {
         Some(self)
+    }
+    fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64 {
+        let c = d.dot(wo);
+        let p = phase.eval(lambda, c);
+        match phase.ratios(lambda, c) {
+            Some(r) if self.dolp() > 0.0 => {
+                let perp = d.cross(wo);
+                if perp.length_squared() < 1e-20 {
+                    return p;
+                }
+                let mut st = *self;
+                st.rotate_to(d.cross(perp.normalize()), d);
+                p * (1.0 + r[0] * st.s[1])
+            }
+            _ => p,
+        }
     }
 }
 

@@ -75,6 +75,15 @@ impl Phase {
         }
     }
 
+    /// (S12/S11, S33/S11, S34/S11) at cosθ for the polarizing phase functions.
+    pub fn ratios(&self, lambda_nm: f64, cos_theta: f64) -> Option<[f64; 3]> {
+        match self {
+            Phase::Rayleigh => Some(rayleigh::ratios(cos_theta)),
+            Phase::Mie(t) => Some(t.ratios(lambda_nm, cos_theta)),
+            _ => None,
+        }
+    }
+
     pub fn is_polarizing(&self) -> bool {
         matches!(self, Phase::Rayleigh | Phase::Mie(_))
     }

@@ -1,0 +1,289 @@
+//! Luminance maps: per-cell CSV (every estimator that ran, mean ± SE),
+//! the uniformity figures a backlight engineer quotes (jackknife errors over
+//! batches), and a false-colour PNG with a colour bar.
+
+use plotters::prelude::*;
+use serde_json::{Value, json};
+
+use super::plot::{encode_png, ensure_font};
+use crate::Error;
+use crate::run::{RunResult, primary_estimator};
+use crate::tally::Unit;
+use crate::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
+
+/// W/(mm² sr) → W/(m² sr); lm/(mm² sr) → cd/m².
+const PER_MM2_TO_PER_M2: f64 = 1e6;
+
+fn estimators(g: &MapGeom) -> Vec<(usize, &'static str)> {
+    let mut v = Vec::new();
+    if g.point {
+        v.push((EST_POINT, "point"));
+    }
+    if g.beam {
+        v.push((EST_BEAM, "beam"));
+    }
+    if g.cone.is_some() {
+        v.push((EST_FORWARD, "forward"));
+    }
+    v
+}
+
+/// Cell centre in world mm.
+fn centre(g: &MapGeom, cell: usize) -> glam::DVec3 {
+    let [nu, nv] = g.def.cells;
+    let (i, j) = (cell % nu, cell / nu);
+    g.def.origin
+        + g.def.u * ((i as f64 + 0.5) / nu as f64)
+        + g.def.v * ((j as f64 + 0.5) / nv as f64)
+}
+
+pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
+    let mut out = format!(
+        "# luminance map {:?} of face {} seen along ({}, {}, {}); cells {}x{}; luminance cd/m2, radiance W/(m2 sr), std_err over {} batches; estimators: {}\n",
+        g.def.name,
+        r.maps[m].face,
+        g.def.view.x,
+        g.def.view.y,
+        g.def.view.z,
+        g.def.cells[0],
+        g.def.cells[1],
+        r.batches,
+        estimators(g).iter().map(|e| e.1).collect::<Vec<_>>().join(", ")
+    )
+    .into_bytes();
+    {
+        let mut w = csv::Writer::from_writer(&mut out);
+        let e = |x: csv::Error| Error::Output(format!("luminance CSV: {x}"));
+        let mut head = vec![
+            "i".to_string(),
+            "j".into(),
+            "x_mm".into(),
+            "y_mm".into(),
+            "z_mm".into(),
+        ];
+        for (_, name) in estimators(g) {
+            for q in [
+                "luminance_cd_m2",
+                "luminance_cd_m2_std_err",
+                "radiance_w_m2_sr",
+                "radiance_w_m2_sr_std_err",
+            ] {
+                head.push(format!("{name}_{q}"));
+            }
+        }
+        w.write_record(&head).map_err(e)?;
+        let cells = g.def.cells[0] * g.def.cells[1];
+        for c in 0..cells {
+            let p = centre(g, c);
+            let mut row = vec![
+                format!("{}", c % g.def.cells[0]),
+                format!("{}", c / g.def.cells[0]),
+                format!("{:.4}", p.x),
+                format!("{:.4}", p.y),
+                format!("{:.4}", p.z),
+            ];
+            for (est, _) in estimators(g) {
+                for u in [Unit::Lm, Unit::W] {
+                    let v = r
+                        .stats
+                        .get(r.layout.map(m, est, u, c))
+                        .scaled(PER_MM2_TO_PER_M2);
+                    row.push(format!("{:.6e}", v.mean));
+                    row.push(format!("{:.3e}", v.std_err));
+                }
+            }
+            w.write_record(&row).map_err(e)?;
+        }
+        w.flush()
+            .map_err(|x| Error::Output(format!("luminance CSV: {x}")))?;
+    }
+    Ok(out)
+}
+
+/// Uniformity figures of one map (cd/m²): (L_min/L_max, L_min/L_avg, CV, VESA 9-point, mean).
+fn figures(map: &[f64], nu: usize, nv: usize) -> [f64; 5] {
+    let n = map.len() as f64;
+    let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
+    for &v in map {
+        lo = lo.min(v);
+        hi = hi.max(v);
+        sum += v;
+    }
+    let mean = sum / n;
+    let var = map.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    // VESA FPDM 9-point: the centres of a 3 × 3 grid (1/6, 1/2, 5/6 of each side);
+    // each point reads the cell that contains it (the spot is one cell).
+    let mut nine = Vec::new();
+    for fy in [1.0 / 6.0, 0.5, 5.0 / 6.0] {
+        for fx in [1.0 / 6.0, 0.5, 5.0 / 6.0] {
+            let i = ((fx * nu as f64) as usize).min(nu - 1);
+            let j = ((fy * nv as f64) as usize).min(nv - 1);
+            nine.push(map[j * nu + i]);
+        }
+    }
+    let nmin = nine.iter().copied().fold(f64::INFINITY, f64::min);
+    let nmax = nine.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    [lo / hi, lo / mean, var.sqrt() / mean, nmin / nmax, mean]
+}
+
+/// Uniformity figures with jackknife standard errors over the batches.
+pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Value {
+    let batches = &r.map_batches[m];
+    let (nu, nv) = (g.def.cells[0], g.def.cells[1]);
+    let b = batches.len();
+    let cells = nu * nv;
+    let mut total = vec![0.0; cells];
+    for v in batches {
+        for c in 0..cells {
+            total[c] += v[c] * PER_MM2_TO_PER_M2;
+        }
+    }
+    let full = figures(
+        &total.iter().map(|t| t / b as f64).collect::<Vec<_>>(),
+        nu,
+        nv,
+    );
+    let mut loo = Vec::new();
+    for v in batches {
+        let mean: Vec<f64> = (0..cells)
+            .map(|c| (total[c] - v[c] * PER_MM2_TO_PER_M2) / (b - 1) as f64)
+            .collect();
+        loo.push(figures(&mean, nu, nv));
+    }
+    let se = |k: usize| {
+        let avg = loo.iter().map(|f| f[k]).sum::<f64>() / b as f64;
+        ((b - 1) as f64 / b as f64 * loo.iter().map(|f| (f[k] - avg).powi(2)).sum::<f64>()).sqrt()
+    };
+    let est = |k: usize| json!({ "mean": full[k], "std_err": se(k) });
+    json!({
+        "estimator": match primary_estimator(g) { EST_BEAM => "beam", EST_POINT => "point", _ => "forward" },
+        "mean_luminance_cd_m2": est(4),
+        "min_over_max": est(0),
+        "min_over_avg": est(1),
+        "cv": est(2),
+        "vesa_9_point": est(3),
+        "error_method": "jackknife over batches",
+    })
+}
+
+/// Viridis-like colour ramp (5 anchors, linear in between).
+fn ramp(t: f64) -> RGBColor {
+    const A: [(f64, [f64; 3]); 5] = [
+        (0.0, [68., 1., 84.]),
+        (0.25, [59., 82., 139.]),
+        (0.5, [33., 145., 140.]),
+        (0.75, [94., 201., 98.]),
+        (1.0, [253., 231., 37.]),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let k = A.iter().position(|a| a.0 >= t).unwrap_or(4).max(1);
+    let (t0, c0) = A[k - 1];
+    let (t1, c1) = A[k];
+    let f = (t - t0) / (t1 - t0);
+    let c = |i: usize| (c0[i] + (c1[i] - c0[i]) * f) as u8;
+    RGBColor(c(0), c(1), c(2))
+}
+
+pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
+    ensure_font();
+    let (w, h) = (1000u32, 640u32);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    let e = |x: String| Error::Output(format!("luminance plot: {x}"));
+    let est = primary_estimator(g);
+    let (nu, nv) = (g.def.cells[0], g.def.cells[1]);
+    let vals: Vec<f64> = (0..nu * nv)
+        .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean * PER_MM2_TO_PER_M2)
+        .collect();
+    let vmax = vals.iter().copied().fold(0.0, f64::max).max(1e-300);
+    let (lu, lv) = (g.def.u.length(), g.def.v.length());
+    let (ou, ov) = (
+        g.def.origin.dot(g.def.u / lu),
+        g.def.origin.dot(g.def.v / lv),
+    );
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
+        let (left, right) = root.split_horizontally(w - 140);
+        let mut chart = ChartBuilder::on(&left)
+            .caption(
+                format!("{device_name}: luminance of {} (cd/m²)", g.def.name),
+                ("sans-serif", 20),
+            )
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(ou..ou + lu, ov..ov + lv)
+            .map_err(|x| e(x.to_string()))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("mm")
+            .y_desc("mm")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|x| e(x.to_string()))?;
+        chart
+            .draw_series((0..nu * nv).map(|c| {
+                let (i, j) = (c % nu, c / nu);
+                let x0 = ou + lu * i as f64 / nu as f64;
+                let y0 = ov + lv * j as f64 / nv as f64;
+                Rectangle::new(
+                    [(x0, y0), (x0 + lu / nu as f64, y0 + lv / nv as f64)],
+                    ramp(vals[c] / vmax).filled(),
+                )
+            }))
+            .map_err(|x| e(x.to_string()))?;
+        // Colour bar.
+        let mut bar = ChartBuilder::on(&right)
+            .margin_top(50)
+            .margin_bottom(55)
+            .margin_right(10)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..1.0, 0.0..vmax)
+            .map_err(|x| e(x.to_string()))?;
+        bar.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc("cd/m²")
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(|x| e(x.to_string()))?;
+        bar.draw_series((0..100).map(|k| {
+            let (a, b) = (vmax * k as f64 / 100.0, vmax * (k + 1) as f64 / 100.0);
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                ramp((k as f64 + 0.5) / 100.0).filled(),
+            )
+        }))
+        .map_err(|x| e(x.to_string()))?;
+        root.present().map_err(|x| e(x.to_string()))?;
+    }
+    encode_png(&buf, w, h)
+}
+
+/// The summary.json entry of each map.
+pub fn summary(r: &RunResult) -> Vec<Value> {
+    r.maps
+        .iter()
+        .enumerate()
+        .map(|(m, g)| {
+            let cells = g.def.cells[0] * g.def.cells[1];
+            let mean_of = |est: usize| -> Value {
+                // The map average and its SE (cells share batches: average per batch first).
+                let means: Vec<f64> = (0..cells).map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean).collect();
+                json!(means.iter().sum::<f64>() / cells as f64 * PER_MM2_TO_PER_M2)
+            };
+            json!({
+                "name": g.def.name,
+                "file": format!("luminance-{}.csv", g.def.name),
+                "image": format!("luminance-{}.png", g.def.name),
+                "cells": g.def.cells,
+                "radius_mm": g.def.radius_mm,
+                "queries_per_cell_per_batch": g.def.queries_per_cell,
+                "estimators": estimators(g).iter().map(|e| e.1).collect::<Vec<_>>(),
+                "map_mean_cd_m2": estimators(g).iter().map(|&(est, name)| (name.to_string(), mean_of(est))).collect::<serde_json::Map<_, _>>(),
+                "uniformity": uniformity(g, r, m),
+            })
+        })
+        .collect()
+}

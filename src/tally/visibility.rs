@@ -1,0 +1,300 @@
+//! The visibility map: query points left by backward rays (METHOD.md §3),
+//! with a BVH (obvhs) over their spheres, and the two volume estimators'
+//! geometric kernels:
+//!
+//!   point–point (collision, eq. 3):  ∫p L dω ≈ Σ_coll p Φ / (σ_t V)
+//!   point–beam (track length, eq. 4): ∫p L dω ≈ Σ_seg  p Φ ℓ / V
+//!
+//! V is the part of the sphere inside the query's body (spherical caps cut
+//! off by a box's face planes are removed), so spheres touching the emitting
+//! face are not biased low. Each query carries its pixel weight at
+//! wavelength nodes (transport/backward.rs), interpolated at the photon's λ.
+
+use std::time::Duration;
+
+use glam::{DVec3, Vec3A};
+use obvhs::BvhBuildParams;
+use obvhs::aabb::Aabb;
+use obvhs::bvh2::Bvh2;
+use obvhs::bvh2::builder::build_bvh2;
+use obvhs::ray::Ray;
+
+/// Wavelength nodes of the backward throughput: 380, 430, …, 780 nm.
+pub const BETA_NODES: usize = 9;
+pub const BETA_LAMBDA0: f64 = 380.0;
+pub const BETA_STEP: f64 = 50.0;
+
+pub fn beta_lambda(k: usize) -> f64 {
+    BETA_LAMBDA0 + BETA_STEP * k as f64
+}
+
+#[derive(Clone, Debug)]
+pub struct QueryPoint {
+    pub pos: DVec3,
+    /// Direction toward the observer (the reverse of the backward ray).
+    pub wo: DVec3,
+    pub cell: u32,
+    pub region: u32,
+    /// Sphere volume inside the query's body (mm³).
+    pub volume: f64,
+    /// Pixel weight per unit ∫p L dω (W/(mm² sr) per W/mm²) at the nodes.
+    pub beta: [f64; BETA_NODES],
+}
+
+impl QueryPoint {
+    /// β at λ, linear between nodes, clamped at the ends.
+    #[inline]
+    pub fn beta_at(&self, lambda_nm: f64) -> f64 {
+        let x = ((lambda_nm - BETA_LAMBDA0) / BETA_STEP).clamp(0.0, (BETA_NODES - 1) as f64);
+        let i = (x.floor() as usize).min(BETA_NODES - 2);
+        let f = x - i as f64;
+        self.beta[i] + (self.beta[i + 1] - self.beta[i]) * f
+    }
+}
+
+/// Volume of a sphere of radius r inside a box. Away from the box's edges
+/// (at most one face plane per axis closer than r) it is the sphere less the
+/// caps cut by those planes, exactly; near an edge or corner, where caps
+/// overlap, it is integrated numerically (48 × 48 midpoint cells of the
+/// slices z, x with the exact clipped chord in y: error ~1e-4).
+pub fn sphere_volume_in_box(c: DVec3, r: f64, min: DVec3, max: DVec3) -> f64 {
+    let pi = std::f64::consts::PI;
+    let mut v = 4.0 / 3.0 * pi * r * r * r;
+    let mut axes_cut = 0;
+    for a in 0..3 {
+        let mut cut = false;
+        for d in [c[a] - min[a], max[a] - c[a]] {
+            let h = r - d.max(0.0);
+            if h > 0.0 {
+                v -= pi * h * h * (3.0 * r - h) / 3.0; // cap volume
+                cut = true;
+            }
+        }
+        axes_cut += usize::from(cut);
+    }
+    if axes_cut <= 1 {
+        return v.max(0.0);
+    }
+    let n = 48;
+    let (z0, z1) = ((c.z - r).max(min.z), (c.z + r).min(max.z));
+    let mut vol = 0.0;
+    for iz in 0..n {
+        let z = z0 + (z1 - z0) * (iz as f64 + 0.5) / n as f64;
+        let rho2 = r * r - (z - c.z).powi(2);
+        if rho2 <= 0.0 {
+            continue;
+        }
+        let rho = rho2.sqrt();
+        let (x0, x1) = ((c.x - rho).max(min.x), (c.x + rho).min(max.x));
+        let mut area = 0.0;
+        for ix in 0..n {
+            let x = x0 + (x1 - x0) * (ix as f64 + 0.5) / n as f64;
+            let h = (rho2 - (x - c.x).powi(2)).max(0.0).sqrt();
+            area += ((c.y + h).min(max.y) - (c.y - h).max(min.y)).max(0.0);
+        }
+        vol += area * (x1 - x0).max(0.0) / n as f64;
+    }
+    vol * (z1 - z0).max(0.0) / n as f64
+}
+
+pub struct VisibilityMap {
+    pub queries: Vec<QueryPoint>,
+    pub radius: f64,
+    center: DVec3,
+    bvh: Bvh2,
+}
+
+impl VisibilityMap {
+    pub fn new(queries: Vec<QueryPoint>, radius: f64) -> VisibilityMap {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        for q in &queries {
+            lo = lo.min(q.pos);
+            hi = hi.max(q.pos);
+        }
+        let center = if queries.is_empty() {
+            DVec3::ZERO
+        } else {
+            0.5 * (lo + hi)
+        };
+        let pad = radius * (1.0 + 1e-4) + 1e-6 * (hi - lo).max_element().max(radius);
+        let aabbs: Vec<Aabb> = queries
+            .iter()
+            .map(|q| {
+                let c = (q.pos - center).as_vec3a();
+                Aabb::new(c - Vec3A::splat(pad as f32), c + Vec3A::splat(pad as f32))
+            })
+            .collect();
+        let bvh = if aabbs.is_empty() {
+            Bvh2::default()
+        } else {
+            build_bvh2(
+                &aabbs,
+                BvhBuildParams::fast_build(),
+                &mut Duration::default(),
+            )
+        };
+        VisibilityMap {
+            queries,
+            radius,
+            center,
+            bvh,
+        }
+    }
+
+    /// Bytes of state per query point (for the memory bound).
+    pub const BYTES_PER_QUERY: usize = std::mem::size_of::<QueryPoint>();
+
+    /// Calls `f(query, 1/V)` for every query of `region` whose sphere holds x.
+    #[inline]
+    pub fn for_point(&self, x: DVec3, region: u32, mut f: impl FnMut(&QueryPoint, f64)) {
+        if self.queries.is_empty() {
+            return;
+        }
+        let r2 = self.radius * self.radius;
+        let p = (x - self.center).as_vec3a();
+        self.bvh.point_traverse(p, |bvh, node| {
+            let n = &bvh.nodes[node as usize];
+            for i in n.first_index..n.first_index + n.prim_count {
+                let q = &self.queries[bvh.primitive_indices[i as usize] as usize];
+                if q.region == region && (q.pos - x).length_squared() < r2 {
+                    f(q, 1.0 / q.volume);
+                }
+            }
+            true
+        });
+    }
+
+    /// Calls `f(query, ℓ/V)` for every query of `region` whose sphere the
+    /// segment o + t d, t ∈ [0, len], crosses, ℓ the chord inside the sphere.
+    #[inline]
+    pub fn for_segment(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        len: f64,
+        region: u32,
+        mut f: impl FnMut(&QueryPoint, f64),
+    ) {
+        if self.queries.is_empty() || !(len > 0.0) {
+            return;
+        }
+        let r2 = self.radius * self.radius;
+        let lo = (o - self.center).as_vec3a();
+        let t_max = if len.is_finite() {
+            (len * (1.0 + 1e-6) + 1e-6) as f32
+        } else {
+            f32::INFINITY
+        };
+        let ray = Ray::new(lo, d.as_vec3a(), 0.0, t_max);
+        self.bvh.ray_traverse_anyhit(ray, |_ray, id| {
+            let q = &self.queries[self.bvh.primitive_indices[id] as usize];
+            if q.region != region {
+                return;
+            }
+            // |o + t d − c|² = R²: t = −b ± √(b² − c).
+            let oc = o - q.pos;
+            let b = d.dot(oc);
+            let c = oc.length_squared() - r2;
+            let disc = b * b - c;
+            if disc <= 0.0 {
+                return;
+            }
+            let s = disc.sqrt();
+            let chord = (-b + s).min(len) - (-b - s).max(0.0);
+            if chord > 0.0 {
+                f(q, chord / q.volume);
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(pos: DVec3) -> QueryPoint {
+        QueryPoint {
+            pos,
+            wo: DVec3::Z,
+            cell: 0,
+            region: 1,
+            volume: 1.0,
+            beta: [1.0; BETA_NODES],
+        }
+    }
+
+    #[test]
+    fn chords_and_points_are_exact() {
+        let m = VisibilityMap::new(vec![q(DVec3::ZERO), q(DVec3::new(10.0, 0.0, 0.0))], 1.0);
+        let mut got = Vec::new();
+        m.for_segment(DVec3::new(-5.0, 0.5, 0.0), DVec3::X, 20.0, 1, |q, l| {
+            got.push((q.pos.x, l))
+        });
+        got.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let chord = 2.0 * (1.0f64 - 0.25).sqrt();
+        assert_eq!(got.len(), 2);
+        assert!((got[0].1 - chord).abs() < 1e-12 && (got[1].1 - chord).abs() < 1e-12);
+        // A segment ending inside the first sphere counts only the travelled part.
+        let mut got = Vec::new();
+        m.for_segment(DVec3::new(-5.0, 0.0, 0.0), DVec3::X, 5.0, 1, |_, l| {
+            got.push(l)
+        });
+        assert_eq!(got.len(), 1);
+        assert!((got[0] - 1.0).abs() < 1e-12);
+        // Other regions are ignored.
+        let mut n = 0;
+        m.for_segment(DVec3::new(-5.0, 0.0, 0.0), DVec3::X, 20.0, 2, |_, _| n += 1);
+        assert_eq!(n, 0);
+        let mut n = 0;
+        m.for_point(DVec3::new(0.3, 0.3, 0.3), 1, |_, w| {
+            n += 1;
+            assert_eq!(w, 1.0)
+        });
+        assert_eq!(n, 1);
+    }
+
+    #[test]
+    fn sphere_volume_inside_a_slab() {
+        let v = 4.0 / 3.0 * std::f64::consts::PI;
+        let (min, max) = (DVec3::new(-10.0, -10.0, -2.0), DVec3::new(10.0, 10.0, 2.0));
+        assert!((sphere_volume_in_box(DVec3::ZERO, 1.0, min, max) - v).abs() < 1e-12);
+        // Centre on the face: half the sphere.
+        assert!(
+            (sphere_volume_in_box(DVec3::new(0.0, 0.0, 2.0), 1.0, min, max) - v / 2.0).abs()
+                < 1e-12
+        );
+        // On an edge: a quarter; in a corner: an eighth (numerical branch).
+        assert!(
+            (sphere_volume_in_box(DVec3::new(10.0, 0.0, 2.0), 1.0, min, max) / (v / 4.0) - 1.0)
+                .abs()
+                < 2e-3
+        );
+        assert!(
+            (sphere_volume_in_box(DVec3::new(10.0, 10.0, 2.0), 1.0, min, max) / (v / 8.0) - 1.0)
+                .abs()
+                < 2e-3
+        );
+        // Near, not on, an edge: the numerical branch agrees with a fine Monte Carlo count.
+        let c = DVec3::new(9.6, 0.0, 1.5);
+        let mut inside = 0usize;
+        let m = 400_000;
+        let mut rng = crate::sampling::Rng::stream(1, 0, 0);
+        for _ in 0..m {
+            let p = c + DVec3::new(
+                2.0 * rng.uniform() - 1.0,
+                2.0 * rng.uniform() - 1.0,
+                2.0 * rng.uniform() - 1.0,
+            );
+            if (p - c).length_squared() < 1.0 && p.cmple(max).all() && p.cmpge(min).all() {
+                inside += 1;
+            }
+        }
+        let mc = 8.0 * inside as f64 / m as f64;
+        assert!(
+            (sphere_volume_in_box(c, 1.0, min, max) - mc).abs() < 0.01,
+            "{} vs {mc}",
+            sphere_volume_in_box(c, 1.0, min, max)
+        );
+    }
+}

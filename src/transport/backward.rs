@@ -1,0 +1,233 @@
+//! The backward pass: unpolarized rays from a luminance map's cells into the
+//! device (METHOD.md §3), leaving query points.
+//!
+//! A backward ray starts on the face, travelling along −view. Its pixel
+//! weight β is carried at the wavelength nodes of tally/visibility.rs, so a
+//! photon of any λ meets the exact weight of this geometric path:
+//! - crossing from region a (observer side) into b: L_a = T (n_a/n_b)² L_b,
+//!   so β ×= T (n_a/n_b)²; reflection β ×= R; the branch is chosen with the
+//!   reference-wavelength probabilities and the weights divided by them;
+//! - in a medium segment of length s, a query is forced inside it (the
+//!   "forced collision" of transport codes): t from σ0 e^(−σ0 t)/(1 − e^(−σ0 s))
+//!   at the reference wavelength, query weight β σ_s(λ) e^(−σ_t(λ) t)/q(t),
+//!   because L = ∫_0^s e^(−σ_t t) σ_s ∫p L dω dt + e^(−σ_t s) L_beyond;
+//!   the ray then continues with β ×= e^(−σ_t(λ) s) (diffuse depth 0:
+//!   every medium segment yields one query, none scatters);
+//! - mirrors reflect (β ×= ρ); Lambertian surfaces continue the ray into
+//!   their cosine lobe (β ×= ρ) up to `surface_depth` times; absorbers end it.
+//! Each query also carries 1/(queries per cell), so a cell's deposits average
+//! its queries.
+
+use glam::DVec3;
+
+use crate::device::LuminanceMapDef;
+use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
+use crate::optics::{Finish, fresnel, refract};
+use crate::sampling::Rng;
+use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
+use crate::tally::visibility::{BETA_NODES, QueryPoint, beta_lambda, sphere_volume_in_box};
+
+/// The wavelength at which backward branch choices and forced-collision
+/// densities are made (the peak of V(λ)).
+pub const LAMBDA_REF: f64 = 555.0;
+const MAX_EVENTS: u32 = 256;
+
+struct Path {
+    pos: DVec3,
+    d: DVec3,
+    region: u32,
+    beta: [f64; BETA_NODES],
+    skip: Skip,
+}
+
+fn n_at(scene: &Scene, region: u32, l: f64) -> f64 {
+    scene.region_at(region, l).n
+}
+
+/// Fresnel event for a backward ray from region `a` into `b`: picks reflect
+/// or refract at the reference wavelength and updates β at every node.
+/// Returns the new direction and whether it refracted.
+fn interface(
+    path: &mut Path,
+    scene: &Scene,
+    a: u32,
+    b: u32,
+    n_facing: DVec3,
+    rng: &mut Rng,
+) -> (DVec3, bool) {
+    let cos_i = (-path.d.dot(n_facing)).clamp(0.0, 1.0);
+    let (na0, nb0) = (n_at(scene, a, LAMBDA_REF), n_at(scene, b, LAMBDA_REF));
+    let f0 = fresnel(cos_i, na0, nb0);
+    let p_r = f0.r_unpolarized();
+    let reflected = rng.uniform() < p_r;
+    for k in 0..BETA_NODES {
+        let l = beta_lambda(k);
+        let (na, nb) = (n_at(scene, a, l), n_at(scene, b, l));
+        let f = fresnel(cos_i, na, nb);
+        let r = f.r_unpolarized();
+        path.beta[k] *= if reflected {
+            r / p_r
+        } else {
+            (1.0 - r) * (na / nb).powi(2) / (1.0 - p_r)
+        };
+    }
+    if reflected {
+        (reflect(path.d, n_facing), false)
+    } else {
+        (refract(path.d, n_facing, na0 / nb0, cos_i, f0.cos_t), true)
+    }
+}
+
+/// Query points of one luminance map for one batch.
+pub fn trace_queries(scene: &Scene, def: &LuminanceMapDef, rng: &mut Rng) -> Vec<QueryPoint> {
+    let body_index = def.face.body as u32;
+    let body = &scene.bodies[def.face.body];
+    let mut out = Vec::new();
+    let w_q = 1.0 / def.queries_per_cell as f64;
+    let [nu, nv] = def.cells;
+    for j in 0..nv {
+        for i in 0..nu {
+            let cell = (j * nu + i) as u32;
+            for _ in 0..def.queries_per_cell {
+                let x0 = def.origin
+                    + def.u * ((i as f64 + rng.uniform()) / nu as f64)
+                    + def.v * ((j as f64 + rng.uniform()) / nv as f64);
+                let mut path = Path {
+                    pos: x0,
+                    d: -def.view,
+                    region: body.parent,
+                    beta: [w_q; BETA_NODES],
+                    skip: Skip::NONE,
+                };
+                // Enter through the face (from its outside region).
+                let (d, refracted) =
+                    interface(&mut path, scene, body.parent, body.region, def.normal, rng);
+                path.d = d;
+                if refracted {
+                    path.region = body.region;
+                } else {
+                    path.skip = Skip {
+                        body: body_index,
+                        prim: u32::MAX,
+                    };
+                }
+                follow(scene, def, &mut path, cell, rng, &mut out);
+            }
+        }
+    }
+    out
+}
+
+fn follow(
+    scene: &Scene,
+    def: &LuminanceMapDef,
+    path: &mut Path,
+    cell: u32,
+    rng: &mut Rng,
+    out: &mut Vec<QueryPoint>,
+) {
+    let mut surface_bounces = 0;
+    for _ in 0..MAX_EVENTS {
+        // Russian roulette on a faint path (unbiased).
+        let b_max = path.beta.iter().copied().fold(0.0, f64::max);
+        if b_max < 1e-3 / def.queries_per_cell as f64 {
+            if rng.uniform() < 0.5 {
+                return;
+            }
+            for b in path.beta.iter_mut() {
+                *b *= 2.0;
+            }
+        }
+        let hit = scene.intersect(path.region, path.pos, path.d, path.skip);
+        let r = &scene.regions[path.region as usize];
+        if let (Some(k), Some(h)) = (r.medium, hit) {
+            let m = &scene.media[k];
+            let s = h.t;
+            let s0 = m.at(LAMBDA_REF).sigma_t;
+            if s0 > 0.0 && s > 0.0 {
+                // Forced collision within [0, s).
+                let norm = -(-s0 * s).exp_m1();
+                let t = -(1.0 - rng.uniform() * norm).ln() / s0;
+                let q_t = s0 * (-s0 * t).exp() / norm;
+                let pos = path.pos + t * path.d;
+                let mut beta = [0.0; BETA_NODES];
+                for (kk, b) in beta.iter_mut().enumerate() {
+                    let at = m.at(beta_lambda(kk));
+                    let sigma_s = at.sigma_t * at.albedo;
+                    *b = path.beta[kk] * sigma_s * (-at.sigma_t * t).exp() / q_t;
+                }
+                let body = &scene.bodies[(path.region - 1) as usize];
+                let volume = match &body.shape {
+                    BodyShape::Box(bx) => sphere_volume_in_box(pos, def.radius_mm, bx.min, bx.max),
+                    BodyShape::Mesh(_) => 4.0 / 3.0 * std::f64::consts::PI * def.radius_mm.powi(3),
+                };
+                out.push(QueryPoint {
+                    pos,
+                    wo: -path.d,
+                    cell,
+                    region: path.region,
+                    volume,
+                    beta,
+                });
+                for (kk, b) in path.beta.iter_mut().enumerate() {
+                    *b *= (-m.at(beta_lambda(kk)).sigma_t * s).exp();
+                }
+            }
+        }
+        let Some(h) = hit else { return };
+        path.pos += h.t * path.d;
+        let body = &scene.bodies[h.body as usize];
+        let face = body.face_base + h.local_face;
+        let n_facing = if path.d.dot(h.normal) < 0.0 {
+            h.normal
+        } else {
+            -h.normal
+        };
+        let is_mesh = matches!(body.shape, BodyShape::Mesh(_));
+        let mut inside_after = h.exiting;
+        match scene.faces[face as usize].finish {
+            Finish::Fresnel => {
+                let other = if h.exiting { body.parent } else { body.region };
+                let (d, refracted) = interface(path, scene, path.region, other, n_facing, rng);
+                path.d = d;
+                if refracted {
+                    path.region = other;
+                    inside_after = !h.exiting;
+                }
+            }
+            Finish::Mirror { reflectance } => {
+                path.d = reflect(path.d, n_facing);
+                for b in path.beta.iter_mut() {
+                    *b *= reflectance;
+                }
+            }
+            Finish::Lambertian { reflectance } => {
+                if surface_bounces >= def.surface_depth {
+                    return;
+                }
+                surface_bounces += 1;
+                path.d = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
+                for b in path.beta.iter_mut() {
+                    *b *= reflectance;
+                }
+            }
+            Finish::Absorber => return,
+        }
+        path.skip = if is_mesh {
+            Skip {
+                body: h.body,
+                prim: h.prim,
+            }
+        } else if inside_after {
+            Skip::NONE
+        } else {
+            Skip {
+                body: h.body,
+                prim: u32::MAX,
+            }
+        };
+        if path.region == AMBIENT && scene.regions[0].children.is_empty() {
+            return;
+        }
+    }
+}

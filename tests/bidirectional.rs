@@ -1,0 +1,114 @@
+//! The bidirectional estimators (METHOD.md §3) on luminance maps: point–point,
+//! point–beam and the forward-only estimate agree cell by cell on an edge-lit
+//! slab at two concentrations, and single scattering from a thin, index-
+//! matched, isotropic slab under a collimated beam matches its closed form.
+
+mod common;
+
+use common::*;
+use lightguide::tally::Unit;
+use lightguide::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT};
+
+fn edge_lit(sigma_s: f64, rays: u64) -> String {
+    format!(
+        r#"{{
+      "name": "edge-lit", "ambient": "vacuum",
+      "materials": {{ "n149": {{ "type": "constant", "n": 1.49 }} }},
+      "media": {{ "m": {{ "sigma_s": {sigma_s}, "sigma_a": 0.001, "phase": {{ "type": "hg", "g": 0.7 }} }} }},
+      "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }}, "material": "n149", "medium": "m" }} ],
+      "sources": [ {{ "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [4, 2], "estimator": "both", "forward_cone_deg": 15, "queries_per_cell": 16 }} ],
+      "simulation": {{ "rays": {rays}, "batches": 20, "seed": 12 }}
+    }}"#
+    )
+}
+
+#[test]
+fn point_beam_and_forward_only_maps_agree() {
+    for (sigma_s, rays) in [(0.03, 300_000u64), (0.3, 200_000)] {
+        let run = run_json(&edge_lit(sigma_s, rays), 0);
+        let l = &run.result.layout;
+        let s = &run.result.stats;
+        for c in 0..8 {
+            let get = |e: usize| s.get(l.map(0, e, Unit::W, c));
+            let (p, b, f) = (get(EST_POINT), get(EST_BEAM), get(EST_FORWARD));
+            for (name, x, y) in [
+                ("point vs beam", p, b),
+                ("beam vs forward", b, f),
+                ("point vs forward", p, f),
+            ] {
+                let tol = 4.0 * (x.std_err.powi(2) + y.std_err.powi(2)).sqrt();
+                assert!(
+                    (x.mean - y.mean).abs() <= tol,
+                    "σ_s {sigma_s}, cell {c}, {name}: {:?} vs {:?}",
+                    x,
+                    y
+                );
+            }
+            // The cells nearest the LED carry a clear signal (the test is not vacuous).
+            if c % 4 == 0 {
+                assert!(
+                    b.mean > 10.0 * b.std_err && f.mean > 5.0 * f.std_err,
+                    "cell {c} has signal: {b:?} {f:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn single_scattering_from_a_thin_isotropic_slab_matches_the_closed_form() {
+    // Collimated beam, irradiance E, down into a 1 mm index-matched slab with
+    // σ_s = 0.01, σ_a = 0.49 (albedo 0.02: multiple scattering ≲ 0.5 %). The
+    // radiance leaving the top face straight up is single backscattering:
+    // L = E p(π) σ_s (1 − e^(−2 σ_t d)) / (2 σ_t), p = 1/(4π).
+    let (ss, sa, d, radius) = (0.01f64, 0.49f64, 1.0f64, 30.0f64);
+    for estimator in ["point", "beam"] {
+        let json = format!(
+            r#"{{
+          "name": "thin", "ambient": "vacuum",
+          "media": {{ "m": {{ "sigma_s": {ss}, "sigma_a": {sa}, "phase": {{ "type": "isotropic" }} }} }},
+          "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 100, {d}] }}, "material": "vacuum", "medium": "m" }} ],
+          "sources": [ {{ "type": "beam", "name": "b", "position": [0, 0, 5], "direction": [0, 0, -1], "radius": {radius},
+                         "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+          "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [10, 10], "radius_mm": 2, "estimator": "{estimator}", "forward_cone_deg": 0, "queries_per_cell": 8 }} ],
+          "simulation": {{ "rays": 400000, "batches": 20, "seed": 3 }}
+        }}"#
+        );
+        let run = run_json(&json, 0);
+        let st = ss + sa;
+        let e_irr = 1.0 / (std::f64::consts::PI * radius * radius);
+        let exact =
+            e_irr / (4.0 * std::f64::consts::PI) * ss * (1.0 - (-2.0 * st * d).exp()) / (2.0 * st);
+        let est = if estimator == "point" {
+            EST_POINT
+        } else {
+            EST_BEAM
+        };
+        // The four central cells (10 mm, well inside the 30 mm beam), averaged.
+        let cells = [44, 45, 54, 55];
+        let (mut m, mut v) = (0.0, 0.0);
+        for c in cells {
+            let x = run
+                .result
+                .stats
+                .get(run.result.layout.map(0, est, Unit::W, c));
+            m += x.mean / 4.0;
+            v += x.std_err.powi(2) / 16.0;
+        }
+        let se = v.sqrt();
+        eprintln!(
+            "{estimator}: {m:.6e} ± {se:.2e} vs single scattering {exact:.6e} ({:+.2} %)",
+            100.0 * (m / exact - 1.0)
+        );
+        assert!(
+            (m - exact).abs() <= 4.0 * se + 0.01 * exact,
+            "{estimator}: {m} ± {se} vs {exact}"
+        );
+        assert!(
+            se < 0.01 * exact,
+            "the test must be sharp: SE {se} vs {exact}"
+        );
+    }
+}
