@@ -167,10 +167,15 @@ pub fn primary_estimator(g: &MapGeom) -> usize {
     }
 }
 
-/// σ_t·R below which `auto` picks point–beam (METHOD.md §3: the track-length
-/// estimator wins when spheres are optically thin; at large σ_t·R both are
-/// alike and point–point is cheaper).
-pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 1.0;
+/// σ_t·R below which `auto` picks point–beam. METHOD.md §3 expects the
+/// track-length estimator to win when spheres are optically thin; measured on
+/// the 100×60×4 mm edge-lit benchmark slab (R = 2.5 mm, 20×12 cells, 2 cores),
+/// it has 1.3–9× lower variance per forward ray at σ_t·R = 0.01–0.75 but costs
+/// 2–24× more time per ray (every long segment crosses hundreds of spheres),
+/// and the query-sampling floor is shared, so point–point reached a given
+/// error sooner at every σ_t·R measured (figures in the session note). Until
+/// the deposit is faster, `auto` therefore picks point–point everywhere.
+pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 0.0;
 
 /// What the forward pass needs of each luminance map, estimators resolved.
 pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
