@@ -112,3 +112,77 @@ fn single_scattering_from_a_thin_isotropic_slab_matches_the_closed_form() {
         );
     }
 }
+
+#[test]
+fn rayleigh_like_medium_colour_matches_the_forward_only_estimate() {
+    // σ_s ∝ λ⁻⁴ (blue scatters most) under a cool-white edge LED, Rayleigh
+    // phase matrix (Stokes traced): the map's chromaticity from the point–point
+    // estimator must equal the forward-only estimate's, with the backward
+    // throughput re-evaluated at each photon's wavelength.
+    let table: Vec<(f64, f64)> = (0..=8)
+        .map(|k| {
+            let l = 380.0 + 50.0 * k as f64;
+            (l, 0.05 * (550.0 / l).powi(4))
+        })
+        .collect();
+    let lams = table
+        .iter()
+        .map(|t| format!("{}", t.0))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let vals = table
+        .iter()
+        .map(|t| format!("{:.6}", t.1))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let json = format!(
+        r#"{{
+      "name": "blue", "ambient": "vacuum",
+      "materials": {{ "n149": {{ "type": "constant", "n": 1.49 }} }},
+      "media": {{ "m": {{ "sigma_s": {{ "lambda_nm": [{lams}], "per_mm": [{vals}] }}, "sigma_a": 0.001, "phase": {{ "type": "rayleigh" }} }} }},
+      "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [60, 40, 4] }}, "material": "n149", "medium": "m" }} ],
+      "sources": [ {{ "type": "led", "name": "edge", "position": [-30.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [40, 4],
+                     "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "white_led", "variant": "cool" }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [1, 1], "estimator": "point", "forward_cone_deg": 20, "queries_per_cell": 64 }} ],
+      "simulation": {{ "rays": 1000000, "batches": 20, "seed": 21 }}
+    }}"#
+    );
+    let run = run_json(&json, 0);
+    assert!(run.result.plan.polarized);
+    let l = &run.result.layout;
+    // Per-batch chromaticity of each estimator's single cell, from the batch
+    // means of X, Y, Z (ratio of means; SE by the delta method from the
+    // batch spreads, conservatively ignoring correlations).
+    let xy = |e: usize| {
+        let get = |u: Unit| run.result.stats.get(l.map(0, e, u, 0));
+        let (x, y, z) = (get(Unit::X), get(Unit::Lm), get(Unit::Z));
+        let s = x.mean + y.mean + z.mean;
+        let cx = x.mean / s;
+        let se = (x.std_err / s)
+            .hypot(cx * (x.std_err.powi(2) + y.std_err.powi(2) + z.std_err.powi(2)).sqrt() / s);
+        (cx, y.mean / s, se)
+    };
+    let (px, py, pse) = xy(EST_POINT);
+    let (fx, fy, fse) = xy(EST_FORWARD);
+    let source =
+        lightguide::spectral::colour::chromaticity(run.device.sources[0].spectrum.xyz_per_w())
+            .unwrap();
+    eprintln!(
+        "point ({px:.4}, {py:.4}) ± {pse:.4}, forward ({fx:.4}, {fy:.4}) ± {fse:.4}, source ({:.4}, {:.4})",
+        source.x, source.y
+    );
+    assert!(
+        (px - fx).abs() <= 4.0 * pse.hypot(fse) + 2e-3,
+        "x: {px} vs {fx}"
+    );
+    assert!(
+        (py - fy).abs() <= 4.0 * pse.hypot(fse) + 2e-3,
+        "y: {py} vs {fy}"
+    );
+    // And the scattered light is bluer than the source (the test can fail).
+    assert!(
+        px < source.x - 0.01,
+        "scattered light is bluer: {px} vs {}",
+        source.x
+    );
+}
