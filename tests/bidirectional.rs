@@ -143,8 +143,8 @@ fn rayleigh_like_medium_colour_matches_the_forward_only_estimate() {
       "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [60, 40, 4] }}, "material": "n149", "medium": "m" }} ],
       "sources": [ {{ "type": "led", "name": "edge", "position": [-30.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [40, 4],
                      "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "white_led", "variant": "cool" }}, "flux": {{ "w": 1 }} }} ],
-      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [1, 1], "estimator": "point", "forward_cone_deg": 20, "queries_per_cell": 64 }} ],
-      "simulation": {{ "rays": 1000000, "batches": 20, "seed": 21 }}
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [1, 1], "estimator": "point", "forward_cone_deg": 20, "queries_per_cell": 256 }} ],
+      "simulation": {{ "rays": 500000, "batches": 20, "seed": 21 }}
     }}"#
     );
     let run = run_json(&json, 0);
