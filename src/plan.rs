@@ -112,12 +112,12 @@ impl Plan {
         let luminance_maps: Vec<String> = crate::run::map_geometry(device, scene)
             .iter()
             .map(|g| {
-                let body = &scene.bodies[g.def.face.body];
-                let sigma = scene.regions[body.region as usize].medium.map(|k| {
-                    scene.media[k]
-                        .at(crate::transport::backward::LAMBDA_REF)
-                        .sigma_t
-                });
+                let sigma = match g.face_def() {
+                    Some(def) => scene.regions[scene.bodies[def.face.body].region as usize]
+                        .medium
+                        .map(|k| scene.media[k].at(crate::transport::backward::LAMBDA_REF).sigma_t),
+                    None => scene.media.iter().map(|m| m.at(crate::transport::backward::LAMBDA_REF).sigma_t).reduce(f64::max),
+                };
                 let est = match (g.point, g.beam) {
                     (true, true) => "point–point and point–beam",
                     (true, false) => "point–point",
@@ -125,17 +125,19 @@ impl Plan {
                     (false, false) => "none (no medium in the body)",
                 };
                 format!(
-                    "{} ({}×{} cells, {} queries/cell/batch, R = {} mm, σ_t·R = {}): {est}{}",
-                    g.def.name,
-                    g.def.cells[0],
-                    g.def.cells[1],
-                    g.def.queries_per_cell,
-                    g.def.radius_mm,
-                    sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.def.radius_mm)),
-                    g.cone.map_or(String::new(), |_| format!(
-                        ", forward-only within {}°",
-                        g.def.forward_cone_deg
-                    ))
+                    "{} {} ({}×{} {}, {} queries each per batch, R = {:.4} mm, σ_t·R = {}): {est}{}",
+                    if g.face_def().is_some() { "map" } else { "camera" },
+                    g.name,
+                    g.cells[0],
+                    g.cells[1],
+                    if g.face_def().is_some() { "cells" } else { "pixels" },
+                    g.queries,
+                    g.radius_mm,
+                    sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.radius_mm)),
+                    match (g.cone, g.face_def()) {
+                        (Some(_), Some(d)) => format!(", forward-only within {}°", d.forward_cone_deg),
+                        _ => String::new(),
+                    }
                 )
             })
             .collect();
@@ -171,10 +173,17 @@ impl std::fmt::Display for Plan {
         };
         writeln!(f, "run plan:")?;
         writeln!(f, "  forward pass      on")?;
-        writeln!(
-            f,
-            "  backward pass     skipped (no observer needs query points)"
-        )?;
+        if self.backward_pass {
+            writeln!(f, "  backward pass     on:")?;
+            for m in &self.luminance_maps {
+                writeln!(f, "                      {m}")?;
+            }
+        } else {
+            writeln!(
+                f,
+                "  backward pass     skipped (no observer needs query points)"
+            )?;
+        }
         if self.volume_transport.is_empty() {
             writeln!(f, "  volume transport  skipped (no media)")?;
         } else {

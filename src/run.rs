@@ -70,9 +70,7 @@ pub fn simulate(
             .iter()
             .map(|f| (f.len(), f.n_theta, f.analysers.len()))
             .collect(),
-        maps.iter()
-            .map(|g| g.def.cells[0] * g.def.cells[1])
-            .collect(),
+        maps.iter().map(|g| g.cells[0] * g.cells[1]).collect(),
     );
     let emitting_face = device
         .emitting_face
@@ -122,7 +120,7 @@ pub fn simulate(
         for (v, c) in results {
             for (m, g) in maps.iter().enumerate() {
                 let e = primary_estimator(g);
-                let cells = g.def.cells[0] * g.def.cells[1];
+                let cells = g.cells[0] * g.cells[1];
                 map_batches[m].push(
                     (0..cells)
                         .map(|k| v[layout.map(m, e, crate::tally::Unit::Lm, k)])
@@ -177,38 +175,51 @@ pub fn primary_estimator(g: &MapGeom) -> usize {
 /// the deposit is faster, `auto` therefore picks point–point everywhere.
 pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 0.0;
 
-/// What the forward pass needs of each luminance map, estimators resolved.
-pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
+fn estimators(
+    choice: crate::device::EstimatorChoice,
+    has_medium: bool,
+    sigma_t_r: f64,
+) -> (bool, bool) {
     use crate::device::EstimatorChoice;
-    device
+    match (has_medium, choice) {
+        (false, _) => (false, false),
+        (_, EstimatorChoice::Point) => (true, false),
+        (_, EstimatorChoice::Beam) => (false, true),
+        (_, EstimatorChoice::Both) => (true, true),
+        (_, EstimatorChoice::Auto) => {
+            let beam = sigma_t_r < AUTO_BEAM_BELOW_SIGMA_T_R;
+            (!beam, beam)
+        }
+    }
+}
+
+/// What the forward pass needs of each luminance map and camera, estimators resolved.
+pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
+    use crate::transport::backward::LAMBDA_REF;
+    use crate::transport::forward::View;
+    let mut out: Vec<MapGeom> = device
         .luminance_maps
         .iter()
         .map(|def| {
             let body = &scene.bodies[def.face.body];
             let medium = scene.regions[body.region as usize].medium;
-            let sigma_t_r = medium.map(|k| {
-                scene.media[k]
-                    .at(crate::transport::backward::LAMBDA_REF)
-                    .sigma_t
-                    * def.radius_mm
+            let sigma_t_r = medium.map_or(0.0, |k| {
+                scene.media[k].at(LAMBDA_REF).sigma_t * def.radius_mm
             });
-            let (point, beam) = match (medium, def.estimator) {
-                (None, _) => (false, false),
-                (_, EstimatorChoice::Point) => (true, false),
-                (_, EstimatorChoice::Beam) => (false, true),
-                (_, EstimatorChoice::Both) => (true, true),
-                (_, EstimatorChoice::Auto) => {
-                    let beam = sigma_t_r.unwrap_or(0.0) < AUTO_BEAM_BELOW_SIGMA_T_R;
-                    (!beam, beam)
-                }
-            };
+            let (point, beam) = estimators(def.estimator, medium.is_some(), sigma_t_r);
             let cone = (def.forward_cone_deg > 0.0).then(|| {
                 let c = def.forward_cone_deg.to_radians().cos();
                 (c, 2.0 * std::f64::consts::PI * (1.0 - c))
             });
             let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
             MapGeom {
-                def: def.clone(),
+                view: View::Face(def.clone()),
+                name: def.name.clone(),
+                cells: def.cells,
+                radius_mm: def.radius_mm,
+                queries: def.queries_per_cell,
+                surface_depth: def.surface_depth,
+                start_region: body.parent,
                 face: body.face_base + def.face.local as u32,
                 point,
                 beam,
@@ -216,5 +227,29 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 cell_area,
             }
         })
-        .collect()
+        .collect();
+    for cam in &device.cameras {
+        // A camera sees every medium; σ_t·R of the densest decides `auto`.
+        let sigma = scene
+            .media
+            .iter()
+            .map(|m| m.at(LAMBDA_REF).sigma_t)
+            .fold(0.0, f64::max);
+        let (point, beam) = estimators(cam.estimator, scene.has_media(), sigma * cam.radius_mm);
+        out.push(MapGeom {
+            view: View::Camera(cam.clone()),
+            name: cam.name.clone(),
+            cells: cam.resolution,
+            radius_mm: cam.radius_mm,
+            queries: cam.queries_per_pixel,
+            surface_depth: cam.surface_depth,
+            start_region: scene.region_of_point(cam.position),
+            face: u32::MAX,
+            point,
+            beam,
+            cone: None,
+            cell_area: 0.0,
+        });
+    }
+    out
 }

@@ -186,3 +186,46 @@ fn rayleigh_like_medium_colour_matches_the_forward_only_estimate() {
         source.x
     );
 }
+
+#[test]
+fn a_distant_camera_sees_the_luminance_the_face_map_measures() {
+    // A camera 500 mm above the slab looking straight down, 10×10 pixels of
+    // 5 mm at the face, next to a 5 mm luminance map of the same face: the
+    // central 2×2 pixels and cells cover the same 10 × 10 mm and view it
+    // within 0.6° of the normal, so their luminances agree within error.
+    let json = r#"{
+      "name": "cam", "ambient": "vacuum",
+      "materials": { "n149": { "type": "constant", "n": 1.49 } },
+      "media": { "m": { "sigma_s": 0.03, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
+      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 550 }, "flux": { "w": 1 } } ],
+      "observers": [
+        { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [20, 12], "estimator": "point", "forward_cone_deg": 0, "queries_per_cell": 16 },
+        { "type": "camera", "name": "above", "position": [0, 0, 502], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_deg": 5.7248,
+          "resolution": [10, 10], "radius_mm": 2.5, "queries_per_pixel": 16, "estimator": "point" }
+      ],
+      "simulation": { "rays": 300000, "batches": 20, "seed": 5 }
+    }"#;
+    let run = run_json(json, 0);
+    let l = &run.result.layout;
+    let s = &run.result.stats;
+    let avg = |m: usize, cells: &[usize]| {
+        let (mut v, mut e) = (0.0, 0.0);
+        for &c in cells {
+            let x = s.get(l.map(m, EST_POINT, Unit::W, c));
+            v += x.mean / cells.len() as f64;
+            e += x.std_err.powi(2) / (cells.len() * cells.len()) as f64;
+        }
+        (v, e.sqrt())
+    };
+    // Map cells (9, 5), (10, 5), (9, 6), (10, 6); camera pixels (4..5, 4..5).
+    let (map, map_se) = avg(0, &[5 * 20 + 9, 5 * 20 + 10, 6 * 20 + 9, 6 * 20 + 10]);
+    let (cam, cam_se) = avg(1, &[4 * 10 + 4, 4 * 10 + 5, 5 * 10 + 4, 5 * 10 + 5]);
+    eprintln!("map {map:.4e} ± {map_se:.1e}, camera {cam:.4e} ± {cam_se:.1e}");
+    assert!(
+        (map - cam).abs() <= 4.0 * map_se.hypot(cam_se) + 0.01 * map,
+        "map {map} ± {map_se} vs camera {cam} ± {cam_se}"
+    );
+    assert!(cam > 20.0 * cam_se);
+}

@@ -122,6 +122,23 @@ pub struct LuminanceMapDef {
     pub surface_depth: u32,
 }
 
+/// A perspective pinhole camera: pixel (i, j) (j = 0 at the top) looks along
+/// forward + (2(i+½)/w − 1)·tan(fov/2)·aspect·right + (1 − 2(j+½)/h)·tan(fov/2)·up.
+#[derive(Clone, Debug)]
+pub struct CameraDef {
+    pub name: String,
+    pub position: DVec3,
+    pub forward: DVec3,
+    pub right: DVec3,
+    pub up: DVec3,
+    pub tan_half_fov: f64,
+    pub resolution: [usize; 2],
+    pub radius_mm: f64,
+    pub queries_per_pixel: u32,
+    pub estimator: EstimatorChoice,
+    pub surface_depth: u32,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FaceRef {
     pub body: usize,
@@ -139,6 +156,7 @@ pub struct Device {
     pub sources: Vec<Source>,
     pub far_fields: Vec<FarFieldDef>,
     pub luminance_maps: Vec<LuminanceMapDef>,
+    pub cameras: Vec<CameraDef>,
     pub emitting_face: Option<FaceRef>,
     pub simulation: Simulation,
 }

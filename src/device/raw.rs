@@ -318,6 +318,26 @@ pub struct RawStokes {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawObserver {
+    /// A perspective pinhole camera rendering the device (bidirectional estimators).
+    Camera {
+        name: String,
+        position: Vec3,
+        look_at: Vec3,
+        #[serde(default)]
+        up: Option<Vec3>,
+        /// Vertical field of view, degrees.
+        fov_deg: f64,
+        /// Width and height in pixels.
+        resolution: [u32; 2],
+        #[serde(default)]
+        radius_mm: Option<f64>,
+        #[serde(default)]
+        queries_per_pixel: Option<u32>,
+        #[serde(default)]
+        estimator: Option<String>,
+        #[serde(default)]
+        surface_depth: Option<u32>,
+    },
     /// Luminance of a box face seen from a direction, on a grid of cells
     /// (the bidirectional estimators, METHOD.md §3).
     LuminanceMap {

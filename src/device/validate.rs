@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
-use crate::device::{EstimatorChoice, LuminanceMapDef, PolarizationMode};
+use crate::device::{CameraDef, EstimatorChoice, LuminanceMapDef, PolarizationMode};
 
 use super::raw::*;
 use super::{
@@ -346,9 +346,93 @@ impl Ctx {
         let mut seen = HashSet::new();
         let mut far_fields = Vec::new();
         let mut luminance_maps = Vec::new();
+        let mut cameras = Vec::new();
         for (i, o) in raw.observers.iter().enumerate() {
             let path = format!("observers[{i}]");
             match o {
+                RawObserver::Camera {
+                    name,
+                    position,
+                    look_at,
+                    up,
+                    fov_deg,
+                    resolution,
+                    radius_mm,
+                    queries_per_pixel,
+                    estimator,
+                    surface_depth,
+                } => {
+                    if !seen.insert(name.clone()) || name.is_empty() {
+                        return self.err(
+                            format!("{path}.name"),
+                            format!("observer names must be unique and non-empty: {name:?}"),
+                        );
+                    }
+                    let position = self.vec3(&format!("{path}.position"), *position)?;
+                    let target = self.vec3(&format!("{path}.look_at"), *look_at)?;
+                    let dist = (target - position).length();
+                    if !(dist > 0.0) {
+                        return self.err(format!("{path}.look_at"), "must differ from position");
+                    }
+                    let forward = (target - position) / dist;
+                    let up = match up {
+                        Some(u) => self.unit(&format!("{path}.up"), *u)?,
+                        None => {
+                            if forward.z.abs() < 0.9 {
+                                DVec3::Z
+                            } else {
+                                DVec3::Y
+                            }
+                        }
+                    };
+                    let right = forward.cross(up);
+                    if right.length() < 1e-6 {
+                        return self.err(
+                            format!("{path}.up"),
+                            "must not be parallel to the viewing direction",
+                        );
+                    }
+                    let right = right.normalize();
+                    let up = right.cross(forward);
+                    if !(fov_deg.is_finite() && *fov_deg > 0.1 && *fov_deg < 170.0) {
+                        return self
+                            .err(format!("{path}.fov_deg"), "must lie in (0.1, 170) degrees");
+                    }
+                    let res = [resolution[0] as usize, resolution[1] as usize];
+                    if res[0] == 0 || res[1] == 0 || res[0] * res[1] > 4_000_000 {
+                        return self.err(format!("{path}.resolution"), "need 1..4e6 pixels in all");
+                    }
+                    let tan_half_fov = (0.5 * fov_deg.to_radians()).tan();
+                    // Default radius: two pixel footprints at the look-at distance.
+                    let radius_mm = match radius_mm {
+                        Some(r) => self.positive(&format!("{path}.radius_mm"), *r)?,
+                        None => 2.0 * 2.0 * dist * tan_half_fov / res[1] as f64,
+                    };
+                    let queries_per_pixel = queries_per_pixel.unwrap_or(1);
+                    if !(1..=10_000).contains(&queries_per_pixel) {
+                        return self
+                            .err(format!("{path}.queries_per_pixel"), "must lie in 1..10000");
+                    }
+                    let estimator =
+                        self.estimator_choice(&format!("{path}.estimator"), estimator.as_deref())?;
+                    let surface_depth = surface_depth.unwrap_or(2);
+                    if surface_depth > 16 {
+                        return self.err(format!("{path}.surface_depth"), "must be ≤ 16");
+                    }
+                    cameras.push(CameraDef {
+                        name: name.clone(),
+                        position,
+                        forward,
+                        right,
+                        up,
+                        tan_half_fov,
+                        resolution: res,
+                        radius_mm,
+                        queries_per_pixel,
+                        estimator,
+                        surface_depth,
+                    });
+                }
                 RawObserver::LuminanceMap {
                     name,
                     face,
@@ -580,8 +664,24 @@ impl Ctx {
             sources,
             far_fields,
             luminance_maps,
+            cameras,
             emitting_face,
             simulation,
+        })
+    }
+
+    fn estimator_choice(&self, path: &str, e: Option<&str>) -> R<EstimatorChoice> {
+        Ok(match e {
+            None | Some("auto") => EstimatorChoice::Auto,
+            Some("point") => EstimatorChoice::Point,
+            Some("beam") => EstimatorChoice::Beam,
+            Some("both") => EstimatorChoice::Both,
+            Some(o) => {
+                return self.err(
+                    path,
+                    format!("unknown estimator {o:?}; valid: auto, point, beam, both"),
+                );
+            }
         })
     }
 

@@ -30,23 +30,25 @@ fn estimators(g: &MapGeom) -> Vec<(usize, &'static str)> {
 
 /// Cell centre in world mm.
 fn centre(g: &MapGeom, cell: usize) -> glam::DVec3 {
-    let [nu, nv] = g.def.cells;
+    let Some(def) = g.face_def() else {
+        return glam::DVec3::ZERO;
+    };
+    let [nu, nv] = g.cells;
     let (i, j) = (cell % nu, cell / nu);
-    g.def.origin
-        + g.def.u * ((i as f64 + 0.5) / nu as f64)
-        + g.def.v * ((j as f64 + 0.5) / nv as f64)
+    def.origin + def.u * ((i as f64 + 0.5) / nu as f64) + def.v * ((j as f64 + 0.5) / nv as f64)
 }
 
 pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
+    let view = g.face_def().map_or(glam::DVec3::ZERO, |d| d.view);
     let mut out = format!(
         "# luminance map {:?} of face {} seen along ({}, {}, {}); cells {}x{}; luminance cd/m2, radiance W/(m2 sr), std_err over {} batches; estimators: {}\n",
-        g.def.name,
+        g.name,
         r.maps[m].face,
-        g.def.view.x,
-        g.def.view.y,
-        g.def.view.z,
-        g.def.cells[0],
-        g.def.cells[1],
+        view.x,
+        view.y,
+        view.z,
+        g.cells[0],
+        g.cells[1],
         r.batches,
         estimators(g).iter().map(|e| e.1).collect::<Vec<_>>().join(", ")
     )
@@ -72,12 +74,12 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
             }
         }
         w.write_record(&head).map_err(e)?;
-        let cells = g.def.cells[0] * g.def.cells[1];
+        let cells = g.cells[0] * g.cells[1];
         for c in 0..cells {
             let p = centre(g, c);
             let mut row = vec![
-                format!("{}", c % g.def.cells[0]),
-                format!("{}", c / g.def.cells[0]),
+                format!("{}", c % g.cells[0]),
+                format!("{}", c / g.cells[0]),
                 format!("{:.4}", p.x),
                 format!("{:.4}", p.y),
                 format!("{:.4}", p.z),
@@ -129,7 +131,7 @@ fn figures(map: &[f64], nu: usize, nv: usize) -> [f64; 5] {
 /// Uniformity figures with jackknife standard errors over the batches.
 pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Value {
     let batches = &r.map_batches[m];
-    let (nu, nv) = (g.def.cells[0], g.def.cells[1]);
+    let (nu, nv) = (g.cells[0], g.cells[1]);
     let b = batches.len();
     let cells = nu * nv;
     let mut total = vec![0.0; cells];
@@ -185,28 +187,28 @@ fn ramp(t: f64) -> RGBColor {
 }
 
 pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
+    let Some(def) = g.face_def() else {
+        return Err(Error::Output("luminance plot: not a face map".into()));
+    };
     ensure_font();
     let (w, h) = (1000u32, 640u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     let e = |x: String| Error::Output(format!("luminance plot: {x}"));
     let est = primary_estimator(g);
-    let (nu, nv) = (g.def.cells[0], g.def.cells[1]);
+    let (nu, nv) = (g.cells[0], g.cells[1]);
     let vals: Vec<f64> = (0..nu * nv)
         .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean * PER_MM2_TO_PER_M2)
         .collect();
     let vmax = vals.iter().copied().fold(0.0, f64::max).max(1e-300);
-    let (lu, lv) = (g.def.u.length(), g.def.v.length());
-    let (ou, ov) = (
-        g.def.origin.dot(g.def.u / lu),
-        g.def.origin.dot(g.def.v / lv),
-    );
+    let (lu, lv) = (def.u.length(), def.v.length());
+    let (ou, ov) = (def.origin.dot(def.u / lu), def.origin.dot(def.v / lv));
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (left, right) = root.split_horizontally(w - 140);
         let mut chart = ChartBuilder::on(&left)
             .caption(
-                format!("{device_name}: luminance of {} (cd/m²)", g.def.name),
+                format!("{device_name}: luminance of {} (cd/m²)", g.name),
                 ("sans-serif", 20),
             )
             .margin(15)
@@ -266,20 +268,21 @@ pub fn summary(r: &RunResult) -> Vec<Value> {
     r.maps
         .iter()
         .enumerate()
+        .filter(|(_, g)| g.face_def().is_some())
         .map(|(m, g)| {
-            let cells = g.def.cells[0] * g.def.cells[1];
+            let cells = g.cells[0] * g.cells[1];
             let mean_of = |est: usize| -> Value {
                 // The map average and its SE (cells share batches: average per batch first).
                 let means: Vec<f64> = (0..cells).map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean).collect();
                 json!(means.iter().sum::<f64>() / cells as f64 * PER_MM2_TO_PER_M2)
             };
             json!({
-                "name": g.def.name,
-                "file": format!("luminance-{}.csv", g.def.name),
-                "image": format!("luminance-{}.png", g.def.name),
-                "cells": g.def.cells,
-                "radius_mm": g.def.radius_mm,
-                "queries_per_cell_per_batch": g.def.queries_per_cell,
+                "name": g.name,
+                "file": format!("luminance-{}.csv", g.name),
+                "image": format!("luminance-{}.png", g.name),
+                "cells": g.cells,
+                "radius_mm": g.radius_mm,
+                "queries_per_cell_per_batch": g.queries,
                 "estimators": estimators(g).iter().map(|e| e.1).collect::<Vec<_>>(),
                 "map_mean_cd_m2": estimators(g).iter().map(|&(est, name)| (name.to_string(), mean_of(est))).collect::<serde_json::Map<_, _>>(),
                 "uniformity": uniformity(g, r, m),

@@ -2,6 +2,7 @@
 //! file is written to a temporary name and renamed when complete, and only
 //! after the run has finished, so a failed run never leaves partial output.
 
+pub mod camera;
 pub mod files;
 pub mod goniometric;
 pub mod luminance;
@@ -83,14 +84,20 @@ pub fn write_all(
         ));
     }
     for (m, g) in result.maps.iter().enumerate() {
-        outputs.push((
-            format!("luminance-{}.csv", g.def.name),
-            luminance::csv(g, result, m)?,
-        ));
-        outputs.push((
-            format!("luminance-{}.png", g.def.name),
-            luminance::png(&device.name, g, result, m)?,
-        ));
+        if g.face_def().is_some() {
+            outputs.push((
+                format!("luminance-{}.csv", g.name),
+                luminance::csv(g, result, m)?,
+            ));
+            outputs.push((
+                format!("luminance-{}.png", g.name),
+                luminance::png(&device.name, g, result, m)?,
+            ));
+        } else {
+            let img = camera::Image::from_run(g, result, m);
+            outputs.push((format!("camera-{}.png", g.name), camera::png(&img)?));
+            outputs.push((format!("camera-{}.exr", g.name), camera::exr(&img)?));
+        }
     }
     files::write_files_atomically(dir, &outputs)?;
     Ok(outputs.into_iter().map(|(n, _)| n).collect())

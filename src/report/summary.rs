@@ -142,6 +142,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
         },
         "far_field": far,
         "luminance_maps": crate::report::luminance::summary(r),
+        "cameras": crate::report::camera::summary(r),
         "colour": {
             "emitted": colour(r, l.emitted(Unit::W), l.emitted_xy()),
             "emitting_face": match r.emitting_face {

@@ -20,12 +20,13 @@
 
 use glam::DVec3;
 
-use crate::device::LuminanceMapDef;
+use crate::device::{CameraDef, LuminanceMapDef};
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
 use crate::tally::visibility::{BETA_NODES, QueryPoint, beta_lambda, sphere_volume_in_box};
+use crate::transport::forward::{MapGeom, View};
 
 /// The wavelength at which backward branch choices and forced-collision
 /// densities are made (the peak of V(λ)).
@@ -78,17 +79,53 @@ fn interface(
     }
 }
 
-/// Query points of one luminance map for one batch.
-pub fn trace_queries(scene: &Scene, def: &LuminanceMapDef, rng: &mut Rng) -> Vec<QueryPoint> {
+/// Query points of one luminance map or camera for one batch.
+pub fn trace_queries(scene: &Scene, g: &MapGeom, rng: &mut Rng) -> Vec<QueryPoint> {
+    match &g.view {
+        View::Face(def) => trace_face(scene, g, def, rng),
+        View::Camera(cam) => trace_camera(scene, g, cam, rng),
+    }
+}
+
+/// Pinhole rays through each pixel (jittered); a query's weight is radiance
+/// along the pixel ray, so the image is in the same units as a face map.
+fn trace_camera(scene: &Scene, g: &MapGeom, cam: &CameraDef, rng: &mut Rng) -> Vec<QueryPoint> {
+    let mut out = Vec::new();
+    let [w, h] = cam.resolution;
+    let aspect = w as f64 / h as f64;
+    let w_q = 1.0 / g.queries as f64;
+    for j in 0..h {
+        for i in 0..w {
+            let cell = (j * w + i) as u32;
+            for _ in 0..g.queries {
+                let sx =
+                    (2.0 * (i as f64 + rng.uniform()) / w as f64 - 1.0) * cam.tan_half_fov * aspect;
+                let sy = (1.0 - 2.0 * (j as f64 + rng.uniform()) / h as f64) * cam.tan_half_fov;
+                let d = (cam.forward + sx * cam.right + sy * cam.up).normalize();
+                let mut path = Path {
+                    pos: cam.position,
+                    d,
+                    region: g.start_region,
+                    beta: [w_q; BETA_NODES],
+                    skip: Skip::NONE,
+                };
+                follow(scene, g, &mut path, cell, rng, &mut out);
+            }
+        }
+    }
+    out
+}
+
+fn trace_face(scene: &Scene, g: &MapGeom, def: &LuminanceMapDef, rng: &mut Rng) -> Vec<QueryPoint> {
     let body_index = def.face.body as u32;
     let body = &scene.bodies[def.face.body];
     let mut out = Vec::new();
-    let w_q = 1.0 / def.queries_per_cell as f64;
+    let w_q = 1.0 / g.queries as f64;
     let [nu, nv] = def.cells;
     for j in 0..nv {
         for i in 0..nu {
             let cell = (j * nu + i) as u32;
-            for _ in 0..def.queries_per_cell {
+            for _ in 0..g.queries {
                 let x0 = def.origin
                     + def.u * ((i as f64 + rng.uniform()) / nu as f64)
                     + def.v * ((j as f64 + rng.uniform()) / nv as f64);
@@ -111,7 +148,7 @@ pub fn trace_queries(scene: &Scene, def: &LuminanceMapDef, rng: &mut Rng) -> Vec
                         prim: u32::MAX,
                     };
                 }
-                follow(scene, def, &mut path, cell, rng, &mut out);
+                follow(scene, g, &mut path, cell, rng, &mut out);
             }
         }
     }
@@ -120,7 +157,7 @@ pub fn trace_queries(scene: &Scene, def: &LuminanceMapDef, rng: &mut Rng) -> Vec
 
 fn follow(
     scene: &Scene,
-    def: &LuminanceMapDef,
+    g: &MapGeom,
     path: &mut Path,
     cell: u32,
     rng: &mut Rng,
@@ -130,7 +167,7 @@ fn follow(
     for _ in 0..MAX_EVENTS {
         // Russian roulette on a faint path (unbiased).
         let b_max = path.beta.iter().copied().fold(0.0, f64::max);
-        if b_max < 1e-3 / def.queries_per_cell as f64 {
+        if b_max < 1e-3 / g.queries as f64 {
             if rng.uniform() < 0.5 {
                 return;
             }
@@ -158,8 +195,8 @@ fn follow(
                 }
                 let body = &scene.bodies[(path.region - 1) as usize];
                 let volume = match &body.shape {
-                    BodyShape::Box(bx) => sphere_volume_in_box(pos, def.radius_mm, bx.min, bx.max),
-                    BodyShape::Mesh(_) => 4.0 / 3.0 * std::f64::consts::PI * def.radius_mm.powi(3),
+                    BodyShape::Box(bx) => sphere_volume_in_box(pos, g.radius_mm, bx.min, bx.max),
+                    BodyShape::Mesh(_) => 4.0 / 3.0 * std::f64::consts::PI * g.radius_mm.powi(3),
                 };
                 out.push(QueryPoint {
                     pos,
@@ -202,7 +239,7 @@ fn follow(
                 }
             }
             Finish::Lambertian { reflectance } => {
-                if surface_bounces >= def.surface_depth {
+                if surface_bounces >= g.surface_depth {
                     return;
                 }
                 surface_bounces += 1;

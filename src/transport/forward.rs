@@ -13,7 +13,7 @@ use glam::DVec3;
 
 use super::polarization::{PolState, Scalar};
 use crate::device::AbsorptionMode;
-use crate::device::LuminanceMapDef;
+use crate::device::{CameraDef, LuminanceMapDef};
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::polarization::Stokes;
@@ -63,14 +63,39 @@ pub struct Forward<'a> {
 /// What the forward pass needs of a luminance map.
 #[derive(Clone, Debug)]
 pub struct MapGeom {
-    pub def: LuminanceMapDef,
-    /// Global id of the map's face.
+    pub view: View,
+    pub name: String,
+    /// Cells (a face map) or pixels (a camera), first count fastest.
+    pub cells: [usize; 2],
+    pub radius_mm: f64,
+    /// Backward rays per cell per batch.
+    pub queries: u32,
+    pub surface_depth: u32,
+    /// Region the backward rays start in (the camera's; a face map's outside).
+    pub start_region: u32,
+    /// Global id of the map's face (u32::MAX for a camera).
     pub face: u32,
     pub point: bool,
     pub beam: bool,
     /// cos of the forward-only cone half-angle (None: off) and its solid angle.
     pub cone: Option<(f64, f64)>,
     pub cell_area: f64,
+}
+
+/// What a map looks at.
+#[derive(Clone, Debug)]
+pub enum View {
+    Face(LuminanceMapDef),
+    Camera(CameraDef),
+}
+
+impl MapGeom {
+    pub fn face_def(&self) -> Option<&LuminanceMapDef> {
+        match &self.view {
+            View::Face(d) => Some(d),
+            View::Camera(_) => None,
+        }
+    }
 }
 
 /// Estimator block indices in the layout (tally/layout.rs `map`).
@@ -155,8 +180,8 @@ impl<'a> Forward<'a> {
             .map(|(m, g)| {
                 let mut r = Rng::stream(seed, 1 + m as u64, batch);
                 VisibilityMap::new(
-                    super::backward::trace_queries(self.scene, &g.def, &mut r),
-                    g.def.radius_mm,
+                    super::backward::trace_queries(self.scene, g, &mut r),
+                    g.radius_mm,
                 )
             })
             .collect();
@@ -314,17 +339,19 @@ impl<'a> Forward<'a> {
                     t.add(iw, st, w);
                     // Forward-only luminance: escapes through a map's face within its cone.
                     for (mi, g) in self.maps.iter().enumerate() {
-                        if let (Some((cos_cone, omega)), Some(f)) = (g.cone, last_face) {
-                            if f == g.face && dir.dot(g.def.view) >= cos_cone {
-                                let rel = pos - g.def.origin;
-                                let a = rel.dot(g.def.u) / g.def.u.length_squared();
-                                let b = rel.dot(g.def.v) / g.def.v.length_squared();
-                                let [nu, nv] = g.def.cells;
+                        if let (Some((cos_cone, omega)), Some(f), Some(def)) =
+                            (g.cone, last_face, g.face_def())
+                        {
+                            if f == g.face && dir.dot(def.view) >= cos_cone {
+                                let rel = pos - def.origin;
+                                let a = rel.dot(def.u) / def.u.length_squared();
+                                let b = rel.dot(def.v) / def.v.length_squared();
+                                let [nu, nv] = g.cells;
                                 let (i, j) = ((a * nu as f64).floor(), (b * nv as f64).floor());
                                 if i >= 0.0 && j >= 0.0 && (i as usize) < nu && (j as usize) < nv {
                                     let cell = j as usize * nu + i as usize;
                                     // L = dΦ / (dA cosθ dω).
-                                    let c = w / (dir.dot(g.def.normal) * g.cell_area * omega);
+                                    let c = w / (dir.dot(def.normal) * g.cell_area * omega);
                                     t.add(
                                         l.map(mi, EST_FORWARD, Unit::W, cell),
                                         l.map_cells[mi],
