@@ -297,8 +297,11 @@ impl Ctx {
                             format!("no medium named {m:?}; known: {}", names(&medium_names)),
                         );
                     };
-                    if !transmissive {
-                        return self.err(format!("{path}.medium"), "an opaque body (no fresnel face) cannot hold a medium: no light enters it");
+                    if !transmissive && b.material.is_none() {
+                        return self.err(
+                            format!("{path}.medium"),
+                            "an opaque body (no fresnel face) holds a medium only as an enclosure (a room): give it a material for its interior, and put the sources or cameras inside",
+                        );
                     }
                     Some(k)
                 }
