@@ -142,7 +142,7 @@ impl Plan {
             })
             .collect();
         if !luminance_maps.is_empty() {
-            notes.push("luminance maps: one fixed radius per run (no progressive shrinking yet): the maps are blurred over R; Lambertian surfaces are seen through backward bounces (surface_depth), not by estimator (2)".into());
+            notes.push("luminance maps and cameras: one fixed radius per run (no progressive shrinking yet), so images are smoothed over R".into());
         }
         Plan {
             forward_pass: true,

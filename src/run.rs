@@ -182,7 +182,8 @@ fn estimators(
 ) -> (bool, bool) {
     use crate::device::EstimatorChoice;
     match (has_medium, choice) {
-        (false, _) => (false, false),
+        // No medium: only diffuse surfaces are seen, scored in the point block.
+        (false, _) => (true, false),
         (_, EstimatorChoice::Point) => (true, false),
         (_, EstimatorChoice::Beam) => (false, true),
         (_, EstimatorChoice::Both) => (true, true),

@@ -229,3 +229,42 @@ fn a_distant_camera_sees_the_luminance_the_face_map_measures() {
     );
     assert!(cam > 20.0 * cam_se);
 }
+
+#[test]
+fn a_lambertian_plate_under_a_collimated_beam_has_luminance_rho_e_over_pi() {
+    // Surface estimator (eq. 2): no medium at all; a white plate (ρ = 0.8)
+    // lit at normal incidence with irradiance E looks the same from every
+    // direction: L = ρ E / π, from the normal and from 45°.
+    let (rho, radius) = (0.8f64, 40.0f64);
+    for view in ["[0, 0, 1]", "[0.7071068, 0, 0.7071068]"] {
+        let json = format!(
+            r#"{{
+          "name": "plate", "ambient": "vacuum",
+          "bodies": [ {{ "name": "plate", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 100, 2] }}, "finish": {{ "type": "lambertian", "reflectance": {rho} }} }} ],
+          "sources": [ {{ "type": "beam", "name": "b", "position": [0, 0, 10], "direction": [0, 0, -1], "radius": {radius},
+                         "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+          "observers": [ {{ "type": "luminance_map", "name": "top", "face": "plate.+z", "view": {view}, "cells": [10, 10], "radius_mm": 3, "forward_cone_deg": 0, "queries_per_cell": 8 }} ],
+          "simulation": {{ "rays": 400000, "batches": 20, "seed": 9 }}
+        }}"#
+        );
+        let run = run_json(&json, 0);
+        let e_irr = 1.0 / (std::f64::consts::PI * radius * radius);
+        let exact = rho * e_irr / std::f64::consts::PI;
+        let (mut m, mut v) = (0.0, 0.0);
+        for c in [44, 45, 54, 55] {
+            let x = run
+                .result
+                .stats
+                .get(run.result.layout.map(0, EST_POINT, Unit::W, c));
+            m += x.mean / 4.0;
+            v += x.std_err.powi(2) / 16.0;
+        }
+        let se = v.sqrt();
+        eprintln!("view {view}: {m:.5e} ± {se:.1e} vs ρE/π = {exact:.5e}");
+        assert!(
+            (m - exact).abs() <= 4.0 * se + 1e-3 * exact,
+            "view {view}: {m} ± {se} vs {exact}"
+        );
+        assert!(se < 0.02 * exact);
+    }
+}

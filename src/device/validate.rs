@@ -418,7 +418,7 @@ impl Ctx {
                     }
                     let estimator =
                         self.estimator_choice(&format!("{path}.estimator"), estimator.as_deref())?;
-                    let surface_depth = surface_depth.unwrap_or(2);
+                    let surface_depth = surface_depth.unwrap_or(0);
                     if surface_depth > 16 {
                         return self.err(format!("{path}.surface_depth"), "must be ≤ 16");
                     }
@@ -523,7 +523,7 @@ impl Ctx {
                             "must lie in 0..60 degrees",
                         );
                     }
-                    let surface_depth = surface_depth.unwrap_or(2);
+                    let surface_depth = surface_depth.unwrap_or(0);
                     if surface_depth > 16 {
                         return self.err(format!("{path}.surface_depth"), "must be ≤ 16");
                     }

@@ -97,49 +97,112 @@ pub fn sphere_volume_in_box(c: DVec3, r: f64, min: DVec3, max: DVec3) -> f64 {
     vol * (z1 - z0).max(0.0) / n as f64
 }
 
+/// A query on a diffuse (Lambertian) surface, METHOD.md eq. 2: the radiance
+/// leaving it toward the observer is Σ_j (ρ/π) Φ_j / (π R²) over the forward
+/// rays arriving on the same face and side within R of it. `beta` already
+/// holds β ρ/(π · π R²).
+#[derive(Clone, Debug)]
+pub struct SurfaceQuery {
+    pub pos: DVec3,
+    pub cell: u32,
+    /// Global face id.
+    pub face: u32,
+    /// Unit normal on the observer's side of the surface.
+    pub n_facing: DVec3,
+    pub beta: [f64; BETA_NODES],
+}
+
+impl SurfaceQuery {
+    #[inline]
+    pub fn beta_at(&self, lambda_nm: f64) -> f64 {
+        let x = ((lambda_nm - BETA_LAMBDA0) / BETA_STEP).clamp(0.0, (BETA_NODES - 1) as f64);
+        let i = (x.floor() as usize).min(BETA_NODES - 2);
+        let f = x - i as f64;
+        self.beta[i] + (self.beta[i + 1] - self.beta[i]) * f
+    }
+}
+
 pub struct VisibilityMap {
     pub queries: Vec<QueryPoint>,
+    pub surface: Vec<SurfaceQuery>,
     pub radius: f64,
     center: DVec3,
     bvh: Bvh2,
+    surface_bvh: Bvh2,
+}
+
+fn sphere_bvh(points: impl Iterator<Item = DVec3>, center: DVec3, pad: f64) -> Bvh2 {
+    let aabbs: Vec<Aabb> = points
+        .map(|p| {
+            let c = (p - center).as_vec3a();
+            Aabb::new(c - Vec3A::splat(pad as f32), c + Vec3A::splat(pad as f32))
+        })
+        .collect();
+    if aabbs.is_empty() {
+        Bvh2::default()
+    } else {
+        build_bvh2(
+            &aabbs,
+            BvhBuildParams::fast_build(),
+            &mut Duration::default(),
+        )
+    }
 }
 
 impl VisibilityMap {
-    pub fn new(queries: Vec<QueryPoint>, radius: f64) -> VisibilityMap {
+    pub fn new(queries: Vec<QueryPoint>, surface: Vec<SurfaceQuery>, radius: f64) -> VisibilityMap {
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for q in &queries {
-            lo = lo.min(q.pos);
-            hi = hi.max(q.pos);
-        }
-        let center = if queries.is_empty() {
-            DVec3::ZERO
-        } else {
-            0.5 * (lo + hi)
-        };
-        let pad = radius * (1.0 + 1e-4) + 1e-6 * (hi - lo).max_element().max(radius);
-        let aabbs: Vec<Aabb> = queries
+        for p in queries
             .iter()
-            .map(|q| {
-                let c = (q.pos - center).as_vec3a();
-                Aabb::new(c - Vec3A::splat(pad as f32), c + Vec3A::splat(pad as f32))
-            })
-            .collect();
-        let bvh = if aabbs.is_empty() {
-            Bvh2::default()
+            .map(|q| q.pos)
+            .chain(surface.iter().map(|q| q.pos))
+        {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        let center = if lo.x.is_finite() {
+            0.5 * (lo + hi)
         } else {
-            build_bvh2(
-                &aabbs,
-                BvhBuildParams::fast_build(),
-                &mut Duration::default(),
-            )
+            DVec3::ZERO
         };
+        let extent = if lo.x.is_finite() {
+            (hi - lo).max_element()
+        } else {
+            0.0
+        };
+        let pad = radius * (1.0 + 1e-4) + 1e-6 * extent.max(radius);
+        let bvh = sphere_bvh(queries.iter().map(|q| q.pos), center, pad);
+        let surface_bvh = sphere_bvh(surface.iter().map(|q| q.pos), center, pad);
         VisibilityMap {
             queries,
+            surface,
             radius,
             center,
             bvh,
+            surface_bvh,
         }
+    }
+
+    /// Calls `f(query)` for every surface query of `face` within R of x whose
+    /// side the forward ray (direction d) arrives from.
+    #[inline]
+    pub fn for_surface(&self, x: DVec3, face: u32, d: DVec3, mut f: impl FnMut(&SurfaceQuery)) {
+        if self.surface.is_empty() {
+            return;
+        }
+        let r2 = self.radius * self.radius;
+        let p = (x - self.center).as_vec3a();
+        self.surface_bvh.point_traverse(p, |bvh, node| {
+            let n = &bvh.nodes[node as usize];
+            for i in n.first_index..n.first_index + n.prim_count {
+                let q = &self.surface[bvh.primitive_indices[i as usize] as usize];
+                if q.face == face && d.dot(q.n_facing) < 0.0 && (q.pos - x).length_squared() < r2 {
+                    f(q);
+                }
+            }
+            true
+        });
     }
 
     /// Bytes of state per query point (for the memory bound).
@@ -226,7 +289,11 @@ mod tests {
 
     #[test]
     fn chords_and_points_are_exact() {
-        let m = VisibilityMap::new(vec![q(DVec3::ZERO), q(DVec3::new(10.0, 0.0, 0.0))], 1.0);
+        let m = VisibilityMap::new(
+            vec![q(DVec3::ZERO), q(DVec3::new(10.0, 0.0, 0.0))],
+            vec![],
+            1.0,
+        );
         let mut got = Vec::new();
         m.for_segment(DVec3::new(-5.0, 0.5, 0.0), DVec3::X, 20.0, 1, |q, l| {
             got.push((q.pos.x, l))

@@ -13,8 +13,9 @@
 //!   because L = ∫_0^s e^(−σ_t t) σ_s ∫p L dω dt + e^(−σ_t s) L_beyond;
 //!   the ray then continues with β ×= e^(−σ_t(λ) s) (diffuse depth 0:
 //!   every medium segment yields one query, none scatters);
-//! - mirrors reflect (β ×= ρ); Lambertian surfaces continue the ray into
-//!   their cosine lobe (β ×= ρ) up to `surface_depth` times; absorbers end it.
+//! - mirrors reflect (β ×= ρ); a Lambertian surface continues the ray into
+//!   its cosine lobe (β ×= ρ) `surface_depth` times (default 0), then leaves
+//!   a surface query (eq. 2, β ρ/(π · πR²)) and ends the ray; absorbers end it.
 //! Each query also carries 1/(queries per cell), so a cell's deposits average
 //! its queries.
 
@@ -24,8 +25,10 @@ use crate::device::{CameraDef, LuminanceMapDef};
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
-use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
-use crate::tally::visibility::{BETA_NODES, QueryPoint, beta_lambda, sphere_volume_in_box};
+use crate::scene::{AMBIENT, BodyShape, Hit, Scene, Skip};
+use crate::tally::visibility::{
+    BETA_NODES, QueryPoint, SurfaceQuery, beta_lambda, sphere_volume_in_box,
+};
 use crate::transport::forward::{MapGeom, View};
 
 /// The wavelength at which backward branch choices and forced-collision
@@ -80,17 +83,30 @@ fn interface(
 }
 
 /// Query points of one luminance map or camera for one batch.
-pub fn trace_queries(scene: &Scene, g: &MapGeom, rng: &mut Rng) -> Vec<QueryPoint> {
+pub fn trace_queries(
+    scene: &Scene,
+    g: &MapGeom,
+    rng: &mut Rng,
+) -> (Vec<QueryPoint>, Vec<SurfaceQuery>) {
+    let mut out = Out {
+        volume: Vec::new(),
+        surface: Vec::new(),
+    };
     match &g.view {
-        View::Face(def) => trace_face(scene, g, def, rng),
-        View::Camera(cam) => trace_camera(scene, g, cam, rng),
+        View::Face(def) => trace_face(scene, g, def, rng, &mut out),
+        View::Camera(cam) => trace_camera(scene, g, cam, rng, &mut out),
     }
+    (out.volume, out.surface)
+}
+
+struct Out {
+    volume: Vec<QueryPoint>,
+    surface: Vec<SurfaceQuery>,
 }
 
 /// Pinhole rays through each pixel (jittered); a query's weight is radiance
 /// along the pixel ray, so the image is in the same units as a face map.
-fn trace_camera(scene: &Scene, g: &MapGeom, cam: &CameraDef, rng: &mut Rng) -> Vec<QueryPoint> {
-    let mut out = Vec::new();
+fn trace_camera(scene: &Scene, g: &MapGeom, cam: &CameraDef, rng: &mut Rng, out: &mut Out) {
     let [w, h] = cam.resolution;
     let aspect = w as f64 / h as f64;
     let w_q = 1.0 / g.queries as f64;
@@ -109,17 +125,15 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &CameraDef, rng: &mut Rng) -> V
                     beta: [w_q; BETA_NODES],
                     skip: Skip::NONE,
                 };
-                follow(scene, g, &mut path, cell, rng, &mut out);
+                follow(scene, g, &mut path, cell, rng, out, None);
             }
         }
     }
-    out
 }
 
-fn trace_face(scene: &Scene, g: &MapGeom, def: &LuminanceMapDef, rng: &mut Rng) -> Vec<QueryPoint> {
+fn trace_face(scene: &Scene, g: &MapGeom, def: &LuminanceMapDef, rng: &mut Rng, out: &mut Out) {
     let body_index = def.face.body as u32;
     let body = &scene.bodies[def.face.body];
-    let mut out = Vec::new();
     let w_q = 1.0 / g.queries as f64;
     let [nu, nv] = def.cells;
     for j in 0..nv {
@@ -136,23 +150,20 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &LuminanceMapDef, rng: &mut Rng) 
                     beta: [w_q; BETA_NODES],
                     skip: Skip::NONE,
                 };
-                // Enter through the face (from its outside region).
-                let (d, refracted) =
-                    interface(&mut path, scene, body.parent, body.region, def.normal, rng);
-                path.d = d;
-                if refracted {
-                    path.region = body.region;
-                } else {
-                    path.skip = Skip {
-                        body: body_index,
-                        prim: u32::MAX,
-                    };
-                }
-                follow(scene, g, &mut path, cell, rng, &mut out);
+                // The face itself is the first surface event (Fresnel, mirror,
+                // diffuse or absorbing), met from its outside region.
+                let first = Hit {
+                    t: 0.0,
+                    body: body_index,
+                    local_face: def.face.local as u32,
+                    prim: u32::MAX,
+                    normal: def.normal,
+                    exiting: false,
+                };
+                follow(scene, g, &mut path, cell, rng, out, Some(first));
             }
         }
     }
-    out
 }
 
 fn follow(
@@ -161,7 +172,8 @@ fn follow(
     path: &mut Path,
     cell: u32,
     rng: &mut Rng,
-    out: &mut Vec<QueryPoint>,
+    out: &mut Out,
+    mut first: Option<Hit>,
 ) {
     let mut surface_bounces = 0;
     for _ in 0..MAX_EVENTS {
@@ -175,7 +187,10 @@ fn follow(
                 *b *= 2.0;
             }
         }
-        let hit = scene.intersect(path.region, path.pos, path.d, path.skip);
+        let hit = match first.take() {
+            Some(h) => Some(h),
+            None => scene.intersect(path.region, path.pos, path.d, path.skip),
+        };
         let r = &scene.regions[path.region as usize];
         if let (Some(k), Some(h)) = (r.medium, hit) {
             let m = &scene.media[k];
@@ -198,7 +213,7 @@ fn follow(
                     BodyShape::Box(bx) => sphere_volume_in_box(pos, g.radius_mm, bx.min, bx.max),
                     BodyShape::Mesh(_) => 4.0 / 3.0 * std::f64::consts::PI * g.radius_mm.powi(3),
                 };
-                out.push(QueryPoint {
+                out.volume.push(QueryPoint {
                     pos,
                     wo: -path.d,
                     cell,
@@ -240,6 +255,21 @@ fn follow(
             }
             Finish::Lambertian { reflectance } => {
                 if surface_bounces >= g.surface_depth {
+                    // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / (π R²).
+                    let k = reflectance
+                        / std::f64::consts::PI
+                        / (std::f64::consts::PI * g.radius_mm * g.radius_mm);
+                    let mut beta = path.beta;
+                    for b in beta.iter_mut() {
+                        *b *= k;
+                    }
+                    out.surface.push(SurfaceQuery {
+                        pos: path.pos,
+                        cell,
+                        face,
+                        n_facing,
+                        beta,
+                    });
                     return;
                 }
                 surface_bounces += 1;

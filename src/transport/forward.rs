@@ -179,10 +179,8 @@ impl<'a> Forward<'a> {
             .enumerate()
             .map(|(m, g)| {
                 let mut r = Rng::stream(seed, 1 + m as u64, batch);
-                VisibilityMap::new(
-                    super::backward::trace_queries(self.scene, g, &mut r),
-                    g.radius_mm,
-                )
+                let (volume, surface) = super::backward::trace_queries(self.scene, g, &mut r);
+                VisibilityMap::new(volume, surface, g.radius_mm)
             })
             .collect();
         let mut rng = Rng::stream(seed, 0, batch);
@@ -428,6 +426,22 @@ impl<'a> Forward<'a> {
                     }
                 }
                 Finish::Mirror { reflectance } | Finish::Lambertian { reflectance } => {
+                    // Surface estimator (eq. 2) at diffuse surfaces, before reflect/absorb.
+                    if !self.maps.is_empty()
+                        && matches!(scene.faces[face as usize].finish, Finish::Lambertian { .. })
+                    {
+                        for (mi, g) in self.maps.iter().enumerate() {
+                            let cells = l.map_cells[mi];
+                            vis[mi].for_surface(pos, face, dir, |q| {
+                                let c = q.beta_at(lambda) * w;
+                                for (on, e) in [(g.point, EST_POINT), (g.beam, EST_BEAM)] {
+                                    if on {
+                                        t.add(l.map(mi, e, Unit::W, q.cell as usize), cells, c);
+                                    }
+                                }
+                            });
+                        }
+                    }
                     if !self.reflect_or_absorb(
                         reflectance,
                         &mut w,
