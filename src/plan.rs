@@ -142,7 +142,7 @@ impl Plan {
             })
             .collect();
         if !luminance_maps.is_empty() {
-            notes.push("luminance maps and cameras: one fixed radius per run (no progressive shrinking yet), so images are smoothed over R".into());
+            notes.push("luminance maps and cameras: progressive radius R²(b+1) = R²(b)(b + α)/(b + 1) over batches (α = 1: fixed); R above is the first batch's".into());
         }
         Plan {
             forward_pass: true,

@@ -72,7 +72,7 @@ fn single_scattering_from_a_thin_isotropic_slab_matches_the_closed_form() {
           "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 100, {d}] }}, "material": "vacuum", "medium": "m" }} ],
           "sources": [ {{ "type": "beam", "name": "b", "position": [0, 0, 5], "direction": [0, 0, -1], "radius": {radius},
                          "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
-          "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [10, 10], "radius_mm": 2, "estimator": "{estimator}", "forward_cone_deg": 0, "queries_per_cell": 8 }} ],
+          "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [10, 10], "radius_mm": 2, "progressive_alpha": 1, "estimator": "{estimator}", "forward_cone_deg": 0, "queries_per_cell": 8 }} ],
           "simulation": {{ "rays": 400000, "batches": 20, "seed": 3 }}
         }}"#
         );

@@ -120,6 +120,7 @@ pub struct LuminanceMapDef {
     pub estimator: EstimatorChoice,
     pub forward_cone_deg: f64,
     pub surface_depth: u32,
+    pub progressive_alpha: f64,
 }
 
 /// A perspective pinhole camera: pixel (i, j) (j = 0 at the top) looks along
@@ -137,6 +138,7 @@ pub struct CameraDef {
     pub queries_per_pixel: u32,
     pub estimator: EstimatorChoice,
     pub surface_depth: u32,
+    pub progressive_alpha: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -333,6 +333,9 @@ pub enum RawObserver {
         radius_mm: Option<f64>,
         #[serde(default)]
         queries_per_pixel: Option<u32>,
+        /// Progressive radius: R²_{b+1} = R²_b (b + α)/(b + 1) over batches (default 0.7; 1 = fixed).
+        #[serde(default)]
+        progressive_alpha: Option<f64>,
         #[serde(default)]
         estimator: Option<String>,
         #[serde(default)]
@@ -355,6 +358,9 @@ pub enum RawObserver {
         /// Backward rays per cell per batch (default 4).
         #[serde(default)]
         queries_per_cell: Option<u32>,
+        /// Progressive radius: R²_{b+1} = R²_b (b + α)/(b + 1) over batches (default 0.7; 1 = fixed).
+        #[serde(default)]
+        progressive_alpha: Option<f64>,
         /// "auto", "point", "beam" or "both".
         #[serde(default)]
         estimator: Option<String>,

@@ -364,7 +364,10 @@ impl Ctx {
                     queries_per_pixel,
                     estimator,
                     surface_depth,
+                    progressive_alpha,
                 } => {
+                    let progressive_alpha =
+                        self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
                     if !seen.insert(name.clone()) || name.is_empty() {
                         return self.err(
                             format!("{path}.name"),
@@ -434,6 +437,7 @@ impl Ctx {
                         queries_per_pixel,
                         estimator,
                         surface_depth,
+                        progressive_alpha,
                     });
                 }
                 RawObserver::LuminanceMap {
@@ -446,7 +450,10 @@ impl Ctx {
                     estimator,
                     forward_cone_deg,
                     surface_depth,
+                    progressive_alpha,
                 } => {
+                    let progressive_alpha =
+                        self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
                     if !seen.insert(name.clone()) || name.is_empty() {
                         return self.err(
                             format!("{path}.name"),
@@ -541,6 +548,7 @@ impl Ctx {
                         estimator,
                         forward_cone_deg,
                         surface_depth,
+                        progressive_alpha,
                     });
                 }
                 RawObserver::FarField {
@@ -671,6 +679,17 @@ impl Ctx {
             emitting_face,
             simulation,
         })
+    }
+
+    fn alpha(&self, path: &str, a: Option<f64>) -> R<f64> {
+        let a = a.unwrap_or(0.7);
+        if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+            return self.err(
+                path,
+                format!("must lie in (0, 1] (1: fixed radius), got {a}"),
+            );
+        }
+        Ok(a)
     }
 
     fn estimator_choice(&self, path: &str, e: Option<&str>) -> R<EstimatorChoice> {

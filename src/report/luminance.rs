@@ -282,6 +282,12 @@ pub fn summary(r: &RunResult) -> Vec<Value> {
                 "image": format!("luminance-{}.png", g.name),
                 "cells": g.cells,
                 "radius_mm": g.radius_mm,
+                "radius_schedule": {
+                    "rule": "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b",
+                    "alpha": g.progressive_alpha,
+                    "first_batch_mm": g.radius_mm,
+                    "last_batch_mm": g.radius_at(r.batches as u64 - 1),
+                },
                 "queries_per_cell_per_batch": g.queries,
                 "estimators": estimators(g).iter().map(|e| e.1).collect::<Vec<_>>(),
                 "map_mean_cd_m2": estimators(g).iter().map(|&(est, name)| (name.to_string(), mean_of(est))).collect::<serde_json::Map<_, _>>(),

@@ -67,7 +67,10 @@ pub struct MapGeom {
     pub name: String,
     /// Cells (a face map) or pixels (a camera), first count fastest.
     pub cells: [usize; 2],
+    /// Radius of the first batch; later batches shrink it (`radius_at`).
     pub radius_mm: f64,
+    /// Progressive radius schedule R²_{b+1} = R²_b (b + α)/(b + 1) (1: fixed).
+    pub progressive_alpha: f64,
     /// Backward rays per cell per batch.
     pub queries: u32,
     pub surface_depth: u32,
@@ -90,6 +93,18 @@ pub enum View {
 }
 
 impl MapGeom {
+    /// Query radius of batch b (progressive photon mapping, Hachisuka &
+    /// Jensen 2009: R²_{b+1} = R²_b (b + α)/(b + 1)). Batches are independent
+    /// estimates with a shrinking kernel, so the mean's smoothing bias fades
+    /// as batches are added; R depends only on b (reproducible).
+    pub fn radius_at(&self, batch: u64) -> f64 {
+        let mut r2 = self.radius_mm * self.radius_mm;
+        for k in 0..batch {
+            r2 *= (k as f64 + self.progressive_alpha) / (k as f64 + 1.0);
+        }
+        r2.sqrt()
+    }
+
     pub fn face_def(&self) -> Option<&LuminanceMapDef> {
         match &self.view {
             View::Face(d) => Some(d),
@@ -179,8 +194,10 @@ impl<'a> Forward<'a> {
             .enumerate()
             .map(|(m, g)| {
                 let mut r = Rng::stream(seed, 1 + m as u64, batch);
-                let (volume, surface) = super::backward::trace_queries(self.scene, g, &mut r);
-                VisibilityMap::new(volume, surface, g.radius_mm)
+                let mut gb = g.clone();
+                gb.radius_mm = g.radius_at(batch);
+                let (volume, surface) = super::backward::trace_queries(self.scene, &gb, &mut r);
+                VisibilityMap::new(volume, surface, gb.radius_mm)
             })
             .collect();
         let mut rng = Rng::stream(seed, 0, batch);
