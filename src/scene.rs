@@ -105,6 +105,26 @@ impl Skip {
         body: u32::MAX,
         prim: u32::MAX,
     };
+
+    /// What to skip after an interaction at `hit`: the triangle on a mesh;
+    /// on a box, nothing when the ray is inside it afterwards (its exit picks
+    /// planes by direction) and the whole convex box when it is outside.
+    #[inline]
+    pub fn after(hit: &Hit, is_mesh: bool, inside_after: bool) -> Skip {
+        if is_mesh {
+            Skip {
+                body: hit.body,
+                prim: hit.prim,
+            }
+        } else if inside_after {
+            Skip::NONE
+        } else {
+            Skip {
+                body: hit.body,
+                prim: u32::MAX,
+            }
+        }
+    }
 }
 
 fn shape_volume(s: &BodyShape) -> f64 {

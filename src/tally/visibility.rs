@@ -41,14 +41,19 @@ pub struct QueryPoint {
     pub beta: [f64; BETA_NODES],
 }
 
+/// β at λ from its node values, linear between nodes, clamped at the ends.
+#[inline]
+pub fn beta_interp(beta: &[f64; BETA_NODES], lambda_nm: f64) -> f64 {
+    let x = ((lambda_nm - BETA_LAMBDA0) / BETA_STEP).clamp(0.0, (BETA_NODES - 1) as f64);
+    let i = (x.floor() as usize).min(BETA_NODES - 2);
+    let f = x - i as f64;
+    beta[i] + (beta[i + 1] - beta[i]) * f
+}
+
 impl QueryPoint {
-    /// β at λ, linear between nodes, clamped at the ends.
     #[inline]
     pub fn beta_at(&self, lambda_nm: f64) -> f64 {
-        let x = ((lambda_nm - BETA_LAMBDA0) / BETA_STEP).clamp(0.0, (BETA_NODES - 1) as f64);
-        let i = (x.floor() as usize).min(BETA_NODES - 2);
-        let f = x - i as f64;
-        self.beta[i] + (self.beta[i + 1] - self.beta[i]) * f
+        beta_interp(&self.beta, lambda_nm)
     }
 }
 
@@ -115,10 +120,7 @@ pub struct SurfaceQuery {
 impl SurfaceQuery {
     #[inline]
     pub fn beta_at(&self, lambda_nm: f64) -> f64 {
-        let x = ((lambda_nm - BETA_LAMBDA0) / BETA_STEP).clamp(0.0, (BETA_NODES - 1) as f64);
-        let i = (x.floor() as usize).min(BETA_NODES - 2);
-        let f = x - i as f64;
-        self.beta[i] + (self.beta[i + 1] - self.beta[i]) * f
+        beta_interp(&self.beta, lambda_nm)
     }
 }
 

@@ -280,19 +280,7 @@ fn follow(
             }
             Finish::Absorber => return,
         }
-        path.skip = if is_mesh {
-            Skip {
-                body: h.body,
-                prim: h.prim,
-            }
-        } else if inside_after {
-            Skip::NONE
-        } else {
-            Skip {
-                body: h.body,
-                prim: u32::MAX,
-            }
-        };
+        path.skip = Skip::after(&h, is_mesh, inside_after);
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {
             return;
         }

@@ -483,19 +483,7 @@ impl<'a> Forward<'a> {
                     return;
                 }
             }
-            skip = if is_mesh {
-                Skip {
-                    body: h.body,
-                    prim: h.prim,
-                }
-            } else if inside_after {
-                Skip::NONE
-            } else {
-                Skip {
-                    body: h.body,
-                    prim: u32::MAX,
-                }
-            };
+            skip = Skip::after(&h, is_mesh, inside_after);
         }
     }
 

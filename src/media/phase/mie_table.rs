@@ -62,45 +62,32 @@ impl MieTable {
         }
     }
 
-    /// Ratios at cosθ, from the node nearest in wavelength.
-    pub fn ratios(&self, lambda_nm: f64, cos_theta: f64) -> [f64; 3] {
-        let (i, f) = self.locate(lambda_nm);
-        let node = &self.nodes[if f > 0.5 { i + 1 } else { i }];
+    /// A node's ratios at cosθ, linear in θ between grid angles.
+    fn node_ratios(&self, node: &MieNode, cos_theta: f64) -> [f64; 3] {
         let th = cos_theta.clamp(-1.0, 1.0).acos();
         let n = self.theta.len();
         let j = self.theta.partition_point(|&x| x <= th).clamp(1, n - 1);
         let w = ((th - self.theta[j - 1]) / (self.theta[j] - self.theta[j - 1])).clamp(0.0, 1.0);
         let (a, b) = (node.ratios[j - 1], node.ratios[j]);
-        [
-            a[0] + (b[0] - a[0]) * w,
-            a[1] + (b[1] - a[1]) * w,
-            a[2] + (b[2] - a[2]) * w,
-        ]
+        std::array::from_fn(|k| a[k] + (b[k] - a[k]) * w)
+    }
+
+    /// Ratios at cosθ, from the node nearest in wavelength.
+    pub fn ratios(&self, lambda_nm: f64, cos_theta: f64) -> [f64; 3] {
+        let (i, f) = self.locate(lambda_nm);
+        self.node_ratios(&self.nodes[if f > 0.5 { i + 1 } else { i }], cos_theta)
     }
 
     /// cosθ and the ratios at it, from the node picked for this event.
     pub fn sample_polarized(&self, lambda_nm: f64, rng: &mut Rng) -> (f64, [f64; 3]) {
         let (i, f) = self.locate(lambda_nm);
-        let k = if f > 0.0 && rng.uniform() < f {
+        let node = &self.nodes[if f > 0.0 && rng.uniform() < f {
             i + 1
         } else {
             i
-        };
-        let node = &self.nodes[k];
+        }];
         let c = node.p.sample_cos(rng);
-        let th = c.clamp(-1.0, 1.0).acos();
-        let n = self.theta.len();
-        let j = self.theta.partition_point(|&x| x <= th).clamp(1, n - 1);
-        let w = ((th - self.theta[j - 1]) / (self.theta[j] - self.theta[j - 1])).clamp(0.0, 1.0);
-        let (a, b) = (node.ratios[j - 1], node.ratios[j]);
-        (
-            c,
-            [
-                a[0] + (b[0] - a[0]) * w,
-                a[1] + (b[1] - a[1]) * w,
-                a[2] + (b[2] - a[2]) * w,
-            ],
-        )
+        (c, self.node_ratios(node, c))
     }
 
     #[inline]
