@@ -20,7 +20,31 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Print progress to stderr.
     pub progress: bool,
+    /// Stop after this many seconds (checked between chunks of batches).
+    pub time_limit_s: Option<f64>,
+    /// Stop once this output's relative standard error is reached.
+    pub target: Option<Target>,
 }
+
+/// An error target: `--target-error 1% --target efficiency|map:NAME`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Target {
+    pub output: TargetOutput,
+    /// Relative standard error to reach (0.01 for 1 %).
+    pub rel_error: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum TargetOutput {
+    Efficiency,
+    /// A luminance map or camera by name: the mean relative SE over its cells.
+    Map(String),
+}
+
+/// Batches before a target error is trusted (a 10-batch SE is ±24 %).
+const MIN_BATCHES_FOR_TARGET: u32 = 10;
+/// Most batches an open-ended (time or error controlled) run may take.
+const MAX_OPEN_BATCHES: u32 = 100_000;
 
 pub struct RunResult {
     pub plan: Plan,
@@ -38,6 +62,8 @@ pub struct RunResult {
     /// Per map, per batch: the primary estimator's luminance per cell
     /// (lm/(mm² sr)), kept for jackknife errors of the uniformity figures.
     pub map_batches: Vec<Vec<Vec<f64>>>,
+    /// Why the run stopped: "rays", "time" or "target error".
+    pub stop_reason: String,
 }
 
 /// Rays in batch b when `rays` are split over `batches` as evenly as possible.
@@ -93,24 +119,95 @@ pub fn simulate(
     let mut stats = BatchStats::new(layout.derived_len());
     let mut counters = Counters::default();
     let done = AtomicU64::new(0);
-    let batches = sim.batches;
+    // Fixed runs split `rays` into the device's batches; time- or
+    // error-controlled runs keep the device's batch size and add batches
+    // until the first stopping rule is met (the ray budget is `--rays`, if given).
+    let open_ended = opts.time_limit_s.is_some() || opts.target.is_some();
+    let batch_size = (sim.rays / sim.batches as u64).max(1);
+    let max_batches: u32 = if !open_ended {
+        sim.batches
+    } else if let Some(r) = opts.rays {
+        (r / batch_size).clamp(2, MAX_OPEN_BATCHES as u64) as u32
+    } else {
+        MAX_OPEN_BATCHES
+    };
+    let rays_of = |b: u32| {
+        if open_ended {
+            batch_size
+        } else {
+            batch_rays(rays, sim.batches, b)
+        }
+    };
+    let target_index = match &opts.target {
+        Some(Target {
+            output: TargetOutput::Map(name),
+            ..
+        }) => Some(maps.iter().position(|g| &g.name == name).ok_or_else(|| {
+            crate::Error::Output(format!(
+                "--target map:{name}: no luminance map or camera named {name:?}"
+            ))
+        })?),
+        Some(Target {
+            output: TargetOutput::Efficiency,
+            ..
+        }) if emitting_face.is_none() => {
+            return Err(crate::Error::Output(
+                "--target efficiency: the device names no emitting_face".into(),
+            ));
+        }
+        _ => None,
+    };
+    let achieved = |stats: &BatchStats| -> f64 {
+        match (&opts.target, target_index) {
+            (Some(_), Some(m)) => {
+                let g = &maps[m];
+                let e = primary_estimator(g);
+                let cells = g.cells[0] * g.cells[1];
+                let rel: Vec<f64> = (0..cells)
+                    .map(|c| stats.get(layout.map(m, e, crate::tally::Unit::Lm, c)))
+                    .filter(|x| x.mean > 0.0)
+                    .map(|x| x.std_err / x.mean)
+                    .collect();
+                if rel.is_empty() {
+                    f64::INFINITY
+                } else {
+                    rel.iter().sum::<f64>() / rel.len() as f64
+                }
+            }
+            (Some(_), None) => {
+                let x = stats.get(layout.efficiency(crate::tally::Unit::W));
+                if x.mean > 0.0 {
+                    x.std_err / x.mean
+                } else {
+                    f64::INFINITY
+                }
+            }
+            _ => f64::INFINITY,
+        }
+    };
     // Chunks bound memory to a few hundred batch tallies; order is kept.
-    let chunk = 256u32;
+    let chunk = if open_ended {
+        (2 * threads as u32).max(2)
+    } else {
+        256
+    };
     let mut first = 0u32;
-    while first < batches {
-        let last = (first + chunk).min(batches);
+    let mut stop_reason = "rays".to_string();
+    let mut total_rays = 0u64;
+    while first < max_batches {
+        let last = (first + chunk).min(max_batches);
         let results: Vec<(Vec<f64>, Counters)> = pool.install(|| {
             (first..last)
                 .into_par_iter()
                 .map(|b| {
-                    let r = fwd.run_batch(seed, b as u64, batch_rays(rays, batches, b));
+                    let r = fwd.run_batch(seed, b as u64, rays_of(b));
                     let k = done.fetch_add(1, Ordering::Relaxed) + 1;
                     if opts.progress {
                         let el = start.elapsed().as_secs_f64();
                         eprint!(
-                            "\r  batch {k}/{batches}  {:.1} s  {:.2e} rays/s   ",
+                            "\r  batch {k}/{max_batches}  {:.1} s  {:.2e} rays/s   ",
                             el,
-                            rays as f64 * k as f64 / batches as f64 / el.max(1e-9)
+                            batch_size as f64 * k as f64 / el.max(1e-9)
                         );
                     }
                     r
@@ -128,10 +225,25 @@ pub fn simulate(
                 );
             }
             stats.push(&layout.derive(v, emitting_face));
+            total_rays += c.rays;
             counters.add(&c);
         }
         first = last;
+        if let Some(t) = &opts.target {
+            if first >= MIN_BATCHES_FOR_TARGET && achieved(&stats) <= t.rel_error {
+                stop_reason = format!("target error: {:.4} ≤ {}", achieved(&stats), t.rel_error);
+                break;
+            }
+        }
+        if let Some(limit) = opts.time_limit_s {
+            if start.elapsed().as_secs_f64() >= limit && first >= 2 {
+                stop_reason = format!("time: {:.1} s ≥ {limit} s", start.elapsed().as_secs_f64());
+                break;
+            }
+        }
     }
+    let batches = first;
+    let rays = total_rays;
     if opts.progress {
         eprintln!();
     }
@@ -150,6 +262,7 @@ pub fn simulate(
         emitting_face,
         maps,
         map_batches,
+        stop_reason,
     })
 }
 

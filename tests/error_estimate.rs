@@ -25,7 +25,8 @@ fn predicted_standard_errors_match_the_spread_of_independent_runs() {
         }}"#
         )
     };
-    let (mut eff, mut eff_se, mut cell, mut cell_se) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut eff, mut eff_se, mut cell, mut cell_se) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for seed in 0..20 {
         let run = run_json(&device(1000 + seed), 0);
         let l = &run.result.layout;
@@ -44,7 +45,12 @@ fn predicted_standard_errors_match_the_spread_of_independent_runs() {
     for (name, vals, ses) in [("efficiency", &eff, &eff_se), ("map cell", &cell, &cell_se)] {
         let (observed, predicted) = (spread(vals), rms(ses));
         let ratio = predicted / observed;
-        eprintln!("{name}: predicted SE {predicted:.3e}, observed spread {observed:.3e}, ratio {ratio:.3}");
-        assert!((1.0 / 1.5..=1.5).contains(&ratio), "{name}: predicted/observed = {ratio}");
+        eprintln!(
+            "{name}: predicted SE {predicted:.3e}, observed spread {observed:.3e}, ratio {ratio:.3}"
+        );
+        assert!(
+            (1.0 / 1.5..=1.5).contains(&ratio),
+            "{name}: predicted/observed = {ratio}"
+        );
     }
 }

@@ -42,6 +42,16 @@ pub enum Command {
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
+        /// Stop after this long (e.g. 90s, 2m, 1h); batches keep the device's size.
+        #[arg(long, value_parser = parse_duration)]
+        time: Option<f64>,
+        /// Stop once the target output's relative standard error reaches this (e.g. 1% or 0.01).
+        #[arg(long, value_parser = parse_fraction)]
+        target_error: Option<f64>,
+        /// The output --target-error watches: `efficiency` (default) or `map:NAME`
+        /// (mean relative SE over a luminance map's or camera's cells).
+        #[arg(long)]
+        target: Option<String>,
     },
     /// Validate a device file and print its run plan, without running.
     Check { device: PathBuf },
@@ -96,10 +106,35 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             seed,
             threads,
             quiet,
+            time,
+            target_error,
+            target,
         } => {
             let (d, scene) = load(&device)?;
             let out = out.unwrap_or_else(|| PathBuf::from("reports").join(&d.name));
+            let target = match (target_error, target.as_deref()) {
+                (None, None) => None,
+                (None, Some(_)) => {
+                    return Err(Error::Output("--target needs --target-error".into()));
+                }
+                (Some(e), t) => Some(crate::run::Target {
+                    rel_error: e,
+                    output: match t {
+                        None | Some("efficiency") => crate::run::TargetOutput::Efficiency,
+                        Some(x) => match x.strip_prefix("map:") {
+                            Some(name) => crate::run::TargetOutput::Map(name.to_string()),
+                            None => {
+                                return Err(Error::Output(format!(
+                                    "--target {x:?}: use efficiency or map:NAME"
+                                )));
+                            }
+                        },
+                    },
+                }),
+            };
             let opts = RunOptions {
+                time_limit_s: time,
+                target,
                 rays,
                 seed,
                 threads,
@@ -134,6 +169,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                     scene.faces[f].name, e.mean, e.std_err
                 );
             }
+            println!("stopped on: {}", r.stop_reason);
             println!(
                 "flux balance residual: {:.2e} (relative)",
                 l.balance_residual(r.stats.means(), Unit::W) / em.mean
@@ -141,5 +177,33 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             println!("wrote {} into {}", files.join(", "), out.display());
             Ok(())
         }
+    }
+}
+
+/// "90s", "2m", "1.5h" or plain seconds.
+fn parse_duration(s: &str) -> Result<f64, String> {
+    let s = s.trim();
+    let (num, k) = match s.chars().last() {
+        Some('s') => (&s[..s.len() - 1], 1.0),
+        Some('m') => (&s[..s.len() - 1], 60.0),
+        Some('h') => (&s[..s.len() - 1], 3600.0),
+        _ => (s, 1.0),
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * k),
+        _ => Err(format!("not a duration: {s:?} (e.g. 90s, 2m, 1h)")),
+    }
+}
+
+/// "1%" or "0.01".
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    let s = s.trim();
+    let v = match s.strip_suffix('%') {
+        Some(p) => p.trim().parse::<f64>().map(|v| v / 100.0),
+        None => s.parse::<f64>(),
+    };
+    match v {
+        Ok(v) if v.is_finite() && v > 0.0 && v < 1.0 => Ok(v),
+        _ => Err(format!("not a relative error: {s:?} (e.g. 1% or 0.01)")),
     }
 }

@@ -127,6 +127,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
         "seed": r.seed,
         "threads": r.threads,
         "wall_s": r.wall_s,
+        "stop_reason": r.stop_reason,
         "rays_per_s": r.rays as f64 / r.wall_s.max(1e-12),
         "segments_per_s": r.counters.segments as f64 / r.wall_s.max(1e-12),
         "plan": serde_json::to_value(&r.plan).unwrap_or(Value::Null),
