@@ -19,6 +19,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Runs `device` `reps` times with `threads`; returns (median rays/s, median segments/s).
+/// The forward core alone: luminance maps and cameras (the backward pass and
+/// its deposits) are taken out, so these rows measure forward tracing only.
 fn bench_device(path: &Path, rays: u64, threads: usize, reps: usize) -> (f64, f64) {
     bench_device_with(path, rays, threads, reps, |_| {})
 }
@@ -31,6 +33,8 @@ fn bench_device_with(
     edit: impl Fn(&mut Device),
 ) -> (f64, f64) {
     let mut device = Device::load(path).unwrap_or_else(|e| panic!("{e}"));
+    device.luminance_maps.clear();
+    device.cameras.clear();
     edit(&mut device);
     let scene = Scene::build(&device, "bench").unwrap();
     let mut rps = Vec::new();
