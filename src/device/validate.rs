@@ -1209,27 +1209,7 @@ impl Ctx {
                 polarization,
             } => {
                 let pos = self.vec3(&format!("{path}.position"), *position)?;
-                let n = self.unit(&format!("{path}.direction"), *direction)?;
-                let up = match up {
-                    Some(u) => self.unit(&format!("{path}.up"), *u)?,
-                    None => {
-                        if n.z.abs() < 0.9 {
-                            DVec3::Z
-                        } else {
-                            DVec3::Y
-                        }
-                    }
-                };
-                let t = up - up.dot(n) * n;
-                if t.length() < 1e-6 {
-                    return self.err(format!("{path}.up"), "must not be parallel to direction");
-                }
-                let t = t.normalize();
-                let frame = Frame {
-                    s: t.cross(n),
-                    t,
-                    n,
-                };
+                let frame = self.emitter_frame(path, *direction, *up)?;
                 for (i, v) in size.iter().enumerate() {
                     self.non_negative(&format!("{path}.size[{i}]"), *v)?;
                 }
@@ -1305,35 +1285,13 @@ impl Ctx {
                 polarization,
             } => {
                 let pos = self.vec3(&format!("{path}.position"), *position)?;
-                let n = self.unit(&format!("{path}.direction"), *direction)?;
-                let up = match up {
-                    Some(u) => self.unit(&format!("{path}.up"), *u)?,
-                    None => {
-                        if n.z.abs() < 0.9 {
-                            DVec3::Z
-                        } else {
-                            DVec3::Y
-                        }
-                    }
-                };
-                let t = up - up.dot(n) * n;
-                if t.length() < 1e-6 {
-                    return self.err(format!("{path}.up"), "must not be parallel to direction");
-                }
-                let t = t.normalize();
+                let frame = self.emitter_frame(path, *direction, *up)?;
                 let radius = self.non_negative(&format!("{path}.radius"), *radius)?;
                 let spectrum = self.spectrum(&format!("{path}.spectrum"), spectrum)?;
                 let power_w = self.flux(&format!("{path}.flux"), flux, &spectrum)?;
                 Ok(Source {
                     name: name.clone(),
-                    emitter: Emitter::Beam {
-                        frame: Frame {
-                            s: t.cross(n),
-                            t,
-                            n,
-                        },
-                        radius,
-                    },
+                    emitter: Emitter::Beam { frame, radius },
                     spectrum,
                     power_w,
                     centers: vec![pos],
@@ -1342,6 +1300,27 @@ impl Ctx {
                 })
             }
         }
+    }
+
+    /// An emitter's frame: n = direction, t = `up` made orthogonal to it
+    /// (default +z, or +y for an emitter facing ±z), s = t × n (the width axis).
+    fn emitter_frame(&self, path: &str, direction: Vec3, up: Option<Vec3>) -> R<Frame> {
+        let n = self.unit(&format!("{path}.direction"), direction)?;
+        let up = match up {
+            Some(u) => self.unit(&format!("{path}.up"), u)?,
+            None if n.z.abs() < 0.9 => DVec3::Z,
+            None => DVec3::Y,
+        };
+        let t = up - up.dot(n) * n;
+        if t.length() < 1e-6 {
+            return self.err(format!("{path}.up"), "must not be parallel to direction");
+        }
+        let t = t.normalize();
+        Ok(Frame {
+            s: t.cross(n),
+            t,
+            n,
+        })
     }
 
     /// Source polarization as a normalized Stokes vector referred to the

@@ -123,12 +123,7 @@ pub fn summary(r: &RunResult) -> Vec<Value> {
                 "resolution": cam.resolution,
                 "position": cam.position.to_array(),
                 "radius_mm": g.radius_mm,
-                "radius_schedule": {
-                    "rule": "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b",
-                    "alpha": g.progressive_alpha,
-                    "first_batch_mm": g.radius_mm,
-                    "last_batch_mm": g.radius_at(r.batches as u64 - 1),
-                },
+                "radius_schedule": super::luminance::radius_schedule(g, r),
                 "estimators": estimators,
                 "mean_luminance_cd_m2": mean,
                 "mean_relative_std_err": rel,

@@ -263,6 +263,16 @@ pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Ve
     encode_png(&buf, w, h)
 }
 
+/// The progressive radius schedule a map or camera ran with (summary.json).
+pub fn radius_schedule(g: &MapGeom, r: &RunResult) -> Value {
+    json!({
+        "rule": "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b",
+        "alpha": g.progressive_alpha,
+        "first_batch_mm": g.radius_mm,
+        "last_batch_mm": g.radius_at(r.batches.saturating_sub(1) as u64),
+    })
+}
+
 /// The summary.json entry of each map.
 pub fn summary(r: &RunResult) -> Vec<Value> {
     r.maps
@@ -282,12 +292,8 @@ pub fn summary(r: &RunResult) -> Vec<Value> {
                 "image": format!("luminance-{}.png", g.name),
                 "cells": g.cells,
                 "radius_mm": g.radius_mm,
-                "radius_schedule": {
-                    "rule": "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b",
-                    "alpha": g.progressive_alpha,
-                    "first_batch_mm": g.radius_mm,
-                    "last_batch_mm": g.radius_at(r.batches as u64 - 1),
-                },
+                "radius_schedule": radius_schedule(g, r),
+                "query_state_bytes": crate::tally::visibility::VisibilityMap::BYTES_PER_QUERY,
                 "queries_per_cell_per_batch": g.queries,
                 "estimators": estimators(g).iter().map(|e| e.1).collect::<Vec<_>>(),
                 "map_mean_cd_m2": estimators(g).iter().map(|&(est, name)| (name.to_string(), mean_of(est))).collect::<serde_json::Map<_, _>>(),

@@ -18,6 +18,16 @@ use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::Scene;
 
+/// File stem of far-field observer k's outputs: "goniometric" for the first,
+/// "goniometric-<name>" for the others (likewise for the other kinds).
+pub fn far_field_stem(base: &str, k: usize, name: &str) -> String {
+    if k == 0 {
+        base.to_string()
+    } else {
+        format!("{base}-{name}")
+    }
+}
+
 /// Write every output of a run into `dir` (created if needed).
 pub fn write_all(
     dir: &Path,
@@ -32,20 +42,12 @@ pub fn write_all(
         .map_err(|e| Error::Output(format!("summary.json: {e}")))?;
     outputs.push(("summary.json".into(), (text + "\n").into_bytes()));
     for (k, ff) in device.far_fields.iter().enumerate() {
-        let stem = if k == 0 {
-            "goniometric".to_string()
-        } else {
-            format!("goniometric-{}", ff.name)
-        };
+        let stem = far_field_stem("goniometric", k, &ff.name);
         outputs.push((
             format!("{stem}.csv"),
             goniometric::csv(ff, &result.far_fields[k], result, k)?,
         ));
-        let cstem = if k == 0 {
-            "colour_over_angle".to_string()
-        } else {
-            format!("colour_over_angle-{}", ff.name)
-        };
+        let cstem = far_field_stem("colour_over_angle", k, &ff.name);
         outputs.push((
             format!("{cstem}.csv"),
             goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
@@ -54,9 +56,7 @@ pub fn write_all(
         let m = result.stats.means();
         let l = &result.layout;
         let emitted_lm = m[l.emitted(crate::tally::Unit::Lm)];
-        let st = l.stride();
-        let e = l.emitted(crate::tally::Unit::W);
-        let cct = crate::spectral::colour::cct([m[e + 2 * st], m[e + st], m[e + 3 * st]])
+        let cct = crate::spectral::colour::cct(l.xyz(m, l.emitted(crate::tally::Unit::W)))
             .map(|c| c.cct_k);
         // Electrical input power is unknown to an optical simulation: 0.
         outputs.push((
@@ -68,11 +68,7 @@ pub fn write_all(
             photometric::ldt(device, ff, &phot, emitted_lm, 0.0, cct).into_bytes(),
         ));
         if result.plan.polarized {
-            let pstem = if k == 0 {
-                "polarization".to_string()
-            } else {
-                format!("polarization-{}", ff.name)
-            };
+            let pstem = far_field_stem("polarization", k, &ff.name);
             outputs.push((
                 format!("{pstem}.png"),
                 plot::dolp_png(&device.name, ff, &result.far_fields[k], result, k)?,

@@ -14,9 +14,7 @@ fn est(e: Estimate) -> Value {
 
 /// Colour of a global score: x, y (batch mean ± SE) and CCT/Duv of the mean XYZ.
 fn colour(r: &RunResult, w_index: usize, xy_index: usize) -> Value {
-    let st = r.layout.stride();
-    let m = r.stats.means();
-    let xyz = [m[w_index + 2 * st], m[w_index + st], m[w_index + 3 * st]];
+    let xyz = r.layout.xyz(r.stats.means(), w_index);
     let cct = crate::spectral::colour::cct(xyz);
     json!({
         "x": est(r.stats.get(xy_index)),
@@ -89,8 +87,8 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
             let total = |u: Unit| -> f64 { (0..bins.len()).map(|b| s.get(l.far_field(k, u, b)).mean).sum() };
             json!({
                 "name": ff.name,
-                "file": if k == 0 { "goniometric.csv".to_string() } else { format!("goniometric-{}.csv", ff.name) },
-                "colour_file": if k == 0 { "colour_over_angle.csv".to_string() } else { format!("colour_over_angle-{}.csv", ff.name) },
+                "file": format!("{}.csv", super::far_field_stem("goniometric", k, &ff.name)),
+                "colour_file": format!("{}.csv", super::far_field_stem("colour_over_angle", k, &ff.name)),
                 "axis": ff.axis.to_array(),
                 "phi_zero": ff.phi_zero.to_array(),
                 "theta_step_deg": ff.theta_step_deg,

@@ -98,6 +98,13 @@ impl Layout {
         self.per_unit
     }
 
+    /// (X, Y, Z) of a global score given its W index (Y is the lm unit).
+    #[inline]
+    pub fn xyz(&self, v: &[f64], w_index: usize) -> [f64; 3] {
+        let st = self.per_unit;
+        [v[w_index + 2 * st], v[w_index + st], v[w_index + 3 * st]]
+    }
+
     /// Distance between the units of one far-field bin.
     #[inline]
     pub fn far_field_stride(&self, observer: usize) -> usize {
@@ -263,8 +270,10 @@ impl Layout {
                 [f64::NAN; 2]
             }
         };
-        let st = self.per_unit;
-        let global = |v: &[f64], i: usize| xy(v[i + 2 * st], v[i + st], v[i + 3 * st]);
+        let global = |v: &[f64], i: usize| {
+            let [x, y, z] = self.xyz(v, i);
+            xy(x, y, z)
+        };
         let e = global(&v, self.emitted(Unit::W));
         v.extend(e);
         let f = match emitting_face {

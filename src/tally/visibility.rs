@@ -190,41 +190,38 @@ impl VisibilityMap {
     /// side the forward ray (direction d) arrives from.
     #[inline]
     pub fn for_surface(&self, x: DVec3, face: u32, d: DVec3, mut f: impl FnMut(&SurfaceQuery)) {
-        if self.surface.is_empty() {
-            return;
-        }
         let r2 = self.radius * self.radius;
-        let p = (x - self.center).as_vec3a();
-        self.surface_bvh.point_traverse(p, |bvh, node| {
-            let n = &bvh.nodes[node as usize];
-            for i in n.first_index..n.first_index + n.prim_count {
-                let q = &self.surface[bvh.primitive_indices[i as usize] as usize];
-                if q.face == face && d.dot(q.n_facing) < 0.0 && (q.pos - x).length_squared() < r2 {
-                    f(q);
-                }
+        self.candidates(&self.surface_bvh, &self.surface, x, |q| {
+            if q.face == face && d.dot(q.n_facing) < 0.0 && (q.pos - x).length_squared() < r2 {
+                f(q);
             }
-            true
         });
     }
 
-    /// Bytes of state per query point (for the memory bound).
+    /// Bytes of state per volume query point (the memory bound: O(queries)).
     pub const BYTES_PER_QUERY: usize = std::mem::size_of::<QueryPoint>();
 
     /// Calls `f(query, 1/V)` for every query of `region` whose sphere holds x.
     #[inline]
     pub fn for_point(&self, x: DVec3, region: u32, mut f: impl FnMut(&QueryPoint, f64)) {
-        if self.queries.is_empty() {
+        let r2 = self.radius * self.radius;
+        self.candidates(&self.bvh, &self.queries, x, |q| {
+            if q.region == region && (q.pos - x).length_squared() < r2 {
+                f(q, 1.0 / q.volume);
+            }
+        });
+    }
+
+    /// Every item whose padded sphere box holds x (callers test the sphere).
+    #[inline]
+    fn candidates<T>(&self, bvh: &Bvh2, items: &[T], x: DVec3, mut f: impl FnMut(&T)) {
+        if items.is_empty() {
             return;
         }
-        let r2 = self.radius * self.radius;
-        let p = (x - self.center).as_vec3a();
-        self.bvh.point_traverse(p, |bvh, node| {
+        bvh.point_traverse((x - self.center).as_vec3a(), |bvh, node| {
             let n = &bvh.nodes[node as usize];
             for i in n.first_index..n.first_index + n.prim_count {
-                let q = &self.queries[bvh.primitive_indices[i as usize] as usize];
-                if q.region == region && (q.pos - x).length_squared() < r2 {
-                    f(q, 1.0 / q.volume);
-                }
+                f(&items[bvh.primitive_indices[i as usize] as usize]);
             }
             true
         });
