@@ -7,10 +7,8 @@ mod common;
 use std::path::Path;
 
 use common::*;
-use lightguide::device::Device;
 use lightguide::report::photometric::{Photometry, parse_ies, parse_ldt};
-use lightguide::run::{RunOptions, simulate};
-use lightguide::scene::Scene;
+use lightguide::run::RunOptions;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 2e-6 * a.abs().max(b.abs()) + 1e-12
@@ -19,20 +17,17 @@ fn close(a: f64, b: f64) -> bool {
 #[test]
 fn ies_and_ldt_round_trip_and_parse_independently() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("devices/edge-lit-panel.json");
-    let device = Device::load(&path).unwrap();
-    let scene = Scene::build(&device, "x").unwrap();
-    let r = simulate(
-        &device,
-        &scene,
-        &RunOptions {
+    let run = run_file(
+        &path,
+        RunOptions {
             rays: Some(100_000),
             ..Default::default()
         },
-    )
-    .unwrap();
+    );
+    let (device, scene, r) = (&run.device, &run.scene, &run.result);
     let dir = tempfile::tempdir().unwrap();
-    lightguide::report::write_all(dir.path(), &device, &scene, &r).unwrap();
-    let expect = Photometry::from_far_field(&device.far_fields[0], &r.far_fields[0], &r, 0);
+    lightguide::report::write_all(dir.path(), device, scene, r).unwrap();
+    let expect = Photometry::from_far_field(&device.far_fields[0], &r.far_fields[0], r, 0);
     let emitted_lm = r
         .stats
         .get(r.layout.emitted(lightguide::tally::Unit::Lm))
@@ -106,9 +101,8 @@ fn an_led_can_take_its_pattern_from_an_ies_file() {
       "observers": [ { "type": "far_field", "name": "ff", "axis": [0, 0, 1], "theta_step_deg": 10, "phi_step_deg": 90 } ],
       "simulation": { "rays": 200000, "batches": 20, "seed": 5 }
     }"#;
-    let device = Device::from_json(json, "ies.json", dir.path()).unwrap_or_else(|e| panic!("{e}"));
-    let scene = Scene::build(&device, "x").unwrap();
-    let r = simulate(&device, &scene, &RunOptions::default()).unwrap();
+    let run = run_json_in(json, dir.path(), RunOptions::default());
+    let r = &run.result;
     let bins = &r.far_fields[0];
     for j in 1..9 {
         let lo = ((j as f64 - 0.5) * 10f64).to_radians();

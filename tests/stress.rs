@@ -194,17 +194,15 @@ fn inverted_and_degenerate_mesh_triangles_change_nothing() {
         }}"#
         )
     };
-    let device = lightguide::device::Device::from_json(
+    let mesh_run = run_json_in(
         &body(r#"{ "type": "mesh", "file": "slab.obj" }"#),
-        "m.json",
         dir.path(),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    if let lightguide::device::Shape::Mesh { mesh, .. } = &device.bodies[0].shape {
+        Default::default(),
+    );
+    if let lightguide::device::Shape::Mesh { mesh, .. } = &mesh_run.device.bodies[0].shape {
         assert_eq!(mesh.degenerate, 2);
     }
-    let scene = lightguide::scene::Scene::build(&device, "m.json").unwrap();
-    let r = lightguide::run::simulate(&device, &scene, &Default::default()).unwrap();
+    let r = &mesh_run.result;
     let boxed = run_json(
         &body(r#"{ "type": "box", "center": [0, 0, 0], "size": [100, 100, 1] }"#),
         0,
@@ -238,15 +236,14 @@ fn narrow_spectra_are_exact() {
                      "spectrum": { "type": "csv", "file": "line.csv" }, "flux": { "w": 1 } } ],
       "simulation": { "rays": 20000, "batches": 10 }
     }"#;
-    let device = lightguide::device::Device::from_json(json, "l.json", dir.path())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let run = run_json_in(json, dir.path(), Default::default());
+    let device = &run.device;
     let (lo, hi) = device.sources[0].spectrum.range();
     assert!(lo >= 548.5 && hi <= 551.5);
     let k = device.sources[0].spectrum.luminous_efficacy();
     let k550 = lightguide::spectral::Spectrum::Monochromatic(550.0).luminous_efficacy();
     assert!((k / k550 - 1.0).abs() < 1e-3, "{k} vs {k550}");
-    let scene = lightguide::scene::Scene::build(&device, "l.json").unwrap();
-    let r = lightguide::run::simulate(&device, &scene, &Default::default()).unwrap();
+    let r = &run.result;
     let m = r.stats.means();
     assert!((r.layout.balance_residual(m, Unit::Lm) / m[r.layout.emitted(Unit::Lm)]).abs() < 1e-9);
 }

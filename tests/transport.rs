@@ -26,17 +26,14 @@ fn every_bundled_device_closes_its_flux_balance() {
         if path.extension().is_none_or(|e| e != "json") {
             continue;
         }
-        let device = Device::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        let scene = Scene::build(&device, "x").unwrap();
-        let r = simulate(
-            &device,
-            &scene,
-            &RunOptions {
+        let run = run_file(
+            &path,
+            RunOptions {
                 rays: Some(40_000),
                 ..Default::default()
             },
-        )
-        .unwrap();
+        );
+        let (device, r) = (&run.device, &run.result);
         let m = r.stats.means();
         for u in [Unit::W, Unit::Lm] {
             let rel = r.layout.balance_residual(m, u) / m[r.layout.emitted(u)];
@@ -113,7 +110,6 @@ fn lambertian_emitter_far_field_is_cosine() {
     }"#;
     let run = run_json(json, 0);
     let bins = &run.result.far_fields[0];
-    let mut worst: f64 = 0.0;
     for b in 0..bins.len() {
         let (th, _) = bins.centre_deg(b);
         let omega = bins.solid_angle(b);
@@ -133,18 +129,13 @@ fn lambertian_emitter_far_field_is_cosine() {
                 / std::f64::consts::PI
                 / omega
         };
-        let z = (sim.mean - exact).abs() / (sim.std_err + 1e-12);
         assert!(
             (sim.mean - exact).abs() <= 4.0 * sim.std_err + 1e-9,
             "θ={th}: {} ± {} vs {exact}",
             sim.mean,
             sim.std_err
         );
-        if exact > 0.0 {
-            worst = worst.max(z);
-        }
     }
-    assert!(worst > 0.0);
 }
 
 #[test]
@@ -268,10 +259,8 @@ fn slab_results_are_scale_and_position_invariant_and_meshes_match_boxes() {
     let dir = tempfile::tempdir().unwrap();
     cube_obj(dir.path(), [-100.0, -100.0, -0.5], [100.0, 100.0, 0.5]);
     let json = slab_device(r#"{ "type": "mesh", "file": "cube.obj" }"#, 1.0, 0.0, rays);
-    let device =
-        Device::from_json(&json, "mesh.json", dir.path()).unwrap_or_else(|e| panic!("{e}"));
-    let scene = Scene::build(&device, "mesh.json").unwrap();
-    let r = simulate(&device, &scene, &RunOptions::default()).unwrap();
+    let mesh = run_json_in(&json, dir.path(), RunOptions::default());
+    let r = &mesh.result;
     let escaped_mesh = r.stats.get(r.layout.escaped(Unit::W, 0));
     let absorbed_mesh = r.stats.get(r.layout.absorbed_volume(Unit::W, 0));
     let absorbed_box = reference

@@ -16,18 +16,31 @@ pub struct Run {
 }
 
 pub fn run_json(json: &str, threads: usize) -> Run {
-    let device =
-        Device::from_json(json, "test.json", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
-    let scene = Scene::build(&device, "test.json").unwrap_or_else(|e| panic!("{e}"));
-    let result = simulate(
-        &device,
-        &scene,
-        &RunOptions {
+    run_json_in(
+        json,
+        Path::new("."),
+        RunOptions {
             threads: Some(threads),
             ..Default::default()
         },
     )
-    .unwrap();
+}
+
+/// Parse, validate, build and run device JSON whose relative files live in `dir`.
+pub fn run_json_in(json: &str, dir: &Path, opts: RunOptions) -> Run {
+    let device = Device::from_json(json, "test.json", dir).unwrap_or_else(|e| panic!("{e}"));
+    run_device(device, opts)
+}
+
+/// Load and run a device file.
+pub fn run_file(path: &Path, opts: RunOptions) -> Run {
+    let device = Device::load(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    run_device(device, opts)
+}
+
+pub fn run_device(device: Device, opts: RunOptions) -> Run {
+    let scene = Scene::build(&device, "test.json").unwrap_or_else(|e| panic!("{e}"));
+    let result = simulate(&device, &scene, &opts).unwrap_or_else(|e| panic!("{e}"));
     Run {
         device,
         scene,

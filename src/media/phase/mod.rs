@@ -158,56 +158,43 @@ mod tests {
         }
     }
 
-    #[test]
-    fn hg_sampler_passes_chi_square() {
-        // 20 equal bins in cosθ; expected masses from the exact HG CDF.
-        let g = 0.6;
-        let p = Phase::HenyeyGreenstein { g };
-        let cdf = |c: f64| {
-            (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 + g * g - 2.0 * g * c).sqrt() - 1.0 / (1.0 + g))
-        };
-        let mut rng = Rng::stream(9, 0, 0);
-        let n = 100_000;
-        let bins = 20;
+    /// χ² of 1e5 samples of cosθ in 20 equal bins against an exact CDF;
+    /// 19 degrees of freedom: P(χ² > 43.8) ≈ 1e-3.
+    fn chi_square_cos(p: &Phase, cdf: impl Fn(f64) -> f64, seed: u64) -> f64 {
+        let mut rng = Rng::stream(seed, 0, 0);
+        let (n, bins) = (100_000, 20);
         let mut h = vec![0f64; bins];
         for _ in 0..n {
             let c = p.sample_cos(550.0, &mut rng);
             h[(((c + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1.0;
         }
-        let mut chi2 = 0.0;
-        for b in 0..bins {
-            let (lo, hi) = (
-                -1.0 + 2.0 * b as f64 / bins as f64,
-                -1.0 + 2.0 * (b + 1) as f64 / bins as f64,
-            );
-            let e = (cdf(hi) - cdf(lo)) * n as f64;
-            chi2 += (h[b] - e).powi(2) / e;
-        }
-        // 19 degrees of freedom: P(χ² > 43.8) ≈ 1e-3.
+        (0..bins)
+            .map(|b| {
+                let lo = -1.0 + 2.0 * b as f64 / bins as f64;
+                let hi = -1.0 + 2.0 * (b + 1) as f64 / bins as f64;
+                let e = (cdf(hi) - cdf(lo)) * n as f64;
+                (h[b] - e).powi(2) / e
+            })
+            .sum()
+    }
+
+    #[test]
+    fn hg_sampler_passes_chi_square() {
+        let g = 0.6;
+        let cdf = |c: f64| {
+            (1.0 - g * g) / (2.0 * g) * (1.0 / (1.0 + g * g - 2.0 * g * c).sqrt() - 1.0 / (1.0 + g))
+        };
+        let chi2 = chi_square_cos(&Phase::HenyeyGreenstein { g }, cdf, 9);
         assert!(chi2 < 43.8, "χ² = {chi2}");
     }
 
     #[test]
     fn rayleigh_sampler_passes_chi_square() {
-        let p = Phase::Rayleigh;
-        let cdf = |c: f64| (c * c * c + 3.0 * c + 4.0) / 8.0;
-        let mut rng = Rng::stream(13, 0, 0);
-        let n = 100_000;
-        let bins = 20;
-        let mut h = vec![0f64; bins];
-        for _ in 0..n {
-            let c = p.sample_cos(550.0, &mut rng);
-            h[(((c + 1.0) / 2.0 * bins as f64) as usize).min(bins - 1)] += 1.0;
-        }
-        let mut chi2 = 0.0;
-        for b in 0..bins {
-            let (lo, hi) = (
-                -1.0 + 2.0 * b as f64 / bins as f64,
-                -1.0 + 2.0 * (b + 1) as f64 / bins as f64,
-            );
-            let e = (cdf(hi) - cdf(lo)) * n as f64;
-            chi2 += (h[b] - e).powi(2) / e;
-        }
+        let chi2 = chi_square_cos(
+            &Phase::Rayleigh,
+            |c: f64| (c * c * c + 3.0 * c + 4.0) / 8.0,
+            13,
+        );
         assert!(chi2 < 43.8, "χ² = {chi2}");
     }
 }
