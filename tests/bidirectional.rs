@@ -9,6 +9,21 @@ use common::*;
 use lightguide::tally::Unit;
 use lightguide::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT};
 
+/// Mean radiance (W unit) of some cells of map m and its SE (independent cells).
+fn cells_mean(run: &Run, m: usize, est: usize, cells: &[usize]) -> (f64, f64) {
+    let k = cells.len() as f64;
+    let (mut v, mut e) = (0.0, 0.0);
+    for &c in cells {
+        let x = run
+            .result
+            .stats
+            .get(run.result.layout.map(m, est, Unit::W, c));
+        v += x.mean / k;
+        e += x.std_err.powi(2) / (k * k);
+    }
+    (v, e.sqrt())
+}
+
 fn edge_lit(sigma_s: f64, rays: u64) -> String {
     format!(
         r#"{{
@@ -87,17 +102,7 @@ fn single_scattering_from_a_thin_isotropic_slab_matches_the_closed_form() {
             EST_BEAM
         };
         // The four central cells (10 mm, well inside the 30 mm beam), averaged.
-        let cells = [44, 45, 54, 55];
-        let (mut m, mut v) = (0.0, 0.0);
-        for c in cells {
-            let x = run
-                .result
-                .stats
-                .get(run.result.layout.map(0, est, Unit::W, c));
-            m += x.mean / 4.0;
-            v += x.std_err.powi(2) / 16.0;
-        }
-        let se = v.sqrt();
+        let (m, se) = cells_mean(&run, 0, est, &[44, 45, 54, 55]);
         eprintln!(
             "{estimator}: {m:.6e} ± {se:.2e} vs single scattering {exact:.6e} ({:+.2} %)",
             100.0 * (m / exact - 1.0)
@@ -208,20 +213,19 @@ fn a_distant_camera_sees_the_luminance_the_face_map_measures() {
       "simulation": { "rays": 300000, "batches": 20, "seed": 5 }
     }"#;
     let run = run_json(json, 0);
-    let l = &run.result.layout;
-    let s = &run.result.stats;
-    let avg = |m: usize, cells: &[usize]| {
-        let (mut v, mut e) = (0.0, 0.0);
-        for &c in cells {
-            let x = s.get(l.map(m, EST_POINT, Unit::W, c));
-            v += x.mean / cells.len() as f64;
-            e += x.std_err.powi(2) / (cells.len() * cells.len()) as f64;
-        }
-        (v, e.sqrt())
-    };
     // Map cells (9, 5), (10, 5), (9, 6), (10, 6); camera pixels (4..5, 4..5).
-    let (map, map_se) = avg(0, &[5 * 20 + 9, 5 * 20 + 10, 6 * 20 + 9, 6 * 20 + 10]);
-    let (cam, cam_se) = avg(1, &[4 * 10 + 4, 4 * 10 + 5, 5 * 10 + 4, 5 * 10 + 5]);
+    let (map, map_se) = cells_mean(
+        &run,
+        0,
+        EST_POINT,
+        &[5 * 20 + 9, 5 * 20 + 10, 6 * 20 + 9, 6 * 20 + 10],
+    );
+    let (cam, cam_se) = cells_mean(
+        &run,
+        1,
+        EST_POINT,
+        &[4 * 10 + 4, 4 * 10 + 5, 5 * 10 + 4, 5 * 10 + 5],
+    );
     eprintln!("map {map:.4e} ± {map_se:.1e}, camera {cam:.4e} ± {cam_se:.1e}");
     assert!(
         (map - cam).abs() <= 4.0 * map_se.hypot(cam_se) + 0.01 * map,
@@ -250,16 +254,7 @@ fn a_lambertian_plate_under_a_collimated_beam_has_luminance_rho_e_over_pi() {
         let run = run_json(&json, 0);
         let e_irr = 1.0 / (std::f64::consts::PI * radius * radius);
         let exact = rho * e_irr / std::f64::consts::PI;
-        let (mut m, mut v) = (0.0, 0.0);
-        for c in [44, 45, 54, 55] {
-            let x = run
-                .result
-                .stats
-                .get(run.result.layout.map(0, EST_POINT, Unit::W, c));
-            m += x.mean / 4.0;
-            v += x.std_err.powi(2) / 16.0;
-        }
-        let se = v.sqrt();
+        let (m, se) = cells_mean(&run, 0, EST_POINT, &[44, 45, 54, 55]);
         eprintln!("view {view}: {m:.5e} ± {se:.1e} vs ρE/π = {exact:.5e}");
         assert!(
             (m - exact).abs() <= 4.0 * se + 1e-3 * exact,

@@ -368,12 +368,7 @@ impl Ctx {
                 } => {
                     let progressive_alpha =
                         self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
-                    if !seen.insert(name.clone()) || name.is_empty() {
-                        return self.err(
-                            format!("{path}.name"),
-                            format!("observer names must be unique and non-empty: {name:?}"),
-                        );
-                    }
+                    self.unique_observer(&mut seen, &path, name)?;
                     let position = self.vec3(&format!("{path}.position"), *position)?;
                     let target = self.vec3(&format!("{path}.look_at"), *look_at)?;
                     let dist = (target - position).length();
@@ -454,12 +449,7 @@ impl Ctx {
                 } => {
                     let progressive_alpha =
                         self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
-                    if !seen.insert(name.clone()) || name.is_empty() {
-                        return self.err(
-                            format!("{path}.name"),
-                            format!("observer names must be unique and non-empty: {name:?}"),
-                        );
-                    }
+                    self.unique_observer(&mut seen, &path, name)?;
                     let f = self.face_ref(&format!("{path}.face"), face, &bodies)?;
                     let Shape::Box(bx) = &bodies[f.body].shape else {
                         return self.err(format!("{path}.face"), "luminance maps are of box faces");
@@ -559,12 +549,7 @@ impl Ctx {
                     phi_step_deg,
                     analysers_deg,
                 } => {
-                    if !seen.insert(name.clone()) || name.is_empty() {
-                        return self.err(
-                            format!("{path}.name"),
-                            format!("observer names must be unique and non-empty: {name:?}"),
-                        );
-                    }
+                    self.unique_observer(&mut seen, &path, name)?;
                     let axis = match axis {
                         Some(a) => self.unit(&format!("{path}.axis"), *a)?,
                         None => default_axis,
@@ -679,6 +664,17 @@ impl Ctx {
             emitting_face,
             simulation,
         })
+    }
+
+    /// Observer names are unique and non-empty (they name output files).
+    fn unique_observer(&self, seen: &mut HashSet<String>, path: &str, name: &str) -> R<()> {
+        if name.is_empty() || !seen.insert(name.to_string()) {
+            return self.err(
+                format!("{path}.name"),
+                format!("observer names must be unique and non-empty: {name:?}"),
+            );
+        }
+        Ok(())
     }
 
     fn alpha(&self, path: &str, a: Option<f64>) -> R<f64> {
