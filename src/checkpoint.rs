@@ -106,22 +106,83 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     Ok(())
 }
 
-impl Checkpoint {
-    pub fn write(&self, rec: &BatchRecord) -> Result<(), Error> {
-        let c = &rec.counters;
-        let mut b = Vec::with_capacity(64 + 8 * rec.tally.len());
+impl BatchRecord {
+    /// The record's bytes (layout in the module docs), stamped with the run's fingerprint.
+    pub fn to_bytes(&self, fingerprint: u64) -> Vec<u8> {
+        let c = &self.counters;
+        let mut b = Vec::with_capacity(68 + 8 * self.tally.len());
         b.extend_from_slice(MAGIC);
         b.extend_from_slice(&VERSION.to_le_bytes());
-        b.extend_from_slice(&self.fingerprint.to_le_bytes());
-        b.extend_from_slice(&rec.batch.to_le_bytes());
+        b.extend_from_slice(&fingerprint.to_le_bytes());
+        b.extend_from_slice(&self.batch.to_le_bytes());
         for x in [c.rays, c.segments, c.truncated_rays, c.leaks, c.backward_ns] {
             b.extend_from_slice(&x.to_le_bytes());
         }
-        b.extend_from_slice(&(rec.tally.len() as u64).to_le_bytes());
-        for x in &rec.tally {
+        b.extend_from_slice(&(self.tally.len() as u64).to_le_bytes());
+        for x in &self.tally {
             b.extend_from_slice(&x.to_le_bytes());
         }
-        write_atomically(&record_path(&self.dir, rec.batch), &b)
+        b
+    }
+
+    /// A record from its bytes, checked against the run's fingerprint and
+    /// tally length; the error says what is wrong with the bytes.
+    pub fn from_bytes(
+        bytes: &[u8],
+        fingerprint: u64,
+        tally_len: usize,
+    ) -> Result<BatchRecord, &'static str> {
+        let u32_at = |o: usize| {
+            bytes
+                .get(o..o + 4)
+                .map(|s| u32::from_le_bytes(s.try_into().unwrap_or([0; 4])))
+        };
+        let u64_at = |o: usize| {
+            bytes
+                .get(o..o + 8)
+                .map(|s| u64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
+        };
+        if bytes.get(0..4) != Some(MAGIC.as_slice()) || u32_at(4) != Some(VERSION) {
+            return Err("not a lightguide batch record (or another format version)");
+        }
+        if u64_at(8) != Some(fingerprint) {
+            return Err(
+                "belongs to another run (different device file, seed, rays, batches or program version)",
+            );
+        }
+        let batch = u32_at(16).ok_or("truncated")?;
+        let mut c = [0u64; 5];
+        for (k, x) in c.iter_mut().enumerate() {
+            *x = u64_at(20 + 8 * k).ok_or("truncated")?;
+        }
+        let n = u64_at(60).ok_or("truncated")? as usize;
+        if n != tally_len || bytes.len() != 68 + 8 * n {
+            return Err("tally length does not match this device's outputs");
+        }
+        let tally = bytes[68..]
+            .chunks_exact(8)
+            .map(|s| f64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
+            .collect();
+        Ok(BatchRecord {
+            batch,
+            counters: Counters {
+                rays: c[0],
+                segments: c[1],
+                truncated_rays: c[2],
+                leaks: c[3],
+                backward_ns: c[4],
+            },
+            tally,
+        })
+    }
+}
+
+impl Checkpoint {
+    pub fn write(&self, rec: &BatchRecord) -> Result<(), Error> {
+        write_atomically(
+            &record_path(&self.dir, rec.batch),
+            &rec.to_bytes(self.fingerprint),
+        )
     }
 
     /// The record of `batch` if this folder holds it; an error if the file
@@ -134,52 +195,11 @@ impl Checkpoint {
             Err(e) => return Err(Error::io(&path, e)),
         };
         let bad = |why: &str| Error::Output(format!("{}: {why}", path.display()));
-        let u32_at = |o: usize| {
-            bytes
-                .get(o..o + 4)
-                .map(|s| u32::from_le_bytes(s.try_into().unwrap_or([0; 4])))
-        };
-        let u64_at = |o: usize| {
-            bytes
-                .get(o..o + 8)
-                .map(|s| u64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
-        };
-        if bytes.get(0..4) != Some(MAGIC.as_slice()) || u32_at(4) != Some(VERSION) {
-            return Err(bad(
-                "not a lightguide batch record (or another format version)",
-            ));
-        }
-        if u64_at(8) != Some(self.fingerprint) {
-            return Err(bad(
-                "belongs to another run (different device file, seed, rays, batches or program version)",
-            ));
-        }
-        if u32_at(16) != Some(batch) {
+        let rec = BatchRecord::from_bytes(&bytes, self.fingerprint, tally_len).map_err(bad)?;
+        if rec.batch != batch {
             return Err(bad("holds another batch than its name says"));
         }
-        let mut c = [0u64; 5];
-        for (k, x) in c.iter_mut().enumerate() {
-            *x = u64_at(20 + 8 * k).ok_or_else(|| bad("truncated"))?;
-        }
-        let n = u64_at(60).ok_or_else(|| bad("truncated"))? as usize;
-        if n != tally_len || bytes.len() != 68 + 8 * n {
-            return Err(bad("tally length does not match this device's outputs"));
-        }
-        let tally = bytes[68..]
-            .chunks_exact(8)
-            .map(|s| f64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
-            .collect();
-        Ok(Some(BatchRecord {
-            batch,
-            counters: Counters {
-                rays: c[0],
-                segments: c[1],
-                truncated_rays: c[2],
-                leaks: c[3],
-                backward_ns: c[4],
-            },
-            tally,
-        }))
+        Ok(Some(rec))
     }
 }
 

@@ -7,6 +7,8 @@ pub mod bench;
 pub mod checkpoint;
 pub mod cli;
 pub mod device;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 pub mod error;
 pub mod geometry;
 pub mod media;

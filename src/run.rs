@@ -30,6 +30,9 @@ pub struct RunOptions {
     pub batch_range: Option<(u32, u32)>,
     /// Write each finished batch here, and take batches already there.
     pub checkpoint: Option<Checkpoint>,
+    /// Keep every batch's raw tally in `RunResult::records` (MPI ranks send
+    /// them to rank 0, which assembles the run).
+    pub keep_records: bool,
 }
 
 /// An error target: `--target-error 1% --target efficiency|map:NAME`.
@@ -70,12 +73,21 @@ pub struct RunResult {
     pub map_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
+    /// The batches' raw tallies, in batch order, when `keep_records` asked.
+    pub records: Vec<BatchRecord>,
 }
 
 /// Rays in batch b when `rays` are split over `batches` as evenly as possible.
 pub fn batch_rays(rays: u64, batches: u32, b: u32) -> u64 {
     let base = rays / batches as u64;
     base + u64::from((b as u64) < rays % batches as u64)
+}
+
+/// Batches [first, last) of process `rank` among `size` (MPI ranks, see distributed.rs): contiguous, sizes
+/// differing by at most one, in rank order.
+pub fn rank_range(batches: u32, rank: u32, size: u32) -> (u32, u32) {
+    let at = |r: u32| (batches as u64 * r as u64 / size as u64) as u32;
+    (at(rank), at(rank + 1))
 }
 
 /// What a run fixes before its first batch.
@@ -182,6 +194,7 @@ impl Accumulator {
             maps: s.maps,
             map_batches: self.map_batches,
             stop_reason,
+            records: Vec::new(),
         }
     }
 }
@@ -343,6 +356,7 @@ pub fn simulate(
     let to_run = b_last - b_first;
     let mut first = b_first;
     let mut stop_reason = "rays".to_string();
+    let mut kept = Vec::new();
     while first < b_last {
         let last = (first + chunk).min(b_last);
         // Batches a checkpoint already holds are read, the rest computed.
@@ -385,7 +399,12 @@ pub fn simulate(
             records[(b - first) as usize] = Some(rec);
         }
         for rec in records.into_iter().flatten() {
-            acc.push(&setup, rec.tally, &rec.counters);
+            if opts.keep_records {
+                acc.push(&setup, rec.tally.clone(), &rec.counters);
+                kept.push(rec);
+            } else {
+                acc.push(&setup, rec.tally, &rec.counters);
+            }
         }
         first = last;
         if let Some(t) = &opts.target {
@@ -412,7 +431,9 @@ pub fn simulate(
         stop_reason = format!("batch range {b_first}..{b_last} of {}", sim.batches);
     }
     let wall_s = start.elapsed().as_secs_f64();
-    Ok(acc.finish(setup, wall_s, stop_reason))
+    let mut r = acc.finish(setup, wall_s, stop_reason);
+    r.records = kept;
+    Ok(r)
 }
 
 /// The estimator whose map the uniformity figures use: point–beam when it
@@ -521,4 +542,25 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
         });
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rank_range;
+
+    #[test]
+    fn rank_ranges_tile_the_batches() {
+        for batches in [1u32, 2, 7, 20, 101] {
+            for size in 1u32..9 {
+                let mut next = 0;
+                for r in 0..size {
+                    let (a, b) = rank_range(batches, r, size);
+                    assert_eq!(a, next);
+                    assert!(b >= a && b - a <= batches.div_ceil(size));
+                    next = b;
+                }
+                assert_eq!(next, batches);
+            }
+        }
+    }
 }

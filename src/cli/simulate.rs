@@ -53,6 +53,11 @@ pub struct SimulateArgs {
     /// Also write OUT/report.html (see `lightguide report`).
     #[arg(long)]
     pub report: bool,
+    /// Split the run over the ranks of an MPI job (`mpirun -n N lightguide
+    /// simulate DEVICE --mpi`); rank 0 writes the outputs, identical bit for
+    /// bit to the single-process run. Needs a build with `--features mpi`.
+    #[arg(long, conflicts_with_all = ["resume", "batches", "checkpoint", "time", "target_error"])]
+    pub mpi: bool,
     /// Go on with the checkpointed run in this folder: only missing batches run.
     #[arg(long, conflicts_with_all = ["device", "out", "rays", "seed", "batches", "time", "target_error"])]
     pub resume: Option<PathBuf>,
@@ -84,6 +89,9 @@ fn read_device_bytes(path: &Path) -> Result<Vec<u8>, Error> {
 }
 
 pub fn run(a: SimulateArgs) -> Result<(), Error> {
+    if a.mpi {
+        return run_mpi(a);
+    }
     // Resume: everything comes from the folder's manifest.
     let (device_path, out, rays, seed, range, checkpointing) = match &a.resume {
         Some(dir) => {
@@ -155,6 +163,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         progress: !a.quiet,
         batch_range: range,
         checkpoint: None,
+        keep_records: false,
     };
     let sim = &d.simulation;
     let eff_rays = rays.unwrap_or(sim.rays).max(sim.batches as u64);
@@ -207,6 +216,67 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     // A whole checkpointed run needs its records no more; ranges keep them for merge.
     if checkpointing && range.is_none() {
         let _ = std::fs::remove_dir_all(checkpoint_dir(&out));
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "mpi"))]
+fn run_mpi(_: SimulateArgs) -> Result<(), Error> {
+    Err(Error::Output(
+        "--mpi: this lightguide was built without MPI; rebuild with `cargo build --release --features mpi` (needs Open MPI and libclang: Debian's libopenmpi-dev, openmpi-bin, libclang-dev)".into(),
+    ))
+}
+
+/// `mpirun -n N lightguide simulate DEVICE --mpi`: rank 0 prints and writes.
+#[cfg(feature = "mpi")]
+fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
+    let mpi = crate::distributed::Mpi::init()?;
+    let me = mpi.rank();
+    let device_path = a
+        .device
+        .clone()
+        .ok_or_else(|| Error::Output("no device file given".into()))?;
+    let (d, scene) = load(&device_path)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports").join(&d.name));
+    let opts = RunOptions {
+        rays: a.rays,
+        seed: a.seed,
+        threads: a.threads,
+        progress: !a.quiet && me.rank == 0,
+        ..Default::default()
+    };
+    let sim = &d.simulation;
+    let bytes = read_device_bytes(&device_path)?;
+    let fp = run_fingerprint(
+        &bytes,
+        a.seed.unwrap_or(sim.seed),
+        a.rays.unwrap_or(sim.rays).max(sim.batches as u64),
+        sim.batches,
+    );
+    if me.rank == 0 && !a.quiet {
+        print!("{}", crate::plan::Plan::new(&d, &scene));
+        println!(
+            "MPI: {} ranks, batches split {}",
+            me.size,
+            (0..me.size)
+                .map(|r| {
+                    let (x, y) = crate::run::rank_range(sim.batches, r, me.size);
+                    format!("{x}..{y}")
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let Some(r) = mpi.simulate(&d, &scene, &opts, fp)? else {
+        return Ok(());
+    };
+    finish(&out, &d, &scene, &r)?;
+    if a.report {
+        crate::report::html::write_report(&out)?;
+        println!("wrote report.html into {}", out.display());
     }
     Ok(())
 }

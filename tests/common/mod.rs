@@ -148,3 +148,61 @@ pub fn assert_estimators_agree(run: &Run, cells: usize, what: &str) -> Vec<[Esti
         })
         .collect()
 }
+
+// ---- whole-run outputs (batch ranges, merge, resume, MPI) ----
+
+/// summary.json without the fields that are timings, plus the other outputs' bytes.
+pub fn outputs(dir: &Path) -> (serde_json::Value, Vec<(String, Vec<u8>)>) {
+    let mut s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // Timings, and how the run stopped (a merge says "merged").
+    for k in TIMING_KEYS.iter().chain(&["stop_reason"]) {
+        s.as_object_mut().unwrap().remove(*k);
+    }
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "summary.json" && !n.starts_with('.'))
+        .map(|n| {
+            let b = std::fs::read(dir.join(&n)).unwrap();
+            (n, b)
+        })
+        .collect();
+    files.sort();
+    (s, files)
+}
+
+pub fn assert_same_outputs(a: &Path, b: &Path) {
+    let (sa, fa) = outputs(a);
+    let (sb, fb) = outputs(b);
+    assert_eq!(sa, sb, "summary.json differs");
+    assert_eq!(
+        fa.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        fb.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    for (x, y) in fa.iter().zip(&fb) {
+        assert!(x.1 == y.1, "{} differs", x.0);
+    }
+}
+
+/// A small device with a luminance map, a camera and a far field.
+pub fn small_run_device(dir: &Path) -> String {
+    let text = r#"{
+  "name": "runs", "ambient": "air",
+  "media": { "m": { "sigma_s": 0.05, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+  "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [60, 40, 4] }, "material": "pmma", "medium": "m" } ],
+  "sources": [ { "type": "led", "name": "edge", "position": [-30.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [40, 4],
+                 "pattern": { "type": "lambertian" }, "spectrum": { "type": "white_led", "variant": "neutral" }, "flux": { "lm": 10 } } ],
+  "observers": [
+    { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [6, 4], "queries_per_cell": 2 },
+    { "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 },
+    { "type": "camera", "name": "cam", "position": [0, -80, 80], "look_at": [0, 0, 0], "fov_deg": 40, "resolution": [24, 16] } ],
+  "emitting_face": "slab.+z",
+  "simulation": { "rays": 60000, "batches": 12, "seed": 5, "threads": 2 }
+}"#;
+    let p = dir.join("runs.json");
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
