@@ -1,14 +1,17 @@
 //! Extraction-pattern design: iterate a printed-dot coverage table on one
-//! face of a light guide until the luminance map of a parallel face is flat.
+//! face of a light guide, or a medium's concentration profile along one axis,
+//! until the luminance map of a face is flat.
 //!
-//! Each iteration runs the device with the current pattern, averages the
-//! map's cells over each pattern cell (L_k ± SE_k), and updates the coverage
-//! multiplicatively toward the mean, c_k ← clamp(c_k (L̄/L_k)^γ_k, c_min, 1),
+//! Each iteration runs the device with the current design, averages the
+//! map's cells over each design cell (L_k ± SE_k), and updates the design
+//! multiplicatively toward the mean, x_k ← clamp(x_k (L̄/L_k)^γ_k, x_min, x_max),
 //! with a noise-aware gain γ_k = γ / (1 + (SE_k / (L_k τ))²): a cell whose
-//! luminance is known to worse than τ (10 %) moves less. Iterations use fresh
-//! seeds, so the pattern does not chase one run's noise. The best iteration
-//! (flattest map over the pattern cells) is then evaluated again, with more rays and
-//! another seed, beside the unchanged device.
+//! luminance is known to worse than τ (10 %) moves less. Local extraction
+//! grows with the local dot coverage and with the local concentration, so
+//! both knobs take the same update. Iterations use fresh seeds, so the design
+//! does not chase one run's noise. The best iteration (flattest map over the
+//! design cells) is then evaluated again, with more rays and another seed,
+//! beside the device as given and the starting design.
 
 use std::path::Path;
 use std::time::Instant;
@@ -21,20 +24,41 @@ use crate::run::{RunOptions, RunResult, primary_estimator, simulate};
 use crate::scene::Scene;
 use crate::tally::Unit;
 
+/// What the optimizer changes.
+#[derive(Clone, Debug)]
+pub enum Design {
+    /// Printed white dots on a box face ("<body>.<face>", parallel to the
+    /// map's face, on the same body): coverage per pattern cell, from a
+    /// uniform print of coverage `start`. `cells` default: the map's cells
+    /// over the largest of 4, 3, 2, 1 that divides both counts.
+    Dots {
+        face: String,
+        reflectance: f64,
+        start: f64,
+        cells: Option<[usize; 2]>,
+    },
+    /// The concentration profile of medium `medium` along world axis `axis`
+    /// (0, 1, 2; in the map face's plane), over the extent of the map's
+    /// body: σ_s and σ_a multipliers per cell, from the device as given
+    /// (all 1). `cells` default as for dots, along that axis.
+    Concentration {
+        medium: String,
+        axis: usize,
+        cells: Option<usize>,
+    },
+}
+
+/// Coverage bounds of a printed pattern, and multiplier bounds of a profile.
+const COVERAGE: (f64, f64) = (0.005, 1.0);
+const MULTIPLIER: (f64, f64) = (0.01, 100.0);
+
 pub struct OptimizeOptions {
     /// Changes to the device file before anything runs (e.g. a clearer guide
     /// whose extraction the dots take over), as `sweep --set` with one value.
     pub sets: Vec<crate::sweep::Axis>,
-    /// "<body>.<face>" that gets the dots.
-    pub face: String,
+    pub design: Design,
     /// Luminance map to flatten (default: the device's first).
     pub map: Option<String>,
-    pub reflectance: f64,
-    /// Starting coverage (uniform) unless the face already has dots.
-    pub start: f64,
-    /// Pattern cells (default: the map's cells over the largest of 4, 3, 2, 1
-    /// that divides both counts).
-    pub pattern_cells: Option<[usize; 2]>,
     pub gain: f64,
     pub iterations: u32,
     pub time_limit_s: Option<f64>,
@@ -51,9 +75,10 @@ pub struct OptimizeOptions {
 #[derive(Clone, Debug)]
 pub struct Iteration {
     pub k: u32,
+    /// The design's values: dot coverage, or concentration multipliers.
     pub coverage: Vec<f64>,
     pub uniformity: Value,
-    /// CV of the map averaged over the pattern cells (the selection figure:
+    /// CV of the map averaged over the design cells (the selection figure:
     /// far less noisy than the 9 single-cell readings).
     pub pattern_cv: f64,
     pub wall_s: f64,
@@ -68,14 +93,20 @@ pub struct Evaluation {
 }
 
 pub struct Outcome {
+    /// Design cells along the map face's u and v (a profile along u is n×1,
+    /// along v 1×n).
     pub pattern_cells: [usize; 2],
     pub history: Vec<Iteration>,
     pub best: usize,
-    /// The device as given, and with the best pattern.
+    /// The device as given, the starting design (dots only: the uniform
+    /// print; a profile starts as given) and the best design.
     pub before: Evaluation,
+    pub start: Option<Evaluation>,
     pub after: Evaluation,
     pub optimized_json: Value,
     pub face_size_mm: [f64; 2],
+    /// A profile's axis and extent (world mm), for its CSV.
+    pub profile_axis: Option<(usize, f64, f64)>,
 }
 
 fn figure(u: &Value, k: &str) -> f64 {
@@ -117,6 +148,28 @@ fn run_doc(
     })
 }
 
+/// The default number of design cells along a map side of `m` cells.
+fn default_cells(m: &[usize]) -> usize {
+    [4, 3, 2, 1]
+        .into_iter()
+        .find(|k| m.iter().all(|c| c % k == 0))
+        .unwrap_or(1)
+}
+
+/// A design resolved against the device: how map cells fall into design
+/// cells, the bounds and start, and how values go into the device document.
+struct Knobs {
+    /// Design cells along the map's u and v.
+    cells: [usize; 2],
+    /// Map cells per design cell along u and v.
+    per: [usize; 2],
+    bounds: (f64, f64),
+    start: Vec<f64>,
+    /// A profile's axis and extent (world mm).
+    profile: Option<(usize, f64, f64)>,
+    /// Puts values into a copy of the base document.
+    put: Box<dyn Fn(&mut Value, &[f64])>,
+}
 pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Error> {
     let t0 = Instant::now();
     let file = device_path.display().to_string();
@@ -133,7 +186,6 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
             .map_err(|e| bad(format!("--set {}: {e}", a.name())))?;
     }
     let device = Device::from_json(&base.to_string(), &file, dir)?;
-    // The map and the dotted face: one box, parallel faces.
     let map_index = match &o.map {
         Some(n) => device
             .luminance_maps
@@ -148,52 +200,11 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         }
     };
     let map = &device.luminance_maps[map_index];
-    let (body_name, face_name) = o.face.split_once('.').ok_or_else(|| {
-        bad(format!(
-            "--face {:?}: use <body>.<face>, e.g. guide.-z",
-            o.face
-        ))
-    })?;
-    let body = device
-        .bodies
-        .iter()
-        .position(|b| b.name == body_name)
-        .ok_or_else(|| bad(format!("--face: no body named {body_name:?}")))?;
-    let local = crate::geometry::BoxFace::from_name(face_name)
-        .ok_or_else(|| bad(format!("--face: {face_name:?} is not a box face (+x … -z)")))?
-        as usize;
-    if map.face.body != body || map.face.local / 2 != local / 2 {
-        return Err(bad(format!(
-            "the dots face {} must be parallel to the map's face, on the same body",
-            o.face
-        )));
-    }
-    let crate::device::Shape::Box(bx) = &device.bodies[body].shape else {
-        return Err(bad("dots go on box faces".into()));
+    let crate::device::Shape::Box(map_box) = &device.bodies[map.face.body].shape else {
+        return Err(bad("the map must lie on a box face".into()));
     };
-    let (_, fu, fv) = bx.face_frame(local);
+    let (_, fu, fv) = map_box.face_frame(map.face.local);
     let mc = map.cells;
-    let pc = match o.pattern_cells {
-        Some(p) => p,
-        None => {
-            let k = [4, 3, 2, 1]
-                .into_iter()
-                .find(|k| mc[0] % k == 0 && mc[1] % k == 0)
-                .unwrap_or(1);
-            [mc[0] / k, mc[1] / k]
-        }
-    };
-    if pc[0] == 0 || pc[1] == 0 || mc[0] % pc[0] != 0 || mc[1] % pc[1] != 0 {
-        return Err(bad(format!(
-            "pattern cells {}×{} must divide the map's {}×{}",
-            pc[0], pc[1], mc[0], mc[1]
-        )));
-    }
-    let (ku, kv) = (mc[0] / pc[0], mc[1] / pc[1]);
-    let raw_body = base["bodies"]
-        .as_array()
-        .and_then(|a| a.iter().position(|b| b["name"] == body_name))
-        .ok_or_else(|| bad("body not found in the file".into()))?;
     // The map's queries, raised for every run of the optimizer (before/after too).
     let raw_map = base["observers"]
         .as_array()
@@ -203,25 +214,23 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         })
         .ok_or_else(|| bad("map not found in the file".into()))?;
     let queries = o.queries_per_cell.max(map.queries_per_cell);
-    let mut base = base;
     base["observers"][raw_map]["queries_per_cell"] = json!(queries);
+    let knobs = resolve(&device, &base, map, mc, &o.design).map_err(bad)?;
     let base = base;
-    let with_pattern = |c: &[f64]| -> Value {
+    let with = |c: &[f64]| -> Value {
         let mut doc = base.clone();
-        let b = &mut doc["bodies"][raw_body];
-        if !b["faces"].is_object() {
-            b["faces"] = json!({});
-        }
-        b["faces"][face_name] = dots_json(o.reflectance, pc, c);
+        (knobs.put)(&mut doc, c);
         doc
     };
+    let [pu, pv] = knobs.cells;
+    let [ku, kv] = knobs.per;
     let seed0 = device.simulation.seed;
-    let n = pc[0] * pc[1];
-    let mut c = vec![o.start.clamp(0.005, 1.0); n];
+    let n = pu * pv;
+    let mut c = knobs.start.clone();
     let mut history = Vec::new();
     for k in 0..o.iterations.max(1) {
         let ev = run_doc(
-            &with_pattern(&c),
+            &with(&c),
             &file,
             dir,
             map_index,
@@ -233,17 +242,18 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         let g = &r.maps[map_index];
         let u = ev.uniformity.clone();
         let e = primary_estimator(g);
-        // Map cells averaged over each pattern cell.
+        // Map cells averaged over each design cell.
         let mut l = vec![0.0; n];
         let mut se2 = vec![0.0; n];
+        let w = (ku * kv) as f64;
         for j in 0..mc[1] {
             for i in 0..mc[0] {
                 let x = r
                     .stats
                     .get(r.layout.map(map_index, e, Unit::Lm, j * mc[0] + i));
-                let p = (j / kv) * pc[0] + i / ku;
-                l[p] += x.mean / (ku * kv) as f64;
-                se2[p] += x.std_err.powi(2) / ((ku * kv) as f64).powi(2);
+                let p = (j / kv) * pu + i / ku;
+                l[p] += x.mean / w;
+                se2[p] += x.std_err.powi(2) / (w * w);
             }
         }
         let mean = l.iter().sum::<f64>() / n as f64;
@@ -260,7 +270,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         });
         if o.progress {
             eprintln!(
-                "  iteration {k}: 9-point {:.3} ± {:.3}, 13-point {:.3}, Lmin/Lavg {:.3}, CV {:.3} (pattern cells {pattern_cv:.3}), mean coverage {:.3}  ({:.0} s)",
+                "  iteration {k}: 9-point {:.3} ± {:.3}, 13-point {:.3}, Lmin/Lavg {:.3}, CV {:.3} (design cells {pattern_cv:.3}), mean value {:.3}  ({:.0} s)",
                 figure(&u, "vesa_9_point"),
                 u["vesa_9_point"]["std_err"].as_f64().unwrap_or(f64::NAN),
                 figure(&u, "vesa_13_point"),
@@ -275,55 +285,215 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         {
             break;
         }
+        let (lo, hi) = knobs.bounds;
         for p in 0..n {
             if !(l[p] > 0.0) {
-                c[p] = (c[p] * 2.0).min(1.0);
+                c[p] = (c[p] * 2.0).min(hi);
                 continue;
             }
             let rel = se2[p].sqrt() / l[p];
             let gamma = o.gain / (1.0 + (rel / 0.1).powi(2));
-            c[p] = (c[p] * (mean / l[p]).powf(gamma)).clamp(0.005, 1.0);
+            c[p] = (c[p] * (mean / l[p]).powf(gamma)).clamp(lo, hi);
         }
     }
     let best = (0..history.len())
         .min_by(|&a, &b| history[a].pattern_cv.total_cmp(&history[b].pattern_cv))
         .unwrap_or(0);
     let final_seed = seed0.wrapping_add(1_000_003);
-    let before = run_doc(
-        &base,
-        &file,
-        dir,
-        map_index,
-        o.final_rays,
-        final_seed,
-        o.threads,
-    )?;
-    let optimized_json = with_pattern(&history[best].coverage);
-    let after = run_doc(
-        &optimized_json,
-        &file,
-        dir,
-        map_index,
-        o.final_rays,
-        final_seed,
-        o.threads,
-    )?;
+    let eval = |doc: &Value| {
+        run_doc(
+            doc,
+            &file,
+            dir,
+            map_index,
+            o.final_rays,
+            final_seed,
+            o.threads,
+        )
+    };
+    let before = eval(&base)?;
+    let start = match o.design {
+        Design::Dots { .. } => Some(eval(&with(&knobs.start))?),
+        Design::Concentration { .. } => None,
+    };
+    let optimized_json = with(&history[best].coverage);
+    let after = eval(&optimized_json)?;
     Ok(Outcome {
-        pattern_cells: pc,
+        pattern_cells: knobs.cells,
         history,
         best,
         before,
+        start,
         after,
         optimized_json,
         face_size_mm: [fu.length(), fv.length()],
+        profile_axis: knobs.profile,
     })
 }
 
+/// Resolve a design against the device and its document.
+fn resolve(
+    device: &Device,
+    base: &Value,
+    map: &crate::device::LuminanceMapDef,
+    mc: [usize; 2],
+    design: &Design,
+) -> Result<Knobs, String> {
+    let map_body = &device.bodies[map.face.body];
+    let crate::device::Shape::Box(map_box) = &map_body.shape else {
+        return Err("the map must lie on a box face".into());
+    };
+    match design {
+        Design::Dots {
+            face,
+            reflectance,
+            start,
+            cells,
+        } => {
+            let (body_name, face_name) = face
+                .split_once('.')
+                .ok_or_else(|| format!("--face {face:?}: use <body>.<face>, e.g. guide.-z"))?;
+            let body = device
+                .bodies
+                .iter()
+                .position(|b| b.name == body_name)
+                .ok_or_else(|| format!("--face: no body named {body_name:?}"))?;
+            let local = crate::geometry::BoxFace::from_name(face_name)
+                .ok_or_else(|| format!("--face: {face_name:?} is not a box face (+x … -z)"))?
+                as usize;
+            if map.face.body != body || map.face.local / 2 != local / 2 {
+                return Err(format!(
+                    "the dots face {face} must be parallel to the map's face, on the same body"
+                ));
+            }
+            let pc = match cells {
+                Some(p) => *p,
+                None => {
+                    let k = default_cells(&mc);
+                    [mc[0] / k, mc[1] / k]
+                }
+            };
+            if pc[0] == 0 || pc[1] == 0 || mc[0] % pc[0] != 0 || mc[1] % pc[1] != 0 {
+                return Err(format!(
+                    "pattern cells {}×{} must divide the map's {}×{}",
+                    pc[0], pc[1], mc[0], mc[1]
+                ));
+            }
+            let raw_body = base["bodies"]
+                .as_array()
+                .and_then(|a| a.iter().position(|b| b["name"] == body_name))
+                .ok_or("body not found in the file")?;
+            let (face_name, reflectance) = (face_name.to_string(), *reflectance);
+            Ok(Knobs {
+                cells: pc,
+                per: [mc[0] / pc[0], mc[1] / pc[1]],
+                bounds: COVERAGE,
+                start: vec![start.clamp(COVERAGE.0, COVERAGE.1); pc[0] * pc[1]],
+                profile: None,
+                put: Box::new(move |doc, c| {
+                    let b = &mut doc["bodies"][raw_body];
+                    if !b["faces"].is_object() {
+                        b["faces"] = json!({});
+                    }
+                    b["faces"][face_name.as_str()] = dots_json(reflectance, pc, c);
+                }),
+            })
+        }
+        Design::Concentration {
+            medium,
+            axis,
+            cells,
+        } => {
+            let axis = *axis;
+            let name = ["x", "y", "z"]
+                .get(axis)
+                .ok_or("--axis: use x, y or z")?
+                .to_string();
+            if !base["media"][medium.as_str()].is_object() {
+                return Err(format!(
+                    "--medium: the device has no medium named {medium:?}"
+                ));
+            }
+            let held = base["bodies"]
+                .as_array()
+                .and_then(|a| a.iter().find(|b| b["name"] == map_body.name.as_str()))
+                .and_then(|b| b["medium"].as_str());
+            if held != Some(medium.as_str()) {
+                return Err(format!(
+                    "--medium {medium}: the map's body {} holds {}",
+                    map_body.name,
+                    held.map_or("no medium".to_string(), |m| format!("medium {m:?}"))
+                ));
+            }
+            // The map face's u and v axes (face_frame: the lower world axis first).
+            let n_axis = map.face.local / 2;
+            let (a0, a1) = match n_axis {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let along_u = if axis == a0 {
+                true
+            } else if axis == a1 {
+                false
+            } else {
+                return Err(format!(
+                    "--axis {name}: must lie in the plane of the map's face (axis {} or {})",
+                    ["x", "y", "z"][a0],
+                    ["x", "y", "z"][a1]
+                ));
+            };
+            let m_along = if along_u { mc[0] } else { mc[1] };
+            let n = match cells {
+                Some(n) => *n,
+                None => m_along / default_cells(&mc),
+            };
+            if n == 0 || m_along % n != 0 {
+                return Err(format!(
+                    "profile cells {n} must divide the map's {m_along} cells along {name}"
+                ));
+            }
+            let (lo, hi) = (map_box.min[axis], map_box.max[axis]);
+            let medium = medium.clone();
+            Ok(Knobs {
+                cells: if along_u { [n, 1] } else { [1, n] },
+                per: if along_u {
+                    [mc[0] / n, mc[1]]
+                } else {
+                    [mc[0], mc[1] / n]
+                },
+                bounds: MULTIPLIER,
+                start: vec![1.0; n],
+                profile: Some((axis, lo, hi)),
+                put: Box::new(move |doc, c| {
+                    doc["media"][medium.as_str()]["profile"] =
+                        json!({ "axis": name, "from_mm": lo, "to_mm": hi, "values": c });
+                }),
+            })
+        }
+    }
+}
+
 impl Outcome {
-    /// The pattern as CSV: cell, centre (face mm), coverage.
+    /// The design as CSV: a pattern's cells with their centres (face mm)
+    /// and coverage, or a profile's cells with their centres (world mm) and
+    /// multipliers.
     pub fn pattern_csv(&self) -> Vec<u8> {
         let [nu, nv] = self.pattern_cells;
         let c = &self.history[self.best].coverage;
+        if let Some((axis, lo, hi)) = self.profile_axis {
+            let name = ["x", "y", "z"][axis];
+            let mut s = format!(
+                "# concentration multipliers of sigma_s and sigma_a along {name}, equal cells from {lo} to {hi} mm\ni,{name}_mm,multiplier\n"
+            );
+            for (i, v) in c.iter().enumerate() {
+                s.push_str(&format!(
+                    "{i},{:.3},{v:.5}\n",
+                    lo + (i as f64 + 0.5) * (hi - lo) / c.len() as f64
+                ));
+            }
+            return s.into_bytes();
+        }
         let mut s = String::from(
             "# printed-dot coverage, first index along the face's u axis; centres in mm from the face's minimum corner\ni,j,u_mm,v_mm,coverage\n",
         );

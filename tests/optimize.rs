@@ -1,15 +1,14 @@
-//! The dot-pattern optimizer flattens the map of a slab lit from one edge:
-//! the map averaged over the pattern cells gets flatter than the uniform
-//! start, and the pattern puts more dots far from the LED than near it.
+//! The optimizer flattens the map of a slab lit from one edge: the map
+//! averaged over the design cells gets flatter than at the start, and the
+//! design extracts more far from the LED than near it — printed dots (more
+//! coverage) and a concentration profile (higher multipliers) alike.
 
-use lightguide::optimize::{OptimizeOptions, optimize};
+use lightguide::optimize::{Design, OptimizeOptions, optimize};
 
-#[test]
-fn optimizer_flattens_a_single_edge_lit_slab() {
-    let t = tempfile::tempdir().unwrap();
-    let dev = t.path().join("slab.json");
+/// An 80 × 20 × 3 mm slab lit from its −x edge, mirror at +x: dark far from the LED.
+fn slab(path: &std::path::Path) {
     std::fs::write(
-        &dev,
+        path,
         r#"{ "name": "opt", "ambient": "air",
   "media": { "m": { "sigma_s": 0.01, "sigma_a": 0.0005, "phase": { "type": "hg", "g": 0.7 } } },
   "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [80, 20, 3] }, "material": "pmma", "medium": "m",
@@ -21,13 +20,13 @@ fn optimizer_flattens_a_single_edge_lit_slab() {
   "simulation": { "rays": 60000, "batches": 10, "seed": 4 } }"#,
     )
     .unwrap();
-    let o = OptimizeOptions {
+}
+
+fn options(design: Design) -> OptimizeOptions {
+    OptimizeOptions {
         sets: Vec::new(),
-        face: "guide.-z".into(),
+        design,
         map: None,
-        reflectance: 0.9,
-        start: 0.05,
-        pattern_cells: Some([4, 1]),
         gain: 0.8,
         iterations: 8,
         time_limit_s: None,
@@ -36,7 +35,20 @@ fn optimizer_flattens_a_single_edge_lit_slab() {
         threads: Some(2),
         queries_per_cell: 8,
         progress: false,
-    };
+    }
+}
+
+#[test]
+fn optimizer_flattens_a_single_edge_lit_slab() {
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("slab.json");
+    slab(&dev);
+    let o = options(Design::Dots {
+        face: "guide.-z".into(),
+        reflectance: 0.9,
+        start: 0.05,
+        cells: Some([4, 1]),
+    });
     let r = optimize(&dev, &o).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(r.history.len(), 8);
     let cv0 = r.history[0].pattern_cv;
@@ -68,4 +80,90 @@ fn optimizer_flattens_a_single_edge_lit_slab() {
         r.pattern_csv().iter().filter(|&&b| b == b'\n').count(),
         2 + 4
     );
+}
+
+#[test]
+fn optimizer_grades_the_concentration_along_a_single_edge_lit_slab() {
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("slab.json");
+    slab(&dev);
+    // A denser medium extracts most light near the LED: a steep map to flatten.
+    let mut o = options(Design::Concentration {
+        medium: "m".into(),
+        axis: 0,
+        cells: Some(4),
+    });
+    o.sets = vec![lightguide::sweep::parse_set("media.m.sigma_s=0.05").unwrap()];
+    let r = optimize(&dev, &o).unwrap_or_else(|e| panic!("{e}"));
+    let cv0 = r.history[0].pattern_cv;
+    let best = &r.history[r.best];
+    eprintln!(
+        "profile-cell CV per iteration: {:?}; best multipliers {:?}",
+        r.history
+            .iter()
+            .map(|h| (h.pattern_cv * 1000.0).round() / 1000.0)
+            .collect::<Vec<_>>(),
+        best.coverage
+    );
+    assert!(
+        r.start.is_none(),
+        "a profile starts from the device as given"
+    );
+    assert!(
+        best.pattern_cv < 0.6 * cv0,
+        "profile-cell CV {cv0:.3} → {:.3}",
+        best.pattern_cv
+    );
+    let m = &best.coverage;
+    assert!(
+        m[3] > m[0] && m[2] > m[0],
+        "multipliers along the guide: {m:?}"
+    );
+    let text = r.optimized_json.to_string();
+    assert!(text.contains("\"profile\""));
+    lightguide::device::Device::from_json(&text, "optimized.json", t.path()).unwrap();
+    // Header lines and one row per cell; centres at −30, −10, 10, 30 mm.
+    let csv = String::from_utf8(r.pattern_csv()).unwrap();
+    assert_eq!(csv.lines().count(), 2 + 4, "{csv}");
+    assert!(
+        csv.contains("0,-30.000,") && csv.contains("3,30.000,"),
+        "{csv}"
+    );
+}
+
+/// Designs that cannot work are refused with a message naming the option.
+#[test]
+fn optimizer_refuses_designs_that_do_not_fit_the_map() {
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("slab.json");
+    slab(&dev);
+    let err = |d: Design| match optimize(&dev, &options(d)) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    let e = err(Design::Concentration {
+        medium: "m".into(),
+        axis: 2,
+        cells: None,
+    });
+    assert!(e.contains("--axis z") && e.contains("plane"), "{e}");
+    let e = err(Design::Concentration {
+        medium: "nope".into(),
+        axis: 0,
+        cells: None,
+    });
+    assert!(e.contains("--medium") && e.contains("nope"), "{e}");
+    let e = err(Design::Concentration {
+        medium: "m".into(),
+        axis: 0,
+        cells: Some(3),
+    });
+    assert!(e.contains("divide"), "{e}");
+    let e = err(Design::Dots {
+        face: "guide.+x".into(),
+        reflectance: 0.9,
+        start: 0.1,
+        cells: None,
+    });
+    assert!(e.contains("parallel"), "{e}");
 }

@@ -1,4 +1,5 @@
-//! `lightguide optimize`: design a printed-dot pattern that flattens a map.
+//! `lightguide optimize`: design a printed-dot pattern, or a concentration
+//! profile, that flattens a map.
 
 use std::path::PathBuf;
 
@@ -6,7 +7,7 @@ use clap::Args;
 use serde_json::json;
 
 use crate::Error;
-use crate::optimize::{OptimizeOptions, optimize};
+use crate::optimize::{Design, OptimizeOptions, optimize};
 use crate::report::xy_plot::{XySeries, xy_png};
 
 #[derive(Args, Debug)]
@@ -17,23 +18,33 @@ pub struct OptimizeArgs {
     #[arg(long = "set", value_parser = crate::sweep::parse_set)]
     pub sets: Vec<crate::sweep::Axis>,
     /// The box face that gets the dots, "<body>.<face>" (parallel to the map's face).
-    #[arg(long)]
-    pub face: String,
+    #[arg(long, required_unless_present = "medium", conflicts_with = "medium")]
+    pub face: Option<String>,
+    /// Instead of dots: design this medium's concentration profile (the
+    /// medium of the map's body) along --axis.
+    #[arg(long, requires = "axis")]
+    pub medium: Option<String>,
+    /// The profile's axis, x, y or z (in the plane of the map's face).
+    #[arg(long, value_parser = ["x", "y", "z"])]
+    pub axis: Option<String>,
     /// The luminance map to flatten (default: the device's first).
     #[arg(long)]
     pub map: Option<String>,
     /// Reflectance of the white dots.
     #[arg(long, default_value_t = 0.9)]
     pub reflectance: f64,
-    /// Uniform starting coverage (unless given otherwise).
+    /// Coverage of the uniform print the dots start from.
     #[arg(long, default_value_t = 0.05)]
     pub start: f64,
     /// Queries per map cell in the optimizer's runs (at least the device's).
     #[arg(long, default_value_t = 8)]
     pub queries: u32,
     /// Pattern cells, e.g. 10x6 (must divide the map's cells).
-    #[arg(long, value_parser = parse_cells)]
+    #[arg(long, value_parser = parse_cells, conflicts_with = "medium")]
     pub pattern_cells: Option<[usize; 2]>,
+    /// Profile cells along --axis (must divide the map's cells along it).
+    #[arg(long, requires = "medium")]
+    pub profile_cells: Option<usize>,
     /// Update gain γ of c ← c (L̄/L)^γ.
     #[arg(long, default_value_t = 0.8)]
     pub gain: f64,
@@ -88,6 +99,29 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             a.gain
         )));
     }
+    let design = match (&a.face, &a.medium) {
+        (Some(face), None) => Design::Dots {
+            face: face.clone(),
+            reflectance: a.reflectance,
+            start: a.start,
+            cells: a.pattern_cells,
+        },
+        (None, Some(medium)) => Design::Concentration {
+            medium: medium.clone(),
+            axis: match a.axis.as_deref() {
+                Some("x") => 0,
+                Some("y") => 1,
+                Some("z") => 2,
+                _ => return Err(Error::Output("--medium needs --axis x, y or z".into())),
+            },
+            cells: a.profile_cells,
+        },
+        _ => {
+            return Err(Error::Output(
+                "give --face (dots) or --medium (profile)".into(),
+            ));
+        }
+    };
     let d = crate::device::Device::load(&a.device)?;
     let rays = a.rays.unwrap_or(d.simulation.rays);
     let out = a
@@ -96,11 +130,8 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{}-optimized", d.name)));
     let o = OptimizeOptions {
         sets: a.sets.clone(),
-        face: a.face.clone(),
+        design: design.clone(),
         map: a.map.clone(),
-        reflectance: a.reflectance,
-        start: a.start,
-        pattern_cells: a.pattern_cells,
         gain: a.gain,
         iterations: a.iterations,
         time_limit_s: a.time,
@@ -118,8 +149,13 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             u[k]["std_err"].as_f64().unwrap_or(f64::NAN),
         )
     };
-    // Reports of the device as given and with the pattern, each complete.
-    for (name, ev) in [("before", &r.before), ("after", &r.after)] {
+    // Reports of the device as given, the starting design and the best one, each complete.
+    let mut evals = vec![("before", &r.before)];
+    if let Some(st) = &r.start {
+        evals.push(("start", st));
+    }
+    evals.push(("after", &r.after));
+    for (name, ev) in &evals {
         let dir = out.join(name);
         crate::report::write_all(&dir, &ev.device, &ev.scene, &ev.result)?;
         crate::report::html::write_report(&dir)?;
@@ -144,31 +180,59 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             series("cv", "CV"),
         ],
     )?;
-    let improved = {
-        let (b, bs) = fig(&r.before.uniformity, "vesa_9_point");
-        let (a, as_) = fig(&r.after.uniformity, "vesa_9_point");
-        a - b > 2.0 * (bs * bs + as_ * as_).sqrt()
+    // "Raised measurably": by more than 2 joint standard errors.
+    let raised = |from: &crate::optimize::Evaluation| {
+        let (b, bs) = fig(&from.uniformity, "vesa_9_point");
+        let (x, xs) = fig(&r.after.uniformity, "vesa_9_point");
+        x - b > 2.0 * (bs * bs + xs * xs).sqrt()
+    };
+    let efficiency = |ev: &crate::optimize::Evaluation| {
+        ev.result
+            .stats
+            .get(ev.result.layout.efficiency(crate::tally::Unit::W))
+    };
+    let design_json = match &design {
+        Design::Dots {
+            face,
+            reflectance,
+            start,
+            ..
+        } => {
+            json!({ "kind": "dots", "face": face, "reflectance": reflectance, "start_coverage": start })
+        }
+        Design::Concentration { medium, axis, .. } => {
+            json!({ "kind": "concentration_profile", "medium": medium, "axis": (["x", "y", "z"][*axis]) })
+        }
+    };
+    let csv_name = match &design {
+        Design::Dots { .. } => "pattern.csv",
+        Design::Concentration { .. } => "profile.csv",
     };
     let summary = json!({
         "device": d.name,
-        "face": a.face,
+        "design": design_json,
         "set": a.sets.iter().map(|s| format!("{}={}", s.name(), s.spec)).collect::<Vec<_>>(),
-        "pattern_cells": r.pattern_cells,
+        "design_cells": r.pattern_cells,
         "iterations": r.history.len(),
         "best_iteration": r.best,
-        "selection": "the iteration whose map, averaged over the pattern cells, has the lowest CV",
+        "selection": "the iteration whose map, averaged over the design cells, has the lowest CV",
+        "gain": a.gain,
         "queries_per_cell": a.queries,
         "rays_per_iteration": rays,
         "final_rays": o.final_rays,
+        "threads": r.after.result.threads,
         "wall_s": t0.elapsed().as_secs_f64(),
         "before": r.before.uniformity,
+        "start": r.start.as_ref().map(|e| e.uniformity.clone()),
         "after": r.after.uniformity,
-        "efficiency_before": r.before.result.stats.get(r.before.result.layout.efficiency(crate::tally::Unit::W)),
-        "improved_9_point": improved,
-        "efficiency_after": r.after.result.stats.get(r.after.result.layout.efficiency(crate::tally::Unit::W)),
+        "efficiency_before": efficiency(&r.before),
+        "efficiency_start": r.start.as_ref().map(efficiency),
+        "efficiency_after": efficiency(&r.after),
+        "raised_9_point_over_given": raised(&r.before),
+        "raised_9_point_over_start": r.start.as_ref().map(raised),
     });
     let files = vec![
-        ("pattern.csv".to_string(), r.pattern_csv()),
+        (csv_name.to_string(), r.pattern_csv()),
         ("history.csv".to_string(), r.history_csv()),
         ("uniformity-history.png".to_string(), plot),
         (
@@ -180,20 +244,44 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             serde_json::to_vec_pretty(&summary).unwrap_or_default(),
         ),
     ];
+    // A rerun into the same folder replaces the other design's table.
+    let other = if csv_name == "pattern.csv" {
+        "profile.csv"
+    } else {
+        "pattern.csv"
+    };
+    let _ = std::fs::remove_file(out.join(other));
     crate::report::files::write_files_atomically(&out, &files)?;
-    let (b9, bs) = fig(&r.before.uniformity, "vesa_9_point");
-    let (a9, as_) = fig(&r.after.uniformity, "vesa_9_point");
-    if !improved {
-        println!(
-            "optimize: the pattern did not raise the 9-point uniformity measurably above the device as given ({a9:.3} ± {as_:.3} vs {b9:.3} ± {bs:.3}); keep the device as it is, or free the extraction for the dots (e.g. --set a lower diffuser concentration)"
-        );
+    let f9 = |ev: &crate::optimize::Evaluation| {
+        let (m, e) = fig(&ev.uniformity, "vesa_9_point");
+        format!("{m:.3} ± {e:.3}")
+    };
+    let mut line = format!(
+        "optimize: 9-point uniformity {} (device as given)",
+        f9(&r.before)
+    );
+    if let Some(st) = &r.start {
+        line += &format!(", {} (uniform print, the start)", f9(st));
     }
-    println!(
-        "optimize: 9-point uniformity {b9:.3} ± {bs:.3} (device as given) → {a9:.3} ± {as_:.3} (best of {} iterations, #{}), {:.0} s; wrote before/, after/, pattern.csv, history.csv, device-optimized.json into {}",
+    line += &format!(
+        " → {} (best of {} iterations, #{}), {:.0} s; wrote {} into {}",
+        f9(&r.after),
         r.history.len(),
         r.best,
         t0.elapsed().as_secs_f64(),
+        evals
+            .iter()
+            .map(|e| format!("{}/", e.0))
+            .chain([csv_name, "history.csv", "device-optimized.json"].map(String::from))
+            .collect::<Vec<_>>()
+            .join(", "),
         out.display()
     );
+    if !raised(&r.before) {
+        println!(
+            "optimize: the design did not raise the 9-point uniformity measurably (> 2 SE) above the device as given; keep the device as it is, or free the extraction for the dots (e.g. --set a lower diffuser concentration)"
+        );
+    }
+    println!("{line}");
     Ok(())
 }
