@@ -38,6 +38,29 @@ fn options(design: Design) -> OptimizeOptions {
     }
 }
 
+/// The best design's map over the design cells is far flatter than the
+/// first iteration's, and the design extracts more far from the LED (cells
+/// 2 and 3 of 4 along the guide) than next to it (cell 0).
+fn assert_flattened_and_graded(r: &lightguide::optimize::Outcome, what: &str) {
+    let cv0 = r.history[0].pattern_cv;
+    let best = &r.history[r.best];
+    eprintln!(
+        "design-cell CV per iteration: {:?}; best {what} {:?}",
+        r.history
+            .iter()
+            .map(|h| (h.pattern_cv * 1000.0).round() / 1000.0)
+            .collect::<Vec<_>>(),
+        best.coverage
+    );
+    assert!(
+        best.pattern_cv < 0.6 * cv0,
+        "design-cell CV {cv0:.3} → {:.3}",
+        best.pattern_cv
+    );
+    let c = &best.coverage;
+    assert!(c[3] > c[0] && c[2] > c[0], "{what} along the guide: {c:?}");
+}
+
 #[test]
 fn optimizer_flattens_a_single_edge_lit_slab() {
     let t = tempfile::tempdir().unwrap();
@@ -51,27 +74,7 @@ fn optimizer_flattens_a_single_edge_lit_slab() {
     });
     let r = optimize(&dev, &o).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(r.history.len(), 8);
-    let cv0 = r.history[0].pattern_cv;
-    let best = &r.history[r.best];
-    eprintln!(
-        "pattern-cell CV per iteration: {:?}; best coverage {:?}",
-        r.history
-            .iter()
-            .map(|h| (h.pattern_cv * 1000.0).round() / 1000.0)
-            .collect::<Vec<_>>(),
-        best.coverage
-    );
-    assert!(
-        best.pattern_cv < 0.6 * cv0,
-        "pattern-cell CV {cv0:.3} → {:.3}",
-        best.pattern_cv
-    );
-    // Far from the LED the guide needs more extraction.
-    let c = &best.coverage;
-    assert!(
-        c[3] > c[0] && c[2] > c[0],
-        "coverage along the guide: {c:?}"
-    );
+    assert_flattened_and_graded(&r, "coverage");
     // The optimized device file is a valid device with the dots in it.
     let text = r.optimized_json.to_string();
     assert!(text.contains("\"dots\""));
@@ -95,30 +98,11 @@ fn optimizer_grades_the_concentration_along_a_single_edge_lit_slab() {
     });
     o.sets = vec![lightguide::sweep::parse_set("media.m.sigma_s=0.05").unwrap()];
     let r = optimize(&dev, &o).unwrap_or_else(|e| panic!("{e}"));
-    let cv0 = r.history[0].pattern_cv;
-    let best = &r.history[r.best];
-    eprintln!(
-        "profile-cell CV per iteration: {:?}; best multipliers {:?}",
-        r.history
-            .iter()
-            .map(|h| (h.pattern_cv * 1000.0).round() / 1000.0)
-            .collect::<Vec<_>>(),
-        best.coverage
-    );
     assert!(
         r.start.is_none(),
         "a profile starts from the device as given"
     );
-    assert!(
-        best.pattern_cv < 0.6 * cv0,
-        "profile-cell CV {cv0:.3} → {:.3}",
-        best.pattern_cv
-    );
-    let m = &best.coverage;
-    assert!(
-        m[3] > m[0] && m[2] > m[0],
-        "multipliers along the guide: {m:?}"
-    );
+    assert_flattened_and_graded(&r, "multipliers");
     let text = r.optimized_json.to_string();
     assert!(text.contains("\"profile\""));
     lightguide::device::Device::from_json(&text, "optimized.json", t.path()).unwrap();

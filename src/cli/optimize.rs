@@ -278,8 +278,14 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         out.display()
     );
     if !raised(&r.before) {
+        let hint = match &design {
+            Design::Dots { .. } => {
+                "; keep the device as it is, or free the extraction for the dots (e.g. --set a lower diffuser concentration)"
+            }
+            Design::Concentration { .. } => "",
+        };
         println!(
-            "optimize: the design did not raise the 9-point uniformity measurably (> 2 SE) above the device as given; keep the device as it is, or free the extraction for the dots (e.g. --set a lower diffuser concentration)"
+            "optimize: the design did not raise the 9-point uniformity measurably (> 2 SE) above the device as given{hint}"
         );
     }
     println!("{line}");
