@@ -107,6 +107,8 @@ pub struct Outcome {
     pub face_size_mm: [f64; 2],
     /// A profile's axis and extent (world mm), for its CSV.
     pub profile_axis: Option<(usize, f64, f64)>,
+    /// The map's index in the device.
+    pub map: usize,
 }
 
 fn figure(u: &Value, k: &str) -> f64 {
@@ -328,6 +330,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         optimized_json,
         face_size_mm: [fu.length(), fv.length()],
         profile_axis: knobs.profile,
+        map: map_index,
     })
 }
 
@@ -475,6 +478,74 @@ fn resolve(
 }
 
 impl Outcome {
+    /// The best design as a picture: the dot coverage over the face, or the
+    /// profile's multipliers along its axis.
+    pub fn design_png(&self) -> Result<Vec<u8>, Error> {
+        let c = &self.history[self.best].coverage;
+        match self.profile_axis {
+            None => crate::report::luminance::grid_png(
+                &format!(
+                    "printed-dot coverage (iteration {}), mm from the face's minimum corner",
+                    self.best
+                ),
+                "coverage",
+                [0.0, 0.0],
+                self.face_size_mm,
+                self.pattern_cells,
+                c,
+            ),
+            Some((axis, lo, hi)) => {
+                let name = ["x", "y", "z"][axis];
+                crate::report::xy_plot::xy_png(
+                    &format!("concentration multipliers (iteration {})", self.best),
+                    &format!("{name} (mm)"),
+                    "multiplier of sigma_s, sigma_a",
+                    false,
+                    &[crate::report::xy_plot::XySeries {
+                        name: "profile".into(),
+                        points: c
+                            .iter()
+                            .enumerate()
+                            .map(|(i, &v)| {
+                                (
+                                    lo + (i as f64 + 0.5) * (hi - lo) / c.len() as f64,
+                                    v,
+                                    f64::NAN,
+                                )
+                            })
+                            .collect(),
+                    }],
+                )
+            }
+        }
+    }
+
+    /// The map averaged across v (a profile along u) or across u, relative
+    /// to its mean, for the device as given, the start and the result (± SE).
+    pub fn profiles_png(&self, along_u: bool) -> Result<Vec<u8>, Error> {
+        let mut series = Vec::new();
+        let mut add = |name: &str, ev: &Evaluation| {
+            let g = &ev.result.maps[self.map];
+            series.push(crate::report::xy_plot::XySeries {
+                name: name.into(),
+                points: crate::report::luminance::axis_profile(g, &ev.result, self.map, along_u),
+            });
+        };
+        add("as given", &self.before);
+        if let Some(st) = &self.start {
+            add("start", st);
+        }
+        add("optimized", &self.after);
+        let (axis, across) = if along_u { ("u", "v") } else { ("v", "u") };
+        crate::report::xy_plot::xy_png(
+            &format!("luminance averaged over {across}, relative to the map mean (± SE)"),
+            &format!("{axis} (mm from the face's minimum corner)"),
+            "L / L_mean",
+            false,
+            &series,
+        )
+    }
+
     /// The design as CSV: a pattern's cells with their centres (face mm)
     /// and coverage, or a profile's cells with their centres (world mm) and
     /// multipliers.

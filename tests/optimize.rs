@@ -75,6 +75,19 @@ fn optimizer_flattens_a_single_edge_lit_slab() {
     let r = optimize(&dev, &o).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(r.history.len(), 8);
     assert_flattened_and_graded(&r, "coverage");
+    // The map's averages across either axis are relative to its mean:
+    // they average to one exactly; and the pictures are PNGs.
+    for along_u in [true, false] {
+        let ev = r.start.as_ref().expect("dots evaluate their uniform start");
+        let p =
+            lightguide::report::luminance::axis_profile(&ev.result.maps[0], &ev.result, 0, along_u);
+        assert_eq!(p.len(), if along_u { 8 } else { 2 });
+        let avg = p.iter().map(|x| x.1).sum::<f64>() / p.len() as f64;
+        assert!((avg - 1.0).abs() < 1e-9, "{p:?}");
+        assert!(p.iter().all(|x| x.2 > 0.0 && x.2 < 0.2), "{p:?}");
+        assert!(r.profiles_png(along_u).unwrap().starts_with(b"\x89PNG"));
+    }
+    assert!(r.design_png().unwrap().starts_with(b"\x89PNG"));
     // The optimized device file is a valid device with the dots in it.
     let text = r.optimized_json.to_string();
     assert!(text.contains("\"dots\""));

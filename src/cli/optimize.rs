@@ -235,6 +235,9 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         (csv_name.to_string(), r.pattern_csv()),
         ("history.csv".to_string(), r.history_csv()),
         ("uniformity-history.png".to_string(), plot),
+        (csv_name.replace(".csv", ".png"), r.design_png()?),
+        ("luminance-along-u.png".to_string(), r.profiles_png(true)?),
+        ("luminance-along-v.png".to_string(), r.profiles_png(false)?),
         (
             "device-optimized.json".to_string(),
             serde_json::to_vec_pretty(&r.optimized_json).unwrap_or_default(),
@@ -251,6 +254,7 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         "pattern.csv"
     };
     let _ = std::fs::remove_file(out.join(other));
+    let _ = std::fs::remove_file(out.join(other.replace(".csv", ".png")));
     crate::report::files::write_files_atomically(&out, &files)?;
     let f9 = |ev: &crate::optimize::Evaluation| {
         let (m, e) = fig(&ev.uniformity, "vesa_9_point");

@@ -204,6 +204,52 @@ pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Value {
     })
 }
 
+/// The map averaged across one axis, relative to the map's mean: per cell
+/// along u (`along_u`) or v, (centre in face mm from the face's minimum
+/// corner, mean ratio, SE). The ratio is formed per batch and its SE taken
+/// over batches, so the cells' correlation within a batch is accounted for.
+pub fn axis_profile(g: &MapGeom, r: &RunResult, m: usize, along_u: bool) -> Vec<(f64, f64, f64)> {
+    let batches = &r.map_batches[m];
+    let [nu, nv] = g.cells;
+    let (n, across) = if along_u { (nu, nv) } else { (nv, nu) };
+    let len = g.face_def().map_or(
+        n as f64,
+        |d| {
+            if along_u { d.u.length() } else { d.v.length() }
+        },
+    );
+    let b = batches.len().max(1) as f64;
+    let mut sum = vec![0.0; n];
+    let mut sum2 = vec![0.0; n];
+    for v in batches {
+        let mean = v.iter().sum::<f64>() / (nu * nv) as f64;
+        if !(mean > 0.0) {
+            continue;
+        }
+        for k in 0..n {
+            let line: f64 = (0..across)
+                .map(|t| {
+                    if along_u {
+                        v[t * nu + k]
+                    } else {
+                        v[k * nu + t]
+                    }
+                })
+                .sum();
+            let x = line / across as f64 / mean;
+            sum[k] += x;
+            sum2[k] += x * x;
+        }
+    }
+    (0..n)
+        .map(|k| {
+            let mean = sum[k] / b;
+            let var = ((sum2[k] / b - mean * mean) * b / (b - 1.0).max(1.0)).max(0.0);
+            ((k as f64 + 0.5) * len / n as f64, mean, (var / b).sqrt())
+        })
+        .collect()
+}
+
 /// Viridis-like colour ramp (5 anchors, linear in between).
 pub(crate) fn ramp(t: f64) -> RGBColor {
     const A: [(f64, [f64; 3]); 5] = [
@@ -226,27 +272,49 @@ pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Ve
     let Some(def) = g.face_def() else {
         return Err(Error::Output("luminance plot: not a face map".into()));
     };
-    ensure_font();
-    let (w, h) = (1000u32, 640u32);
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    let e = |x: String| Error::Output(format!("luminance plot: {x}"));
     let est = primary_estimator(g);
     let (nu, nv) = (g.cells[0], g.cells[1]);
     let vals: Vec<f64> = (0..nu * nv)
         .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean * PER_MM2_TO_PER_M2)
         .collect();
-    let vmax = vals.iter().copied().fold(0.0, f64::max).max(1e-300);
     let (lu, lv) = (def.u.length(), def.v.length());
     let (ou, ov) = (def.origin.dot(def.u / lu), def.origin.dot(def.v / lv));
+    grid_png(
+        &format!("{device_name}: luminance of {} (cd/m²)", g.name),
+        "cd/m²",
+        [ou, ov],
+        [lu, lv],
+        [nu, nv],
+        &vals,
+    )
+}
+
+/// A grid of cells coloured by value (0 … max) with a colour bar: cell
+/// (i, j) = values[j·nu + i] covers [o + i·l/nu, o + (i+1)·l/nu] on each axis (mm).
+pub fn grid_png(
+    title: &str,
+    unit: &str,
+    origin: [f64; 2],
+    size: [f64; 2],
+    cells: [usize; 2],
+    vals: &[f64],
+) -> Result<Vec<u8>, Error> {
+    ensure_font();
+    let (w, h) = (1000u32, 640u32);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    let e = |x: String| Error::Output(format!("plot {title:?}: {x}"));
+    let [nu, nv] = cells;
+    if vals.len() != nu * nv {
+        return Err(e(format!("{} values for {nu}×{nv} cells", vals.len())));
+    }
+    let vmax = vals.iter().copied().fold(0.0, f64::max).max(1e-300);
+    let ([ou, ov], [lu, lv]) = (origin, size);
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
         let (left, right) = root.split_horizontally(w - 140);
         let mut chart = ChartBuilder::on(&left)
-            .caption(
-                format!("{device_name}: luminance of {} (cd/m²)", g.name),
-                ("sans-serif", 20),
-            )
+            .caption(title, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(50)
@@ -282,7 +350,7 @@ pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Ve
         bar.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
-            .y_desc("cd/m²")
+            .y_desc(unit)
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(|x| e(x.to_string()))?;
