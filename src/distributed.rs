@@ -11,15 +11,16 @@
 //! it; if rank 0 itself fails it aborts the job (MPI_Abort), so no rank waits
 //! forever on a send.
 //!
-//! Memory: rank 0 holds the records of all batches until it assembles them
-//! (batches × tally length × 8 bytes).
+//! Memory: rank 0 pushes the batches into the statistics as they arrive, in
+//! batch order, so it holds its own share of the records (batches / N ×
+//! tally length × 8 bytes) and one record more, never the whole run's.
 
 use mpi::traits::*;
 
 use crate::Error;
 use crate::checkpoint::BatchRecord;
 use crate::device::Device;
-use crate::run::{RunOptions, RunResult, assemble, rank_range, setup, simulate};
+use crate::run::{Accumulator, RunOptions, RunResult, rank_range, setup, simulate};
 use crate::scene::Scene;
 
 /// Header a rank sends before its records: their count, or `FAILED` followed
@@ -121,14 +122,38 @@ fn simulate_mpi(
         }
         return Ok(None);
     }
-    let mut records = match own() {
+    let own_records = match own() {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: rank 0: {e}");
             world.abort(2)
         }
     };
+    // Batches are pushed in batch order as they arrive (ranks hold
+    // contiguous ranges in rank order), so rank 0 keeps only its own records.
+    let s = setup(device, scene, opts);
+    let mut acc = Accumulator::new(&s);
+    let mut next = 0u32;
     let mut failures = Vec::new();
+    let mut take = |rec: BatchRecord, from: u32, failures: &mut Vec<String>| {
+        if !failures.is_empty() {
+            return;
+        }
+        if rec.batch != next || rec.tally.len() != tally_len {
+            failures.push(format!(
+                "rank {from}: sent batch {} where batch {next} was due",
+                rec.batch
+            ));
+            return;
+        }
+        acc.push(&s, rec.tally, &rec.counters);
+        next += 1;
+    };
+    for rec in own_records {
+        take(rec, 0, &mut failures);
+    }
+    // Every rank's messages are received even after a failure, so none
+    // waits forever in a send.
     for k in 1..me.size {
         let src = world.process_at_rank(k as i32);
         let (n, _) = src.receive::<u64>();
@@ -139,15 +164,21 @@ fn simulate_mpi(
         }
         for _ in 0..n {
             let (bytes, _) = src.receive_vec::<u8>();
-            let rec = BatchRecord::from_bytes(&bytes, fingerprint, tally_len)
-                .map_err(|e| Error::Output(format!("a batch record from rank {k}: {e}")))?;
-            records.push(rec);
+            match BatchRecord::from_bytes(&bytes, fingerprint, tally_len) {
+                Ok(rec) => take(rec, k, &mut failures),
+                Err(e) => failures.push(format!("rank {k}: a batch record: {e}")),
+            }
         }
     }
     if !failures.is_empty() {
         return Err(Error::Output(failures.join("; ")));
     }
-    let mut r = assemble(device, scene, opts, records)?;
+    if next != batches {
+        return Err(Error::Output(format!(
+            "the ranks sent {next} of {batches} batches"
+        )));
+    }
+    let mut r = acc.finish(s, 0.0, String::new());
     r.wall_s = start.elapsed().as_secs_f64();
     r.stop_reason = format!("rays ({} MPI ranks)", me.size);
     Ok(Some(r))
