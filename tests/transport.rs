@@ -376,3 +376,75 @@ fn touching_bodies_matched_to_the_ambient_act_as_one() {
     ));
     assert_eq!(split.result.counters.leaks, 0);
 }
+
+/// The image's total (sum over pixels) per batch → mean ± SE over batches.
+fn image_total(r: &lightguide::run::RunResult, m: usize) -> Estimate {
+    let per_batch: Vec<f64> = r.map_batches[m].iter().map(|v| v.iter().sum()).collect();
+    let b = per_batch.len() as f64;
+    let mean = per_batch.iter().sum::<f64>() / b;
+    let var = per_batch.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (b - 1.0);
+    Estimate {
+        mean,
+        std_err: (var / b).sqrt(),
+    }
+}
+
+/// A cube of scattering medium seen by a camera with large query spheres
+/// (R = 3 mm in a 20 mm cube: two thirds of the volume lies within R of a
+/// wall). As a box, the estimator divides by the exact sphere ∩ box volume;
+/// as an OBJ mesh, by the ball's part inside the mesh (transport/kernel.rs).
+/// The two images must agree within 4 SE + 1 % (dividing by the whole sphere
+/// made the mesh's read 17 % low; now they agree to 0.02 %). So must a cube
+/// holding a 14 mm cube of the same medium: query spheres of the outer
+/// region near the inner cube lose the part inside it (the box formula alone
+/// ignored child bodies and read 7.7 % low). A residual +1.1 ± 0.35 % of the
+/// nested case at R = 3 mm (+0.3 ± 0.5 % at R = 1 mm) is not explained: the
+/// kernel volumes there agree with Monte Carlo volumes to 0.5 %.
+#[test]
+fn query_spheres_cut_by_mesh_walls_match_the_box() {
+    let dir = tempfile::tempdir().unwrap();
+    cube_obj(dir.path(), [-10.0; 3], [10.0; 3]);
+    let device = |shape: &str| {
+        format!(
+            r#"{{
+      "name": "fog-cube", "ambient": "vacuum",
+      "media": {{ "m": {{ "sigma_s": 0.05, "sigma_a": 0.01, "phase": {{ "type": "isotropic" }} }} }},
+      "bodies": [ {{ "name": "cube", "shape": {shape}, "material": "vacuum", "medium": "m" }} ],
+      "sources": [ {{ "type": "led", "name": "e", "position": [-10.5, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1],
+                     "size": [20, 20], "pattern": {{ "type": "lambertian" }},
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 555 }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "camera", "name": "cam", "position": [0, 0, 80], "look_at": [0, 0, 0], "up": [0, 1, 0],
+                       "fov_deg": 20, "resolution": [16, 16], "queries_per_pixel": 4, "radius_mm": 3, "progressive_alpha": 1, "estimator": "point" }} ],
+      "simulation": {{ "rays": 200000, "batches": 20, "seed": 3 }}
+    }}"#
+        )
+    };
+    let boxed = run_json_in(
+        &device(r#"{ "type": "box", "center": [0, 0, 0], "size": [20, 20, 20] }"#),
+        dir.path(),
+        RunOptions::default(),
+    );
+    let mesh = run_json_in(
+        &device(r#"{ "type": "mesh", "file": "cube.obj" }"#),
+        dir.path(),
+        RunOptions::default(),
+    );
+    let nested = run_json_in(
+        &device(r#"{ "type": "box", "center": [0, 0, 0], "size": [20, 20, 20] }"#).replace(
+            r#""material": "vacuum", "medium": "m" }"#,
+            r#""material": "vacuum", "medium": "m" },
+               { "name": "core", "shape": { "type": "box", "center": [1, 0, 1], "size": [14, 14, 14] }, "material": "vacuum", "medium": "m" }"#,
+        ),
+        dir.path(),
+        RunOptions::default(),
+    );
+    let (a, b) = (image_total(&boxed.result, 0), image_total(&mesh.result, 0));
+    let c = image_total(&nested.result, 0);
+    eprintln!("image total: box {a:?}, mesh {b:?}, nested {c:?}");
+    assert!(a.mean > 0.0 && a.std_err < 0.05 * a.mean, "{a:?}");
+    assert!(close(a, b, 0.01 * a.mean), "box {a:?} vs mesh {b:?}");
+    assert!(
+        close(a, c, 0.01 * a.mean),
+        "box {a:?} vs nested boxes {c:?}"
+    );
+}

@@ -106,6 +106,11 @@ impl AaBox {
         s.x * s.y * s.z
     }
 
+    /// Distance from p to the box (0 inside).
+    pub fn distance(&self, p: DVec3) -> f64 {
+        (self.min - p).max(p - self.max).max(DVec3::ZERO).length()
+    }
+
     pub fn contains(&self, p: DVec3) -> bool {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }

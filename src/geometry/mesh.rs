@@ -7,8 +7,8 @@ use std::time::Duration;
 
 use glam::DVec3;
 use obvhs::{
-    BvhBuildParams, bvh2::Bvh2, bvh2::builder::build_bvh2_from_tris, ray::Ray, ray::RayHit,
-    triangle::Triangle,
+    BvhBuildParams, aabb::Aabb, bvh2::Bvh2, bvh2::builder::build_bvh2_from_tris, ray::Ray,
+    ray::RayHit, triangle::Triangle,
 };
 
 use super::rounding_bound;
@@ -38,12 +38,58 @@ impl std::fmt::Debug for Mesh {
     }
 }
 
+/// The surface near a point (`Mesh::near`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Near {
+    /// No triangle within the radius.
+    Clear,
+    /// Only triangles of one plane, at this distance from the point.
+    Plane(f64),
+    /// Triangles of more than one plane (an edge or corner of the mesh).
+    Complex,
+}
+
 #[derive(Clone, Copy, Debug)]
 pub struct MeshHit {
     pub t: f64,
     pub prim: u32,
     /// Unit geometric normal (winding-dependent sign; callers orient it).
     pub normal: DVec3,
+}
+
+/// The point of triangle v closest to p (Ericson, Real-Time Collision
+/// Detection, §5.1.5: Voronoi regions of the vertices, edges and face).
+fn closest_on_triangle(p: DVec3, v: &[DVec3; 3]) -> DVec3 {
+    let (a, b, c) = (v[0], v[1], v[2]);
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
 }
 
 /// Möller–Trumbore ray–triangle intersection in f64; returns t.
@@ -182,6 +228,55 @@ impl Mesh {
         })
     }
 
+    /// Does any triangle come closer than `r` to `p` (world)?
+    pub fn any_within(&self, p: DVec3, r: f64) -> bool {
+        !matches!(self.near(p, r), Near::Clear)
+    }
+
+    /// What of the surface lies within `r` of `p` (world): nothing, one
+    /// plane only, or more. BVH nodes whose (f32, padded) boxes meet the
+    /// cube about p are searched; candidates are measured exactly in f64.
+    /// In a closed mesh, triangles within r that are all coplanar mean the
+    /// surface inside the ball is that plane alone (an edge of it inside the
+    /// ball would bring the next triangle within r).
+    pub fn near(&self, p: DVec3, r: f64) -> Near {
+        let lo = p - self.center;
+        // f32 node boxes: pad by their rounding, relative to the mesh's size.
+        let size = (self.max - self.min).max_element();
+        let pad = DVec3::splat(r + 1e-6 * size);
+        let query = Aabb::new((lo - pad).as_vec3a(), (lo + pad).as_vec3a());
+        let tol = 1e-9 * size.max(r);
+        let mut plane: Option<(DVec3, f64)> = None;
+        let mut out = Near::Clear;
+        self.bvh.aabb_traverse(query, |bvh, node| {
+            let n = &bvh.nodes[node as usize];
+            for id in n.first_index..n.first_index + n.prim_count {
+                let v = &self.tris[id as usize];
+                if (closest_on_triangle(lo, v) - lo).length_squared() >= r * r {
+                    continue;
+                }
+                let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+                let offset = normal.dot(v[0]);
+                match plane {
+                    None => {
+                        plane = Some((normal, offset));
+                        out = Near::Plane((normal.dot(lo) - offset).abs());
+                    }
+                    Some((n0, o0)) => {
+                        let same = (n0.dot(normal) > 1.0 - 1e-12 && (offset - o0).abs() <= tol)
+                            || (n0.dot(normal) < -1.0 + 1e-12 && (offset + o0).abs() <= tol);
+                        if !same {
+                            out = Near::Complex;
+                            return false;
+                        }
+                    }
+                }
+            }
+            true
+        });
+        out
+    }
+
     /// Point-in-solid by ray parity along a fixed skew direction (load time).
     pub fn contains(&self, p: DVec3) -> bool {
         if !(p.cmpge(self.min).all() && p.cmple(self.max).all()) {
@@ -274,6 +369,53 @@ mod tests {
                 .intersect(p, -DVec3::Z, f64::INFINITY, Some(h.prim))
                 .unwrap();
             assert!((h2.t - s).abs() < 1e-9 * s);
+        }
+    }
+
+    #[test]
+    fn proximity_to_a_cube_mesh_is_its_box_distance() {
+        let m = Mesh::new(cube(DVec3::new(10.0, -5.0, 3.0), 4.0)).unwrap();
+        let bx = crate::geometry::AaBox {
+            min: DVec3::new(10.0, -5.0, 3.0),
+            max: DVec3::new(14.0, -1.0, 7.0),
+        };
+        // Distance to the surface: inside, the nearest face; outside, the box.
+        let dist = |p: DVec3| {
+            if bx.contains(p) {
+                (p - bx.min).min(bx.max - p).min_element()
+            } else {
+                (bx.min - p).max(p - bx.max).max(DVec3::ZERO).length()
+            }
+        };
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut u = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let p = DVec3::new(8.0 + 8.0 * u(), -7.0 + 8.0 * u(), 1.0 + 8.0 * u());
+            let d = dist(p);
+            for r in [0.5 * d, 0.999 * d, 1.001 * d, 2.0 * d + 0.1] {
+                assert_eq!(m.any_within(p, r), d < r, "p {p}, d {d}, r {r}");
+            }
+            // Inside, with one face within r and no other: that plane.
+            if bx.contains(p) {
+                let r = 1.001 * d;
+                let mut gaps: Vec<f64> = (0..3)
+                    .flat_map(|a| [p[a] - bx.min[a], bx.max[a] - p[a]])
+                    .collect();
+                gaps.sort_by(f64::total_cmp);
+                if gaps[1] > r {
+                    match m.near(p, r) {
+                        Near::Plane(x) => assert!((x - d).abs() < 1e-9, "{x} vs {d}"),
+                        other => panic!("p {p}: {other:?}"),
+                    }
+                } else if gaps[1] < 0.999 * r {
+                    assert_eq!(m.near(p, r), Near::Complex, "p {p}");
+                }
+            }
         }
     }
 

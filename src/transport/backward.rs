@@ -26,10 +26,9 @@ use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Hit, Scene, Skip};
-use crate::tally::visibility::{
-    BETA_NODES, QueryPoint, SurfaceQuery, beta_lambda, disc_area_in_rect, sphere_volume_in_box,
-};
+use crate::tally::visibility::{BETA_NODES, QueryPoint, SurfaceQuery, beta_lambda};
 use crate::transport::forward::{MapGeom, View};
+use crate::transport::kernel::{query_volume, surface_kernel_area};
 
 /// The wavelength at which backward branch choices and forced-collision
 /// densities are made (the peak of V(λ)).
@@ -222,11 +221,7 @@ fn follow(
                     let sigma_s = at.sigma_t * at.albedo;
                     *b = path.beta[kk] * sigma_s * (-at.sigma_t * t).exp() / q_t;
                 }
-                let body = &scene.bodies[(path.region - 1) as usize];
-                let volume = match &body.shape {
-                    BodyShape::Box(bx) => sphere_volume_in_box(pos, g.radius_mm, bx.min, bx.max),
-                    BodyShape::Mesh(_) => 4.0 / 3.0 * std::f64::consts::PI * g.radius_mm.powi(3),
-                };
+                let volume = query_volume(scene, path.region, pos, g.radius_mm);
                 out.volume.push(QueryPoint {
                     pos,
                     wo: -path.d,
@@ -334,17 +329,5 @@ fn surface_query(path: &Path, cell: u32, face: u32, n_facing: DVec3, k: f64) -> 
         face,
         n_facing,
         beta,
-    }
-}
-
-/// The surface estimator's kernel area (eq. 2): the part of the disc πR² on
-/// the face — a box face's rectangle, or the whole disc on a mesh.
-fn surface_kernel_area(shape: &BodyShape, local_face: u32, pos: DVec3, r: f64) -> f64 {
-    match shape {
-        BodyShape::Box(bx) => {
-            let (o, u, v) = bx.face_frame(local_face as usize);
-            disc_area_in_rect(pos, r, o, u, v)
-        }
-        BodyShape::Mesh(_) => std::f64::consts::PI * r * r,
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod backward;
 pub mod forward;
+pub mod kernel;
 pub mod polarization;
 
 pub use forward::{Counters, Forward};
