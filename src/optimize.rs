@@ -65,6 +65,9 @@ pub struct OptimizeOptions {
     /// Rays per iteration and for the final evaluations.
     pub rays: u64,
     pub final_rays: u64,
+    /// Base seed (default: the device's): iteration k runs seed + 1 + k, the
+    /// final evaluations seed + 1000003.
+    pub seed: Option<u64>,
     pub threads: Option<usize>,
     /// Queries per map cell in every run here (at least the device's): the
     /// map's noise limits what the update can see.
@@ -226,7 +229,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
     };
     let [pu, pv] = knobs.cells;
     let [ku, kv] = knobs.per;
-    let seed0 = device.simulation.seed;
+    let seed0 = o.seed.unwrap_or(device.simulation.seed);
     let n = pu * pv;
     let mut c = knobs.start.clone();
     let mut history = Vec::new();

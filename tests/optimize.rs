@@ -32,6 +32,7 @@ fn options(design: Design) -> OptimizeOptions {
         time_limit_s: None,
         rays: 200_000,
         final_rays: 60_000,
+        seed: None,
         threads: Some(2),
         queries_per_cell: 8,
         progress: false,

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand};
 
+mod args;
 mod optimize;
 mod simulate;
 mod sweep;

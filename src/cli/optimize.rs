@@ -53,19 +53,15 @@ pub struct OptimizeArgs {
     /// Stop iterating after this long (e.g. 2m).
     #[arg(long, value_parser = super::parse_duration)]
     pub time: Option<f64>,
-    /// Rays per iteration (default: the device's).
-    #[arg(long)]
-    pub rays: Option<u64>,
-    /// Rays of the final before/after evaluations (default: 4 × rays).
+    /// Rays of the final evaluations (default: 4 × rays).
     #[arg(long)]
     pub final_rays: Option<u64>,
-    #[arg(long)]
-    pub threads: Option<usize>,
     /// Output folder (default: reports/<device name>-optimized/).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    #[arg(long, short)]
-    pub quiet: bool,
+    // --rays per iteration; --seed: iteration k runs seed + 1 + k, the final runs seed + 1000003.
+    #[command(flatten)]
+    pub run: super::args::RunArgs,
 }
 
 fn parse_cells(s: &str) -> Result<[usize; 2], String> {
@@ -123,7 +119,7 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         }
     };
     let d = crate::device::Device::load(&a.device)?;
-    let rays = a.rays.unwrap_or(d.simulation.rays);
+    let rays = a.run.rays.unwrap_or(d.simulation.rays);
     let out = a
         .out
         .clone()
@@ -137,9 +133,10 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         time_limit_s: a.time,
         rays,
         final_rays: a.final_rays.unwrap_or(4 * rays),
-        threads: a.threads,
+        seed: a.run.seed,
+        threads: a.run.threads,
         queries_per_cell: a.queries,
-        progress: !a.quiet,
+        progress: !a.run.quiet,
     };
     let t0 = std::time::Instant::now();
     let r = optimize(&a.device, &o)?;

@@ -20,18 +20,8 @@ pub struct SimulateArgs {
     /// Output folder (default: reports/<device name>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Number of rays (overrides simulation.rays).
-    #[arg(long)]
-    pub rays: Option<u64>,
-    /// Random seed (overrides simulation.seed).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Worker threads, 0 = all cores (overrides simulation.threads).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub run: super::args::RunArgs,
     /// Stop after this long (e.g. 90s, 2m, 1h); batches keep the device's size.
     #[arg(long, value_parser = parse_duration)]
     pub time: Option<f64>,
@@ -121,8 +111,8 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
             (
                 device,
                 PathBuf::new(),
-                a.rays,
-                a.seed,
+                a.run.rays,
+                a.run.seed,
                 a.batches,
                 a.checkpoint || a.batches.is_some(),
             )
@@ -159,8 +149,8 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         target,
         rays,
         seed,
-        threads: a.threads,
-        progress: !a.quiet,
+        threads: a.run.threads,
+        progress: !a.run.quiet,
         batch_range: range,
         checkpoint: None,
         keep_records: false,
@@ -204,7 +194,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         });
     }
     let plan = crate::plan::Plan::new(&d, &scene);
-    if !a.quiet {
+    if !a.run.quiet {
         print!("{plan}");
     }
     let r = simulate(&d, &scene, &opts)?;
@@ -242,21 +232,21 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(&d.name));
     let opts = RunOptions {
-        rays: a.rays,
-        seed: a.seed,
-        threads: a.threads,
-        progress: !a.quiet && me.rank == 0,
+        rays: a.run.rays,
+        seed: a.run.seed,
+        threads: a.run.threads,
+        progress: !a.run.quiet && me.rank == 0,
         ..Default::default()
     };
     let sim = &d.simulation;
     let bytes = read_device_bytes(&device_path)?;
     let fp = run_fingerprint(
         &bytes,
-        a.seed.unwrap_or(sim.seed),
-        a.rays.unwrap_or(sim.rays).max(sim.batches as u64),
+        a.run.seed.unwrap_or(sim.seed),
+        a.run.rays.unwrap_or(sim.rays).max(sim.batches as u64),
         sim.batches,
     );
-    if me.rank == 0 && !a.quiet {
+    if me.rank == 0 && !a.run.quiet {
         print!("{}", crate::plan::Plan::new(&d, &scene));
         println!(
             "MPI: {} ranks, batches split {}",

@@ -20,15 +20,8 @@ pub struct SweepArgs {
     /// Output folder (default: reports/<device name>-sweep/).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Rays per point (overrides simulation.rays).
-    #[arg(long)]
-    pub rays: Option<u64>,
-    #[arg(long)]
-    pub seed: Option<u64>,
-    #[arg(long)]
-    pub threads: Option<usize>,
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub run: super::args::RunArgs,
 }
 
 fn plots(r: &SweepResult) -> Result<Vec<(String, Vec<u8>)>, Error> {
@@ -146,7 +139,7 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{}-sweep", base.name)));
     let points: usize = a.sets.iter().map(|s| s.values.len()).product();
-    if !a.quiet {
+    if !a.run.quiet {
         eprintln!(
             "sweep of {}: {points} points over {}",
             a.device.display(),
@@ -161,10 +154,10 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
         &a.device,
         a.sets.clone(),
         &SweepOptions {
-            rays: a.rays,
-            seed: a.seed,
-            threads: a.threads,
-            progress: !a.quiet,
+            rays: a.run.rays,
+            seed: a.run.seed,
+            threads: a.run.threads,
+            progress: !a.run.quiet,
         },
     )?;
     let mut files = vec![("sweep.csv".to_string(), r.csv())];
