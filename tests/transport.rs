@@ -397,9 +397,15 @@ fn image_total(r: &lightguide::run::RunResult, m: usize) -> Estimate {
 /// made the mesh's read 17 % low; now they agree to 0.02 %). So must a cube
 /// holding a 14 mm cube of the same medium: query spheres of the outer
 /// region near the inner cube lose the part inside it (the box formula alone
-/// ignored child bodies and read 7.7 % low). A residual +1.1 ± 0.35 % of the
-/// nested case at R = 3 mm (+0.3 ± 0.5 % at R = 1 mm) is not explained: the
-/// kernel volumes there agree with Monte Carlo volumes to 0.5 %.
+/// ignored child bodies and read 7.7 % low). The nested case keeps a small
+/// excess (+0.9 ± 0.2 % at R = 3 mm, +0.03 ± 0.3 % at R = 1 mm, long runs),
+/// most likely the kernel estimator's boundary bias: next to an interface a
+/// query's support is one-sided, so it averages the collision density over
+/// a shifted region (a half ball's centroid lies 3R/8 off the query); the
+/// shifts on the two sides need not cancel (the density curves, the camera
+/// weights differ), and the effect grows fast with R. The single box has no
+/// interface there. The kernel volumes themselves agree with Monte Carlo
+/// volumes to 0.5 %, and a progressive radius sends the bias to zero.
 #[test]
 fn query_spheres_cut_by_mesh_walls_match_the_box() {
     let dir = tempfile::tempdir().unwrap();
