@@ -109,3 +109,49 @@ fn sweep_grid_rows_follow_the_physics() {
     );
     assert!(!t.path().join("bad2").exists());
 }
+
+/// Sweep points (and optimizer iterations) rebuild the device each time; an
+/// OBJ mesh with the same bytes, scale and translation is read and its BVH
+/// built once per process, and a changed file is read again.
+#[test]
+fn meshes_are_built_once_per_file_content() {
+    use lightguide::device::{Device, Shape};
+    let t = tempfile::tempdir().unwrap();
+    let obj = t.path().join("tet.obj");
+    let tet = |z: f64| {
+        format!("v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 {z}\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    };
+    std::fs::write(&obj, tet(10.0)).unwrap();
+    let json = |scale: f64| {
+        format!(
+            r#"{{ "name": "tet", "ambient": "air",
+  "bodies": [ {{ "name": "t", "shape": {{ "type": "mesh", "file": "tet.obj", "scale": {scale} }}, "material": "pmma" }} ],
+  "sources": [ {{ "type": "beam", "name": "b", "position": [1, 1, 30], "direction": [0, 0, -1],
+                 "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+  "simulation": {{ "rays": 100, "batches": 2 }} }}"#
+        )
+    };
+    let mesh = |scale: f64| {
+        let d =
+            Device::from_json(&json(scale), "tet.json", t.path()).unwrap_or_else(|e| panic!("{e}"));
+        match &d.bodies[0].shape {
+            Shape::Mesh { mesh, .. } => mesh.clone(),
+            other => panic!("{other:?}"),
+        }
+    };
+    let a = mesh(1.0);
+    assert!(
+        std::sync::Arc::ptr_eq(&a, &mesh(1.0)),
+        "same file: one mesh"
+    );
+    assert!(
+        !std::sync::Arc::ptr_eq(&a, &mesh(2.0)),
+        "another scale: another mesh"
+    );
+    assert!((mesh(2.0).max.x - 20.0).abs() < 1e-12);
+    // Same size, other bytes: read again.
+    std::fs::write(&obj, tet(20.0)).unwrap();
+    let b = mesh(1.0);
+    assert!(!std::sync::Arc::ptr_eq(&a, &b));
+    assert!((b.max.z - 20.0).abs() < 1e-12 && (a.max.z - 10.0).abs() < 1e-12);
+}

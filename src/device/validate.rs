@@ -1110,15 +1110,39 @@ impl Ctx {
                 let shown = full.display().to_string();
                 let fpath = format!("{path}.file");
                 // tobj reads the whole file; refuse absurd sizes before that.
-                match std::fs::metadata(&full) {
+                let meta = match std::fs::metadata(&full) {
                     Ok(m) if m.len() > 2_000_000_000 => {
                         return self.err(
                             fpath,
                             format!("{shown}: file too large ({} bytes)", m.len()),
                         );
                     }
-                    Ok(_) => {}
+                    Ok(m) => m,
                     Err(e) => return self.err(fpath, format!("cannot read {shown}: {e}")),
+                };
+                // The same file (path and bytes) placed the same way was read
+                // and its BVH built before in this process (sweep points,
+                // optimizer iterations): reuse it. Hashing the bytes costs a
+                // read; parsing and the BVH cost far more.
+                let bytes = match std::fs::read(&full) {
+                    Ok(b) => b,
+                    Err(e) => return self.err(fpath, format!("cannot read {shown}: {e}")),
+                };
+                let key = format!(
+                    "{}|{}|{:016x}|{scale:e}|{:e},{:e},{:e}",
+                    full.display(),
+                    meta.len(),
+                    crate::checkpoint::fnv1a(&bytes, crate::checkpoint::FNV_OFFSET),
+                    translate.x,
+                    translate.y,
+                    translate.z
+                );
+                drop(bytes);
+                if let Some(mesh) = mesh_cache().lock().ok().and_then(|c| c.get(&key).cloned()) {
+                    return Ok(Shape::Mesh {
+                        mesh,
+                        file: file.clone(),
+                    });
                 }
                 let opts = tobj::LoadOptions {
                     triangulate: true,
@@ -1158,10 +1182,19 @@ impl Ctx {
                     return self.err(fpath, format!("{shown}: contains no faces"));
                 }
                 match Mesh::new(tris) {
-                    Some(mesh) => Ok(Shape::Mesh {
-                        mesh: Arc::new(mesh),
-                        file: file.clone(),
-                    }),
+                    Some(mesh) => {
+                        let mesh = Arc::new(mesh);
+                        if let Ok(mut c) = mesh_cache().lock() {
+                            if c.len() >= MESH_CACHE_ENTRIES {
+                                c.clear();
+                            }
+                            c.insert(key, mesh.clone());
+                        }
+                        Ok(Shape::Mesh {
+                            mesh,
+                            file: file.clone(),
+                        })
+                    }
                     None => self.err(fpath, format!("{shown}: every triangle has zero area")),
                 }
             }
@@ -1558,6 +1591,18 @@ type MieTables = (
     Vec<crate::media::particles::ParticleOptics>,
     std::sync::Arc<crate::media::phase::mie_table::MieTable>,
 );
+
+/// Meshes kept by `mesh_cache` (it is emptied when full).
+const MESH_CACHE_ENTRIES: usize = 32;
+
+/// Meshes with their BVHs, per (file path, size and FNV-1a hash of its
+/// bytes, scale, translation), for this process.
+fn mesh_cache() -> &'static std::sync::Mutex<std::collections::HashMap<String, Arc<Mesh>>> {
+    static CACHE: std::sync::OnceLock<
+        std::sync::Mutex<std::collections::HashMap<String, Arc<Mesh>>>,
+    > = std::sync::OnceLock::new();
+    CACHE.get_or_init(Default::default)
+}
 
 /// Mie tables at unit volume fraction, per particle kind, for this process.
 fn mie_cache() -> &'static std::sync::Mutex<std::collections::HashMap<String, MieTables>> {
