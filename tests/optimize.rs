@@ -165,3 +165,71 @@ fn optimizer_refuses_designs_that_do_not_fit_the_map() {
     });
     assert!(e.contains("parallel"), "{e}");
 }
+
+/// Through the binary: the optimizer's folder gets a self-contained design
+/// page beside the three full reports, and `lightguide report` rebuilds it.
+#[test]
+fn optimize_writes_a_design_page_with_the_three_runs() {
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("slab.json");
+    slab(&dev);
+    let out = t.path().join("opt");
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_lightguide"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    let (d, o) = (dev.to_string_lossy(), out.to_string_lossy());
+    run(&[
+        "optimize",
+        &d,
+        "--face",
+        "guide.-z",
+        "--iterations",
+        "2",
+        "--rays",
+        "20000",
+        "--final-rays",
+        "20000",
+        "--seed",
+        "9",
+        "-q",
+        "--out",
+        &o,
+    ]);
+    for f in [
+        "before/report.html",
+        "start/report.html",
+        "after/report.html",
+        "pattern.csv",
+        "pattern.png",
+        "optimize.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let page = std::fs::read_to_string(out.join("optimize.html")).unwrap();
+    for s in [
+        "VESA 9-point",
+        "as given",
+        "start",
+        "optimized",
+        "efficiency",
+        "data:image/png;base64,",
+        "start/report.html",
+    ] {
+        assert!(page.contains(s), "optimize.html lacks {s:?}");
+    }
+    assert!(!page.contains("http"), "the page fetches nothing");
+    std::fs::remove_file(out.join("optimize.html")).unwrap();
+    run(&["report", &o]);
+    assert_eq!(
+        std::fs::read_to_string(out.join("optimize.html")).unwrap(),
+        page
+    );
+}

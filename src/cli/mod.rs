@@ -63,7 +63,7 @@ pub enum Command {
     /// iterate, then report the device as given and with the pattern.
     Optimize(optimize::OptimizeArgs),
     /// Write DIR/report.html: one self-contained HTML uniformity report of the
-    /// run whose outputs are in DIR.
+    /// run whose outputs are in DIR (an optimizer's folder: DIR/optimize.html).
     Report {
         dir: PathBuf,
         /// Also print it to DIR/report.pdf with headless Chromium (needs `chromium` on PATH).
@@ -133,6 +133,18 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Sweep(args) => sweep::run(args),
         Command::Optimize(args) => optimize::run(args),
         Command::Report { dir, pdf } => {
+            // An optimizer's folder: its design page (the three runs inside
+            // have their own reports).
+            if dir.join("optimize.json").is_file() && !dir.join("summary.json").exists() {
+                if pdf {
+                    return Err(Error::Output(
+                        "--pdf prints a run's report.html; give one of the optimizer's before/, start/, after/".into(),
+                    ));
+                }
+                crate::report::design::write_design_report(&dir)?;
+                println!("wrote {}", dir.join("optimize.html").display());
+                return Ok(());
+            }
             crate::report::html::write_report(&dir)?;
             println!("wrote {}", dir.join("report.html").display());
             if pdf {

@@ -253,6 +253,7 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
     let _ = std::fs::remove_file(out.join(other));
     let _ = std::fs::remove_file(out.join(other.replace(".csv", ".png")));
     crate::report::files::write_files_atomically(&out, &files)?;
+    crate::report::design::write_design_report(&out)?;
     let f9 = |ev: &crate::optimize::Evaluation| {
         let (m, e) = fig(&ev.uniformity, "vesa_9_point");
         format!("{m:.3} ± {e:.3}")

@@ -12,12 +12,12 @@ use serde_json::Value;
 use super::svg::{Series, esc, heatmap, line_chart, sketch};
 use crate::Error;
 
-fn read(dir: &Path, name: &str) -> Result<Vec<u8>, Error> {
+pub(crate) fn read(dir: &Path, name: &str) -> Result<Vec<u8>, Error> {
     let p = dir.join(name);
     std::fs::read(&p).map_err(|e| Error::io(&p, e))
 }
 
-fn img(dir: &Path, name: &str, alt: &str) -> Result<String, Error> {
+pub(crate) fn img(dir: &Path, name: &str, alt: &str) -> Result<String, Error> {
     let b = read(dir, name)?;
     Ok(format!(
         r#"<figure><img alt="{}" src="data:image/png;base64,{}"><figcaption>{}</figcaption></figure>"#,
@@ -43,7 +43,7 @@ pub fn pm(m: f64, s: f64) -> String {
     format!("{m:.d$} ± {s:.d$}")
 }
 
-fn est(v: &Value) -> String {
+pub(crate) fn est(v: &Value) -> String {
     pm(f(&v["mean"]), f(&v["std_err"]))
 }
 
@@ -78,7 +78,7 @@ fn col(head: &[String], name: &str) -> Option<usize> {
     head.iter().position(|h| h == name)
 }
 
-const CSS: &str = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222;line-height:1.4}\
+pub(crate) const CSS: &str = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222;line-height:1.4}\
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}\
 th{background:#f3f3f3}figure{display:inline-block;margin:0.5em}img{max-width:100%}\
 h2{border-bottom:2px solid #ddd;padding-bottom:3px;margin-top:1.6em}pre{background:#f6f6f6;padding:0.6em;white-space:pre-wrap}\

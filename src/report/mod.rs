@@ -3,6 +3,7 @@
 //! after the run has finished, so a failed run never leaves partial output.
 
 pub mod camera;
+pub mod design;
 pub mod files;
 pub mod goniometric;
 pub mod html;
