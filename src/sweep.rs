@@ -233,9 +233,11 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
             row.push(("efficiency".into(), (e.mean, e.std_err)));
         }
         for (k, ff) in device.far_fields.iter().enumerate() {
-            let flux = crate::report::summary::far_field_flux(&r, k, Unit::Lm);
-            // A sum of bin means: no batch SE is kept for it.
-            row.push((format!("far_field_{}_lm", ff.name), (flux, f64::NAN)));
+            let flux = r.stats.get(r.layout.far_field_total(k, Unit::Lm));
+            row.push((
+                format!("far_field_{}_lm", ff.name),
+                (flux.mean, flux.std_err),
+            ));
         }
         for (m, g) in r.maps.iter().enumerate() {
             if g.face_def().is_none() {

@@ -454,3 +454,44 @@ fn query_spheres_cut_by_mesh_walls_match_the_box() {
         "box {a:?} vs nested boxes {c:?}"
     );
 }
+
+/// The far field's total flux is summed per batch, so its standard error is
+/// that of the total, not of the bins: a lossless slab in vacuum sends every
+/// batch's whole emitted watt to the far field (SE 0 up to rounding) while
+/// every lit bin fluctuates; with absorption the total's SE is positive and
+/// at most the bins' SEs summed.
+#[test]
+fn far_field_total_has_the_batch_error_of_the_sum() {
+    for (sa, lossless) in [(0.0, true), (0.2, false)] {
+        let json = slab_device(&box_shape(1.0, 0.0), 1.0, 0.0, 20_000).replace(
+            r#""simulation":"#,
+            r#""observers": [ { "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 } ], "simulation":"#,
+        );
+        let json = json.replace("\"sigma_a\": 2e-1", &format!("\"sigma_a\": {sa:e}"));
+        assert!(json.contains(&format!("\"sigma_a\": {sa:e}")), "{json}");
+        let run = run_json(&json, 2);
+        let r = &run.result;
+        let total = r.stats.get(r.layout.far_field_total(0, Unit::W));
+        let bins: Vec<Estimate> = (0..r.far_fields[0].len())
+            .map(|b| r.stats.get(r.layout.far_field(0, Unit::W, b)))
+            .collect();
+        let sum: f64 = bins.iter().map(|b| b.mean).sum();
+        let se_sum: f64 = bins.iter().map(|b| b.std_err).sum();
+        assert!(
+            (total.mean - sum).abs() <= 1e-12 * sum,
+            "{total:?} vs {sum}"
+        );
+        if lossless {
+            assert!((total.mean - 1.0).abs() < 1e-9, "{total:?}");
+            assert!(
+                total.std_err < 1e-9 && se_sum > 1e-3,
+                "{total:?}, bins {se_sum}"
+            );
+        } else {
+            assert!(
+                total.std_err > 0.0 && total.std_err <= se_sum,
+                "{total:?}, bins {se_sum}"
+            );
+        }
+    }
+}

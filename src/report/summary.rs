@@ -95,6 +95,8 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
                 "phi_step_deg": ff.phi_step_deg,
                 "flux_w": total(Unit::W),
                 "flux_lm": total(Unit::Lm),
+                "flux_w_std_err": s.get(l.far_field_total(k, Unit::W)).std_err,
+                "flux_lm_std_err": s.get(l.far_field_total(k, Unit::Lm)).std_err,
                 "analysers": ff.analysers.iter().enumerate().map(|(a, (deg, axis))| json!({
                     "transmission_axis_deg": deg,
                     "transmission_axis": axis.to_array(),

@@ -199,7 +199,14 @@ impl Layout {
 
     /// Length of a batch vector extended by `derive`.
     pub fn derived_len(&self) -> usize {
-        self.pol_base(self.far_field_bins.len())
+        self.pol_base(self.far_field_bins.len()) + 2 * self.far_field_bins.len()
+    }
+
+    /// Total flux reaching far field `observer` (sum over its bins), W or
+    /// lm, after `derive`: a per-batch sum, so it has its own standard error.
+    pub fn far_field_total(&self, observer: usize, u: Unit) -> usize {
+        assert!(matches!(u, Unit::W | Unit::Lm));
+        self.pol_base(self.far_field_bins.len()) + 2 * observer + u as usize
     }
 
     /// Total absorbed (volume + surface) in body b, after `derive`.
@@ -319,6 +326,14 @@ impl Layout {
                 } else {
                     f64::NAN
                 });
+            }
+        }
+        for o in 0..self.far_field_bins.len() {
+            for u in [Unit::W, Unit::Lm] {
+                let total: f64 = (0..self.far_field_bins[o])
+                    .map(|b| v[self.far_field(o, u, b)])
+                    .sum();
+                v.push(total);
             }
         }
         debug_assert_eq!(v.len(), self.derived_len());
