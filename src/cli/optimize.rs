@@ -274,7 +274,16 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         evals
             .iter()
             .map(|e| format!("{}/", e.0))
-            .chain([csv_name, "history.csv", "device-optimized.json", "plots"].map(String::from),)
+            .chain(
+                [
+                    csv_name,
+                    "history.csv",
+                    "device-optimized.json",
+                    "optimize.html",
+                    "plots"
+                ]
+                .map(String::from),
+            )
             .collect::<Vec<_>>()
             .join(", "),
         out.display()
