@@ -99,7 +99,7 @@ fn simulate_mpi(
         }
         let o = RunOptions {
             batch_range: Some((first, last)),
-            keep_records: true,
+            records_only: true,
             progress: opts.progress && me.rank == 0,
             ..opts.clone()
         };

@@ -30,9 +30,10 @@ pub struct RunOptions {
     pub batch_range: Option<(u32, u32)>,
     /// Write each finished batch here, and take batches already there.
     pub checkpoint: Option<Checkpoint>,
-    /// Keep every batch's raw tally in `RunResult::records` (MPI ranks send
-    /// them to rank 0, which assembles the run).
-    pub keep_records: bool,
+    /// Return every batch's raw tally in `RunResult::records` instead of
+    /// pushing it into the statistics, which stay empty (MPI ranks send the
+    /// records to rank 0, which pushes all of them once).
+    pub records_only: bool,
 }
 
 /// An error target: `--target-error 1% --target efficiency|map:NAME`.
@@ -73,7 +74,7 @@ pub struct RunResult {
     pub map_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
-    /// The batches' raw tallies, in batch order, when `keep_records` asked.
+    /// The batches' raw tallies, in batch order, when `records_only` asked.
     pub records: Vec<BatchRecord>,
 }
 
@@ -171,8 +172,7 @@ impl Accumulator {
                     .collect(),
             );
         }
-        self.stats
-            .push(&s.layout.derive(v.to_vec(), s.emitting_face));
+        self.stats.push(&s.layout.derive(v, s.emitting_face));
         self.rays += c.rays;
         self.batches += 1;
         self.counters.add(c);
@@ -399,8 +399,7 @@ pub fn simulate(
             records[(b - first) as usize] = Some(rec);
         }
         for rec in records.into_iter().flatten() {
-            if opts.keep_records {
-                acc.push(&setup, rec.tally.clone(), &rec.counters);
+            if opts.records_only {
                 kept.push(rec);
             } else {
                 acc.push(&setup, rec.tally, &rec.counters);

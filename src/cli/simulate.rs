@@ -153,7 +153,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         progress: !a.run.quiet,
         batch_range: range,
         checkpoint: None,
-        keep_records: false,
+        records_only: false,
     };
     let sim = &d.simulation;
     let eff_rays = rays.unwrap_or(sim.rays).max(sim.batches as u64);
