@@ -1122,8 +1122,8 @@ impl Ctx {
                 };
                 // The same file (path and bytes) placed the same way was read
                 // and its BVH built before in this process (sweep points,
-                // optimizer iterations): reuse it. Hashing the bytes costs a
-                // read; parsing and the BVH cost far more.
+                // optimizer iterations): reuse it. The bytes are read once,
+                // hashed, and parsed from memory on a miss.
                 let bytes = match std::fs::read(&full) {
                     Ok(b) => b,
                     Err(e) => return self.err(fpath, format!("cannot read {shown}: {e}")),
@@ -1137,7 +1137,6 @@ impl Ctx {
                     translate.y,
                     translate.z
                 );
-                drop(bytes);
                 if let Some(mesh) = mesh_cache().lock().ok().and_then(|c| c.get(&key).cloned()) {
                     return Ok(Shape::Mesh {
                         mesh,
@@ -1149,9 +1148,11 @@ impl Ctx {
                     single_index: false,
                     ..Default::default()
                 };
-                let (models, _) = tobj::load_obj(&full, &opts).or_else(|e| {
-                    self.err(&fpath, format!("{shown}: not a readable OBJ file: {e}"))
-                })?;
+                // Materials are not used: the loader refuses any mtllib.
+                let (models, _) = tobj::load_obj_buf(&mut bytes.as_slice(), &opts, |_| {
+                    Err(tobj::LoadError::OpenFileFailed)
+                })
+                .or_else(|e| self.err(&fpath, format!("{shown}: not a readable OBJ file: {e}")))?;
                 let mut tris = Vec::new();
                 for m in &models {
                     let p = &m.mesh.positions;
