@@ -207,19 +207,21 @@ fn follow(
                 let norm = -(-s0 * column).exp_m1();
                 let mc = -(1.0 - rng.uniform() * norm).ln() / s0;
                 let q_t = s0 * (-s0 * mc).exp() / norm;
-                let t_at = match &m.profile {
+                // The distance to the collision: t(M), the segment end at most.
+                let t = match &m.profile {
                     None => mc,
                     Some(p) => p
                         .invert(path.pos, path.d, mc, s)
                         .unwrap_or(s * (1.0 - 1e-12)),
                 };
-                let (t, s) = (mc, column);
-                let pos = path.pos + t_at * path.d;
+                let pos = path.pos + t * path.d;
+                // Weights in the column: the profile's m(x) cancels between
+                // σ_s m(x) and the density q(M) m(x) of t.
                 let mut beta = [0.0; BETA_NODES];
                 for (kk, b) in beta.iter_mut().enumerate() {
                     let at = m.at(beta_lambda(kk));
                     let sigma_s = at.sigma_t * at.albedo;
-                    *b = path.beta[kk] * sigma_s * (-at.sigma_t * t).exp() / q_t;
+                    *b = path.beta[kk] * sigma_s * (-at.sigma_t * mc).exp() / q_t;
                 }
                 let volume = query_volume(scene, path.region, pos, g.radius_mm);
                 out.volume.push(QueryPoint {
@@ -230,8 +232,9 @@ fn follow(
                     volume,
                     beta,
                 });
+                // Transmittance through the whole segment: exp(−σ_t M(s)).
                 for (kk, b) in path.beta.iter_mut().enumerate() {
-                    *b *= (-m.at(beta_lambda(kk)).sigma_t * s).exp();
+                    *b *= (-m.at(beta_lambda(kk)).sigma_t * column).exp();
                 }
             }
         }
@@ -308,7 +311,10 @@ fn follow(
                     *b *= reflectance;
                 }
             }
-            Finish::Absorber | Finish::Dots { .. } => return,
+            Finish::Absorber => return,
+            Finish::Dots { .. } => {
+                unreachable!("dots are resolved to a dot or the bare face above")
+            }
         }
         path.skip = Skip::after(&h, is_mesh, inside_after);
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {

@@ -506,9 +506,12 @@ impl<'a> Forward<'a> {
                         pol.depolarize(dir);
                     }
                 }
-                Finish::Absorber | Finish::Dots { .. } => {
+                Finish::Absorber => {
                     t.add(l.absorbed_surface(Unit::W, bi), st, w);
                     return;
+                }
+                Finish::Dots { .. } => {
+                    unreachable!("dots are resolved to a dot or the bare face above")
                 }
             }
             skip = Skip::after(&h, is_mesh, inside_after);
