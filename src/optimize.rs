@@ -79,11 +79,11 @@ pub struct OptimizeOptions {
 pub struct Iteration {
     pub k: u32,
     /// The design's values: dot coverage, or concentration multipliers.
-    pub coverage: Vec<f64>,
+    pub values: Vec<f64>,
     pub uniformity: Value,
     /// CV of the map averaged over the design cells (the selection figure:
     /// far less noisy than the 9 single-cell readings).
-    pub pattern_cv: f64,
+    pub design_cv: f64,
     pub wall_s: f64,
     pub elapsed_s: f64,
 }
@@ -262,20 +262,20 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
             }
         }
         let mean = l.iter().sum::<f64>() / n as f64;
-        let pattern_cv =
+        let design_cv =
             (l.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0).max(1.0)).sqrt()
                 / mean;
         history.push(Iteration {
             k,
-            coverage: c.clone(),
+            values: c.clone(),
             uniformity: u.clone(),
-            pattern_cv,
+            design_cv,
             wall_s: r.wall_s,
             elapsed_s: t0.elapsed().as_secs_f64(),
         });
         if o.progress {
             eprintln!(
-                "  iteration {k}: 9-point {:.3} ± {:.3}, 13-point {:.3}, Lmin/Lavg {:.3}, CV {:.3} (design cells {pattern_cv:.3}), mean value {:.3}  ({:.0} s)",
+                "  iteration {k}: 9-point {:.3} ± {:.3}, 13-point {:.3}, Lmin/Lavg {:.3}, CV {:.3} (design cells {design_cv:.3}), mean value {:.3}  ({:.0} s)",
                 figure(&u, "vesa_9_point"),
                 u["vesa_9_point"]["std_err"].as_f64().unwrap_or(f64::NAN),
                 figure(&u, "vesa_13_point"),
@@ -302,7 +302,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         }
     }
     let best = (0..history.len())
-        .min_by(|&a, &b| history[a].pattern_cv.total_cmp(&history[b].pattern_cv))
+        .min_by(|&a, &b| history[a].design_cv.total_cmp(&history[b].design_cv))
         .unwrap_or(0);
     let final_seed = seed0.wrapping_add(1_000_003);
     let eval = |doc: &Value| {
@@ -321,7 +321,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         Design::Dots { .. } => Some(eval(&with(&knobs.start))?),
         Design::Concentration { .. } => None,
     };
-    let optimized_json = with(&history[best].coverage);
+    let optimized_json = with(&history[best].values);
     let after = eval(&optimized_json)?;
     Ok(Outcome {
         pattern_cells: knobs.cells,
@@ -484,7 +484,7 @@ impl Outcome {
     /// The best design as a picture: the dot coverage over the face, or the
     /// profile's multipliers along its axis.
     pub fn design_png(&self) -> Result<Vec<u8>, Error> {
-        let c = &self.history[self.best].coverage;
+        let c = &self.history[self.best].values;
         match self.profile_axis {
             None => crate::report::luminance::grid_png(
                 &format!(
@@ -554,7 +554,7 @@ impl Outcome {
     /// multipliers.
     pub fn pattern_csv(&self) -> Vec<u8> {
         let [nu, nv] = self.pattern_cells;
-        let c = &self.history[self.best].coverage;
+        let c = &self.history[self.best].values;
         if let Some((axis, lo, hi)) = self.profile_axis {
             let name = ["x", "y", "z"][axis];
             let mut s = format!(
@@ -585,8 +585,12 @@ impl Outcome {
     }
 
     pub fn history_csv(&self) -> Vec<u8> {
-        let mut s = String::from(
-            "iteration,vesa_9_point,vesa_9_point_se,vesa_13_point,vesa_13_point_se,min_over_avg,min_over_avg_se,cv,cv_se,mean_luminance_cd_m2,pattern_cv,mean_coverage,wall_s,elapsed_s\n",
+        let mean = match self.profile_axis {
+            None => "mean_coverage",
+            Some(_) => "mean_multiplier",
+        };
+        let mut s = format!(
+            "iteration,vesa_9_point,vesa_9_point_se,vesa_13_point,vesa_13_point_se,min_over_avg,min_over_avg_se,cv,cv_se,mean_luminance_cd_m2,design_cell_cv,{mean},wall_s,elapsed_s\n",
         );
         for h in &self.history {
             let u = &h.uniformity;
@@ -605,8 +609,8 @@ impl Outcome {
                 f("min_over_avg"),
                 f("cv"),
                 figure(u, "mean_luminance_cd_m2"),
-                h.pattern_cv,
-                h.coverage.iter().sum::<f64>() / h.coverage.len() as f64,
+                h.design_cv,
+                h.values.iter().sum::<f64>() / h.values.len() as f64,
                 h.wall_s,
                 h.elapsed_s
             ));

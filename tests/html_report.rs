@@ -8,12 +8,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn lg(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lightguide"))
-        .args(args)
-        .output()
-        .expect("run lightguide")
-}
+mod common;
+
+use common::lg;
 
 fn chromium() -> Option<PathBuf> {
     for name in ["chromium", "chromium-browser", "google-chrome"] {

@@ -8,7 +8,7 @@ mod common;
 
 use std::process::Command;
 
-use common::{assert_same_outputs, small_run_device};
+use common::{assert_same_outputs, ok, small_run_device};
 
 fn mpirun(ranks: u32, args: &[&str]) {
     let o = Command::new("mpirun")
@@ -34,11 +34,7 @@ fn mpi_ranks_equal_the_single_process_run_bit_for_bit() {
     let t = tempfile::tempdir().unwrap();
     let dev = small_run_device(t.path());
     let d = |n: &str| t.path().join(n).to_string_lossy().into_owned();
-    let o = Command::new(env!("CARGO_BIN_EXE_lightguide"))
-        .args(["simulate", &dev, "-q", "--out", &d("single")])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    ok(&["simulate", &dev, "-q", "--out", &d("single")]);
     // 12 batches: 6 + 6 on two ranks, 2/2/3/2/3 on five (1 thread each).
     for ranks in [2, 5] {
         let out = d(&format!("mpi{ranks}"));

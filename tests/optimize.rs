@@ -3,6 +3,9 @@
 //! design extracts more far from the LED than near it — printed dots (more
 //! coverage) and a concentration profile (higher multipliers) alike.
 
+mod common;
+
+use common::ok;
 use lightguide::optimize::{Design, OptimizeOptions, optimize};
 
 /// An 80 × 20 × 3 mm slab lit from its −x edge, mirror at +x: dark far from the LED.
@@ -43,22 +46,22 @@ fn options(design: Design) -> OptimizeOptions {
 /// first iteration's, and the design extracts more far from the LED (cells
 /// 2 and 3 of 4 along the guide) than next to it (cell 0).
 fn assert_flattened_and_graded(r: &lightguide::optimize::Outcome, what: &str) {
-    let cv0 = r.history[0].pattern_cv;
+    let cv0 = r.history[0].design_cv;
     let best = &r.history[r.best];
     eprintln!(
         "design-cell CV per iteration: {:?}; best {what} {:?}",
         r.history
             .iter()
-            .map(|h| (h.pattern_cv * 1000.0).round() / 1000.0)
+            .map(|h| (h.design_cv * 1000.0).round() / 1000.0)
             .collect::<Vec<_>>(),
-        best.coverage
+        best.values
     );
     assert!(
-        best.pattern_cv < 0.6 * cv0,
+        best.design_cv < 0.6 * cv0,
         "design-cell CV {cv0:.3} → {:.3}",
-        best.pattern_cv
+        best.design_cv
     );
-    let c = &best.coverage;
+    let c = &best.values;
     assert!(c[3] > c[0] && c[2] > c[0], "{what} along the guide: {c:?}");
 }
 
@@ -174,19 +177,8 @@ fn optimize_writes_a_design_page_with_the_three_runs() {
     let dev = t.path().join("slab.json");
     slab(&dev);
     let out = t.path().join("opt");
-    let run = |args: &[&str]| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_lightguide"))
-            .args(args)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-    };
     let (d, o) = (dev.to_string_lossy(), out.to_string_lossy());
-    run(&[
+    ok(&[
         "optimize",
         &d,
         "--face",
@@ -227,7 +219,7 @@ fn optimize_writes_a_design_page_with_the_three_runs() {
     }
     assert!(!page.contains("http"), "the page fetches nothing");
     std::fs::remove_file(out.join("optimize.html")).unwrap();
-    run(&["report", &o]);
+    ok(&["report", &o]);
     assert_eq!(
         std::fs::read_to_string(out.join("optimize.html")).unwrap(),
         page

@@ -5,25 +5,9 @@
 
 mod common;
 
-use common::{assert_same_outputs as assert_same, small_run_device as device};
+use common::{assert_same_outputs as assert_same, lg, ok, small_run_device as device};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn lg(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lightguide"))
-        .args(args)
-        .output()
-        .expect("run lightguide")
-}
-
-fn ok(args: &[&str]) {
-    let o = lg(args);
-    assert!(
-        o.status.success(),
-        "lightguide {args:?} failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
 
 #[test]
 fn merged_batch_ranges_equal_the_single_run_bit_for_bit() {

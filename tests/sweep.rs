@@ -2,14 +2,9 @@
 //! outputs follow the physics (more scattering, more light out of the top
 //! face of an edge-lit slab), and a bad path names what exists.
 
-use std::process::Command;
+mod common;
 
-fn lg(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_lightguide"))
-        .args(args)
-        .output()
-        .expect("run lightguide")
-}
+use common::lg;
 
 #[test]
 fn sweep_grid_rows_follow_the_physics() {
@@ -74,40 +69,34 @@ fn sweep_grid_rows_follow_the_physics() {
     assert!(
         out.join("sweep-efficiency.png").exists() && out.join("sweep-uniformity-top.png").exists()
     );
+    // A bad --set is refused with a message, and writes nothing.
+    let refused = |set: &str, dir: &str| -> String {
+        let out = t.path().join(dir);
+        let o = lg(&[
+            "sweep",
+            dev.to_str().unwrap(),
+            "--set",
+            set,
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ]);
+        assert!(!o.status.success(), "--set {set} accepted");
+        assert!(!out.exists(), "--set {set} wrote {}", out.display());
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
     // A path that is not in the device names what is.
-    let o = lg(&[
-        "sweep",
-        dev.to_str().unwrap(),
-        "--set",
-        "media.diffuser.sigma_s=0.01,0.02",
-        "--out",
-        t.path().join("bad").to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = refused("media.diffuser.sigma_s=0.01,0.02", "bad");
     assert!(
         err.contains("no key \"diffuser\"") && err.contains("known: m"),
         "{err}"
     );
-    assert!(!t.path().join("bad").exists());
     // A value the validator refuses names the point and the field.
-    let o = lg(&[
-        "sweep",
-        dev.to_str().unwrap(),
-        "--set",
-        "media.m.sigma_s=0.01,-1",
-        "--out",
-        t.path().join("bad2").to_str().unwrap(),
-        "-q",
-    ]);
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = refused("media.m.sigma_s=0.01,-1", "bad2");
     assert!(
         err.contains("sigma_s=-1") && err.contains("media.m.sigma_s"),
         "{err}"
     );
-    assert!(!t.path().join("bad2").exists());
 }
 
 /// Sweep points (and optimizer iterations) rebuild the device each time; an

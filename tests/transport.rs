@@ -393,7 +393,7 @@ fn image_total(r: &lightguide::run::RunResult, m: usize) -> Estimate {
 /// (R = 3 mm in a 20 mm cube: two thirds of the volume lies within R of a
 /// wall). As a box, the estimator divides by the exact sphere ∩ box volume;
 /// as an OBJ mesh, by the ball's part inside the mesh (transport/kernel.rs).
-/// The two images must agree within 4 SE + 1 % (dividing by the whole sphere
+/// The two images must agree within 4 SE + 0.3 % (dividing by the whole sphere
 /// made the mesh's read 17 % low; now they agree to 0.02 %). So must a cube
 /// holding a 14 mm cube of the same medium: query spheres of the outer
 /// region near the inner cube lose the part inside it (the box formula alone
@@ -448,7 +448,9 @@ fn query_spheres_cut_by_mesh_walls_match_the_box() {
     let c = image_total(&nested.result, 0);
     eprintln!("image total: box {a:?}, mesh {b:?}, nested {c:?}");
     assert!(a.mean > 0.0 && a.std_err < 0.05 * a.mean, "{a:?}");
-    assert!(close(a, b, 0.01 * a.mean), "box {a:?} vs mesh {b:?}");
+    // Mesh: walls exact, edges and corners within the rule's 0.4 %.
+    assert!(close(a, b, 0.003 * a.mean), "box {a:?} vs mesh {b:?}");
+    // Nested: the floor holds the boundary bias measured above (0.9 %).
     assert!(
         close(a, c, 0.01 * a.mean),
         "box {a:?} vs nested boxes {c:?}"

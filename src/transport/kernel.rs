@@ -125,21 +125,35 @@ mod tests {
             }
             Some(t)
         };
+        // Tolerances ~3× the errors measured (axis-aligned walls are all but
+        // exact: the rule's z-levels are symmetric; oblique walls below).
         for (p, tol) in [
             (DVec3::new(5.0, 4.0, 3.0), 1e-12),
-            (DVec3::new(5.0, 4.0, 0.0), 0.004),
-            (DVec3::new(5.0, 4.0, 0.3), 0.004),
-            (DVec3::new(5.0, 4.0, 0.75), 0.004),
-            (DVec3::new(5.0, 4.0, 1.2), 0.004),
-            (DVec3::new(0.2, 4.0, 0.4), 0.006),
-            (DVec3::new(0.2, 0.5, 0.4), 0.008),
-            (DVec3::new(0.0, 0.0, 0.0), 0.02),
+            (DVec3::new(5.0, 4.0, 0.0), 1e-5),
+            (DVec3::new(5.0, 4.0, 0.3), 1e-5),
+            (DVec3::new(5.0, 4.0, 0.75), 1e-5),
+            (DVec3::new(5.0, 4.0, 1.2), 1e-5),
+            (DVec3::new(0.2, 4.0, 0.4), 1e-3),
+            (DVec3::new(0.2, 0.5, 0.4), 0.01),
+            (DVec3::new(0.0, 0.0, 0.0), 0.002),
         ] {
             let exact = sphere_volume_in_box(p, r, min, max);
             let rule = visible_ball_volume(r, |w| exit(p, w));
             assert!(
                 (rule / exact - 1.0).abs() <= tol,
                 "at {p}: rule {rule}, exact {exact}"
+            );
+        }
+        // An oblique wall at distance d: the sphere less the cap πh²(3r − h)/3.
+        let n = DVec3::new(0.3, 0.5, 0.81).normalize();
+        for d in [0.0, 0.3 * r, 0.7 * r, 0.95 * r] {
+            let h = r - d;
+            let exact =
+                std::f64::consts::PI * (4.0 / 3.0 * r.powi(3) - h * h * (3.0 * r - h) / 3.0);
+            let rule = visible_ball_volume(r, |w| (w.dot(n) > 0.0).then(|| d / w.dot(n)));
+            assert!(
+                (rule / exact - 1.0).abs() <= 0.005,
+                "oblique wall at {d}: rule {rule}, exact {exact}"
             );
         }
     }

@@ -206,3 +206,23 @@ pub fn small_run_device(dir: &Path) -> String {
     std::fs::write(&p, text).unwrap();
     p.to_string_lossy().into_owned()
 }
+
+// ---- the binary ----
+
+/// Run the lightguide binary.
+pub fn lg(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_lightguide"))
+        .args(args)
+        .output()
+        .expect("run lightguide")
+}
+
+/// Run the lightguide binary; it must succeed.
+pub fn ok(args: &[&str]) {
+    let o = lg(args);
+    assert!(
+        o.status.success(),
+        "lightguide {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
