@@ -12,7 +12,8 @@
 //!
 //! Record layout (little endian): "LGCK", u32 format version, u64 run
 //! fingerprint, u32 batch, five u64 counters (rays, segments, truncated,
-//! leaks, backward ns), u64 n, n × f64 tally values.
+//! leaks, backward ns), u64 n, n × f64 tally values, and last a u64 FNV-1a
+//! checksum of every byte before it (a flipped bit is refused, not merged).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -23,7 +24,7 @@ use crate::Error;
 use crate::transport::Counters;
 
 const MAGIC: &[u8; 4] = b"LGCK";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// Where a run keeps its records, and which run they belong to.
 #[derive(Clone, Debug)]
@@ -110,7 +111,7 @@ impl BatchRecord {
     /// The record's bytes (layout in the module docs), stamped with the run's fingerprint.
     pub fn to_bytes(&self, fingerprint: u64) -> Vec<u8> {
         let c = &self.counters;
-        let mut b = Vec::with_capacity(68 + 8 * self.tally.len());
+        let mut b = Vec::with_capacity(76 + 8 * self.tally.len());
         b.extend_from_slice(MAGIC);
         b.extend_from_slice(&VERSION.to_le_bytes());
         b.extend_from_slice(&fingerprint.to_le_bytes());
@@ -122,6 +123,8 @@ impl BatchRecord {
         for x in &self.tally {
             b.extend_from_slice(&x.to_le_bytes());
         }
+        let sum = fnv1a(&b, FNV_OFFSET);
+        b.extend_from_slice(&sum.to_le_bytes());
         b
     }
 
@@ -131,7 +134,7 @@ impl BatchRecord {
         bytes: &[u8],
         fingerprint: u64,
         tally_len: usize,
-    ) -> Result<BatchRecord, &'static str> {
+    ) -> Result<BatchRecord, String> {
         let u32_at = |o: usize| {
             bytes
                 .get(o..o + 4)
@@ -142,12 +145,44 @@ impl BatchRecord {
                 .get(o..o + 8)
                 .map(|s| u64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
         };
-        if bytes.get(0..4) != Some(MAGIC.as_slice()) || u32_at(4) != Some(VERSION) {
-            return Err("not a lightguide batch record (or another format version)");
+        if bytes.get(0..4) != Some(MAGIC.as_slice()) {
+            return Err("not a lightguide batch record".into());
+        }
+        match u32_at(4) {
+            None => return Err(format!("truncated ({} bytes)", bytes.len())),
+            Some(VERSION) => {}
+            Some(v) => {
+                return Err(format!(
+                    "written by another format version ({v}; this build reads {VERSION})"
+                ));
+            }
+        }
+        let Some(n) = u64_at(60) else {
+            return Err(format!("truncated ({} bytes)", bytes.len()));
+        };
+        let want = usize::try_from(n)
+            .ok()
+            .and_then(|n| n.checked_mul(8))
+            .and_then(|b| b.checked_add(76));
+        match want {
+            Some(w) if bytes.len() < w => {
+                return Err(format!("truncated ({} of {w} bytes)", bytes.len()));
+            }
+            Some(w) if bytes.len() > w => {
+                return Err(format!("{} bytes after the record's end", bytes.len() - w));
+            }
+            Some(_) => {}
+            None => return Err("damaged (impossible tally length)".into()),
+        }
+        let body = bytes.len() - 8;
+        if u64_at(body) != Some(fnv1a(&bytes[..body], FNV_OFFSET)) {
+            return Err(
+                "damaged (checksum mismatch): delete it and resume to recompute the batch".into(),
+            );
         }
         if u64_at(8) != Some(fingerprint) {
             return Err(
-                "belongs to another run (different device file, seed, rays, batches or program version)",
+                "belongs to another run (different device file, seed, rays, batches or program version)".into(),
             );
         }
         let batch = u32_at(16).ok_or("truncated")?;
@@ -155,11 +190,10 @@ impl BatchRecord {
         for (k, x) in c.iter_mut().enumerate() {
             *x = u64_at(20 + 8 * k).ok_or("truncated")?;
         }
-        let n = u64_at(60).ok_or("truncated")? as usize;
-        if n != tally_len || bytes.len() != 68 + 8 * n {
-            return Err("tally length does not match this device's outputs");
+        if n as usize != tally_len {
+            return Err("tally length does not match this device's outputs".into());
         }
-        let tally = bytes[68..]
+        let tally = bytes[68..body]
             .chunks_exact(8)
             .map(|s| f64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
             .collect();
@@ -178,6 +212,11 @@ impl BatchRecord {
 }
 
 impl Checkpoint {
+    /// Whether this folder holds a record file for `batch` (not yet checked).
+    pub fn holds(&self, batch: u32) -> bool {
+        record_path(&self.dir, batch).is_file()
+    }
+
     pub fn write(&self, rec: &BatchRecord) -> Result<(), Error> {
         write_atomically(
             &record_path(&self.dir, rec.batch),
@@ -195,7 +234,8 @@ impl Checkpoint {
             Err(e) => return Err(Error::io(&path, e)),
         };
         let bad = |why: &str| Error::Output(format!("{}: {why}", path.display()));
-        let rec = BatchRecord::from_bytes(&bytes, self.fingerprint, tally_len).map_err(bad)?;
+        let rec = BatchRecord::from_bytes(&bytes, self.fingerprint, tally_len)
+            .map_err(|why| bad(&why))?;
         if rec.batch != batch {
             return Err(bad("holds another batch than its name says"));
         }

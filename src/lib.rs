@@ -1,5 +1,5 @@
 //! lightguide: a spectral Monte Carlo volume tracer for diffuse light guides,
-//! backlights and scattering devices. Data flows one way (see ARCHITECTURE):
+//! backlights and scattering devices. Data flows one way (docs/architecture.md):
 //! device JSON → `device::Device` → `scene::Scene` → `plan::Plan` →
 //! `transport` → `tally` → `report`.
 
@@ -16,6 +16,7 @@ pub mod optics;
 pub mod optimize;
 pub mod plan;
 pub mod polarization;
+pub mod progress;
 pub mod report;
 pub mod run;
 pub mod sampling;

@@ -179,7 +179,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
     let t0 = Instant::now();
     let file = device_path.display().to_string();
     let dir = device_path.parent().unwrap_or(Path::new("."));
-    let text = std::fs::read_to_string(device_path).map_err(|e| Error::io(device_path, e))?;
+    let text = crate::device::Device::read_text(device_path)?;
     let mut base: Value =
         serde_json::from_str(&text).map_err(|e| Error::Output(format!("{file}: {e}")))?;
     let bad = |m: String| Error::Output(format!("optimize: {m}"));

@@ -1,5 +1,5 @@
 //! The run plan: what this run needs, decided once at load from the scene
-//! and the requested outputs (METHOD.md §6), printed at start-up and stored
+//! and the requested outputs (docs/method.md §6), printed at start-up and stored
 //! in summary.json.
 
 use serde::Serialize;
@@ -73,7 +73,7 @@ impl Plan {
             })
             .collect();
         let mut notes = Vec::new();
-        // Polarization (METHOD.md §5–6): what in the device needs it.
+        // Polarization (docs/method.md §5–6): what in the device needs it.
         let mut needs = Vec::new();
         for m in &device.media {
             if m.phase.is_polarizing() {

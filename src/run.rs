@@ -1,7 +1,6 @@
 //! One simulation run: the plan, the batches in parallel (rayon over batches,
 //! each with its own stream), merged in batch order into batch statistics.
 
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -264,7 +263,6 @@ pub fn simulate(
         .map_err(|e| crate::Error::Output(format!("cannot start {threads} threads: {e}")))?;
     let start = Instant::now();
     let mut acc = Accumulator::new(&setup);
-    let done = AtomicU64::new(0);
     // Fixed runs split `rays` into the device's batches; time- or
     // error-controlled runs keep the device's batch size and add batches
     // until the first stopping rule is met (the ray budget is `--rays`, if given).
@@ -354,6 +352,15 @@ pub fn simulate(
         256
     };
     let to_run = b_last - b_first;
+    // Batches a checkpoint already holds are not traced, nor counted in rates.
+    let held = match &opts.checkpoint {
+        Some(ck) => (b_first..b_last).filter(|&b| ck.holds(b)).count() as u32,
+        None => 0,
+    };
+    let progress = crate::progress::Progress::new(
+        opts.progress,
+        (!open_ended).then_some(u64::from(to_run - held)),
+    );
     let mut first = b_first;
     let mut stop_reason = "rays".to_string();
     let mut kept = Vec::new();
@@ -373,16 +380,7 @@ pub fn simulate(
             todo.par_iter()
                 .map(|&b| {
                     let r = fwd.run_batch(seed, b as u64, rays_of(b));
-                    let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-                    if opts.progress {
-                        let el = start.elapsed().as_secs_f64();
-                        eprint!(
-                            "\r  batch {k}/{}  {:.1} s  {:.2e} rays/s   ",
-                            if open_ended { max_batches } else { to_run },
-                            el,
-                            batch_size as f64 * k as f64 / el.max(1e-9)
-                        );
-                    }
+                    progress.batch_done(rays_of(b));
                     r
                 })
                 .collect()
@@ -423,9 +421,7 @@ pub fn simulate(
             }
         }
     }
-    if opts.progress {
-        eprintln!();
-    }
+    progress.finish();
     if opts.batch_range.is_some() {
         stop_reason = format!("batch range {b_first}..{b_last} of {}", sim.batches);
     }
@@ -447,7 +443,7 @@ pub fn primary_estimator(g: &MapGeom) -> usize {
     }
 }
 
-/// σ_t·R below which `auto` picks point–beam (METHOD.md §3: the
+/// σ_t·R below which `auto` picks point–beam (docs/method.md §3: the
 /// track-length estimator wins when the query spheres are optically thin).
 /// Measured by `lightguide bench` (reports/bench/, 2 cores) on the 100×60×4 mm
 /// edge-lit slab, 20×12 cells, R = 2.5 mm, 8 queries per cell: per forward

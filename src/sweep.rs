@@ -186,7 +186,7 @@ pub struct SweepResult {
 }
 
 pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<SweepResult, Error> {
-    let text = std::fs::read_to_string(device_path).map_err(|e| Error::io(device_path, e))?;
+    let text = crate::device::Device::read_text(device_path)?;
     let base: Value = serde_json::from_str(&text)
         .map_err(|e| Error::Output(format!("{}: {e}", device_path.display())))?;
     let dir = device_path.parent().unwrap_or(Path::new("."));

@@ -1,4 +1,4 @@
-//! The bidirectional estimators (METHOD.md §3) on luminance maps: point–point,
+//! The bidirectional estimators (docs/method.md §3) on luminance maps: point–point,
 //! point–beam and the forward-only estimate agree cell by cell on an edge-lit
 //! slab at two concentrations, and single scattering from a thin, index-
 //! matched, isotropic slab under a collimated beam matches its closed form.

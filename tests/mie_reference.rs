@@ -1,4 +1,4 @@
-//! Mie against ../shared/reference (miepython 3.3.0 cross-checked with BHMIE):
+//! Mie against tests/data (miepython 3.3.0 cross-checked with BHMIE):
 //! efficiencies to 1e-6 relative, phase function and Mueller ratios to 1e-5.
 
 mod common;

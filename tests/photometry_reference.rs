@@ -1,4 +1,4 @@
-//! Photometry and colour of the reference spectra (../shared/reference/
+//! Photometry and colour of the reference spectra (tests/data/
 //! photometry.csv, colour-science 0.4.7, CIE 015 summation): luminous efficacy
 //! within 0.1 %, chromaticity within 1e-4, CCT within 0.5 % (measured far
 //! tighter; the figures are printed).

@@ -1,4 +1,4 @@
-//! The slab reference (../shared/reference/slab_rt.csv, adding–doubling):
+//! The slab reference (tests/data/slab_rt.csv, adding–doubling):
 //! a plane-parallel slab in vacuum lit by a normal, collimated, unpolarized
 //! beam. Every row: total R and T within 4·SE + 1e-3 (README of the table).
 //! The unscattered parts (R_spec, T_unscat) depend only on (n, τ): a run with

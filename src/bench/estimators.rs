@@ -1,4 +1,4 @@
-//! Error against time for the three luminance estimators (METHOD.md §3) on
+//! Error against time for the three luminance estimators (docs/method.md §3) on
 //! the edge-lit benchmark slab (100 × 60 × 4 mm, n 1.49, σ_a 0.001/mm, HG
 //! g 0.7, a Lambertian emitter over one 60 × 4 mm edge 0.1 mm away; the
 //! luminance of the top face along its normal) over a concentration sweep.

@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod args;
 mod optimize;
+mod outdir;
 mod simulate;
 mod sweep;
 

@@ -48,13 +48,13 @@ pub struct OptimizeArgs {
     /// Update gain γ of c ← c (L̄/L)^γ.
     #[arg(long, default_value_t = 0.8)]
     pub gain: f64,
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub iterations: u32,
     /// Stop iterating after this long (e.g. 2m).
     #[arg(long, value_parser = super::parse_duration)]
     pub time: Option<f64>,
-    /// Rays of the final evaluations (default: 4 × rays).
-    #[arg(long)]
+    /// Rays of the final evaluations, e.g. 8e6 (default: 4 × rays).
+    #[arg(long, value_parser = super::args::ray_count)]
     pub final_rays: Option<u64>,
     /// Output folder (default: reports/<device name>-optimized/).
     #[arg(long)]
@@ -124,6 +124,7 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{}-optimized", d.name)));
+    let _lock = super::outdir::claim(&out)?;
     let o = OptimizeOptions {
         sets: a.sets.clone(),
         design: design.clone(),

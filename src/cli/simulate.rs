@@ -75,7 +75,15 @@ fn hash_hex(bytes: &[u8]) -> String {
 }
 
 fn read_device_bytes(path: &Path) -> Result<Vec<u8>, Error> {
-    std::fs::read(path).map_err(|e| Error::io(path, e))
+    crate::device::files::read_capped(path, crate::device::files::MAX_DEVICE_BYTES).map_err(
+        |message| {
+            Error::Device(crate::device::DeviceError {
+                file: path.display().to_string(),
+                location: "file".into(),
+                message,
+            })
+        },
+    )
 }
 
 pub fn run(a: SimulateArgs) -> Result<(), Error> {
@@ -119,6 +127,13 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         }
     };
     let (d, scene) = load(&device_path)?;
+    let open_ended = a.time.is_some() || a.target_error.is_some();
+    if let Some(r) = rays.filter(|&r| r < u64::from(d.simulation.batches) && !open_ended) {
+        return Err(Error::Output(format!(
+            "--rays {r}: fewer rays than the device's {} batches (simulation.batches); give at least {0}",
+            d.simulation.batches
+        )));
+    }
     let out = if a.resume.is_some() {
         out
     } else {
@@ -126,6 +141,8 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("reports").join(&d.name))
     };
+    // Checked and held before tracing: a long run is not traced for nothing.
+    let _lock = super::outdir::claim(&out)?;
     let target = match (a.target_error, a.target.as_deref()) {
         (None, None) => None,
         (None, Some(_)) => return Err(Error::Output("--target needs --target-error".into())),
@@ -263,6 +280,9 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
     let Some(r) = mpi.simulate(&d, &scene, &opts, fp)? else {
         return Ok(());
     };
+    // Rank 0 alone writes; claimed after the ranks have sent their batches,
+    // so that a refusal cannot leave a rank waiting in a send.
+    let _lock = super::outdir::claim(&out)?;
     finish(&out, &d, &scene, &r)?;
     if a.report {
         crate::report::html::write_report(&out)?;
@@ -359,5 +379,6 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Error> {
     }
     let r = crate::run::assemble(&d, &scene, &setup_opts, records)?;
     let out = out.unwrap_or_else(|| PathBuf::from("reports").join(&d.name));
+    let _lock = super::outdir::claim(&out)?;
     finish(&out, &d, &scene, &r)
 }

@@ -138,6 +138,7 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{}-sweep", base.name)));
+    let _lock = super::outdir::claim(&out)?;
     let points: usize = a.sets.iter().map(|s| s.values.len()).product();
     if !a.run.quiet {
         eprintln!(
@@ -175,7 +176,7 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
         "sweep.json".to_string(),
         serde_json::to_vec_pretty(&summary).unwrap_or_default(),
     ));
-    crate::report::files::write_files_atomically(&out, &files)?;
+    crate::report::files::replace_run_outputs(&out, &files)?;
     println!(
         "sweep: {} points in {:.1} s; wrote {} into {}",
         r.points.len(),

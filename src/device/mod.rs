@@ -2,6 +2,7 @@
 //! (`validate`), and hand out typed, unit-resolved domain objects.
 
 pub mod error;
+pub mod files;
 pub mod materials;
 pub mod raw;
 mod validate;
@@ -92,7 +93,7 @@ pub struct FarFieldDef {
     pub analysers: Vec<(f64, DVec3)>,
 }
 
-/// Which volume estimators a luminance map runs (METHOD.md §3, eqs. 3–4).
+/// Which volume estimators a luminance map runs (docs/method.md §3, eqs. 3–4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EstimatorChoice {
@@ -172,13 +173,25 @@ impl Device {
     /// resolve against the file's folder.
     pub fn load(path: &Path) -> Result<Device, DeviceError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| DeviceError {
-            file: file.clone(),
-            location: "file".into(),
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = Device::read_text(path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Device::from_json(&text, &file, &dir)
+    }
+
+    /// The device file's text, size-capped, without a UTF-8 byte-order mark
+    /// (sweep and optimize edit it as JSON before validating).
+    pub fn read_text(path: &Path) -> Result<String, DeviceError> {
+        let text = files::read_text_capped(path, files::MAX_DEVICE_BYTES).map_err(|message| {
+            DeviceError {
+                file: path.display().to_string(),
+                location: "file".into(),
+                message,
+            }
+        })?;
+        Ok(match text.strip_prefix('\u{feff}') {
+            Some(rest) => rest.to_string(),
+            None => text,
+        })
     }
 
     /// Parse and validate device JSON held in memory (`file` names it in errors).

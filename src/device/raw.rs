@@ -383,7 +383,7 @@ pub enum RawObserver {
         surface_depth: Option<u32>,
     },
     /// Luminance of a box face seen from a direction, on a grid of cells
-    /// (the bidirectional estimators, METHOD.md §3).
+    /// (the bidirectional estimators, docs/method.md §3).
     LuminanceMap {
         name: String,
         /// "<body>.<face>" of a box.

@@ -31,9 +31,37 @@ const MAX_TRIANGLES: usize = 20_000_000;
 const MAX_CSV_ROWS: usize = 1_000_000;
 
 /// Parse JSON into the raw structs; errors carry the JSON path and position.
+/// A UTF-8 byte-order mark is accepted (editors on Windows write one); a
+/// document that is not one JSON object, or anything after it, is refused.
 pub fn parse(text: &str, file: &str) -> Result<RawDevice, DeviceError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let at = |offset: usize| {
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let column = before
+            .rfind('\n')
+            .map_or(before.chars().count(), |i| before[i + 1..].chars().count())
+            + 1;
+        format!("line {line} column {column}")
+    };
+    let first = text.len() - text.trim_start().len();
+    match text[first..].chars().next() {
+        Some('{') => {}
+        found => {
+            return Err(DeviceError {
+                file: file.to_string(),
+                location: at(first),
+                message: match found {
+                    None => "the file is empty; a device is one JSON object { … }".into(),
+                    Some(c) => format!(
+                        "a device is one JSON object {{ … }}; the document starts with {c:?}"
+                    ),
+                },
+            });
+        }
+    }
     let de = &mut serde_json::Deserializer::from_str(text);
-    let raw: RawDevice = serde_path_to_error::deserialize(de).map_err(|e| {
+    let raw: RawDevice = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let msg = inner.to_string();
@@ -53,6 +81,15 @@ pub fn parse(text: &str, file: &str) -> Result<RawDevice, DeviceError> {
             message: msg,
         }
     })?;
+    // serde stops at the object's closing brace: whatever follows is a mistake
+    // (a stray `}` from an edit, two documents pasted together).
+    if let Err(e) = de.end() {
+        return Err(DeviceError {
+            file: file.to_string(),
+            location: format!("line {} column {}", e.line(), e.column()),
+            message: "characters after the end of the device's JSON object".into(),
+        });
+    }
     Ok(raw)
 }
 
@@ -142,12 +179,13 @@ impl Ctx {
     fn csv2(&self, path: &str, file: &str) -> R<Vec<(f64, f64)>> {
         let full = self.resolve_file(file);
         let shown = full.display().to_string();
+        let bytes = super::files::read_capped(&full, super::files::MAX_TABLE_BYTES)
+            .or_else(|e| self.err(path, format!("{shown}: {e}")))?;
         let mut rd = csv::ReaderBuilder::new()
             .has_headers(true)
             .trim(csv::Trim::All)
             .comment(Some(b'#'))
-            .from_path(&full)
-            .or_else(|e| self.err(path, format!("cannot read {shown}: {e}")))?;
+            .from_reader(bytes.as_slice());
         let mut rows = Vec::new();
         for (i, rec) in rd.records().enumerate() {
             let line = i + 2;
@@ -1109,29 +1147,16 @@ impl Ctx {
                 let full = self.resolve_file(file);
                 let shown = full.display().to_string();
                 let fpath = format!("{path}.file");
-                // tobj reads the whole file; refuse absurd sizes before that.
-                let meta = match std::fs::metadata(&full) {
-                    Ok(m) if m.len() > 2_000_000_000 => {
-                        return self.err(
-                            fpath,
-                            format!("{shown}: file too large ({} bytes)", m.len()),
-                        );
-                    }
-                    Ok(m) => m,
-                    Err(e) => return self.err(fpath, format!("cannot read {shown}: {e}")),
-                };
                 // The same file (path and bytes) placed the same way was read
                 // and its BVH built before in this process (sweep points,
-                // optimizer iterations): reuse it. The bytes are read once,
-                // hashed, and parsed from memory on a miss.
-                let bytes = match std::fs::read(&full) {
-                    Ok(b) => b,
-                    Err(e) => return self.err(fpath, format!("cannot read {shown}: {e}")),
-                };
+                // optimizer iterations): reuse it. The bytes are read once
+                // (capped), hashed, and parsed from memory on a miss.
+                let bytes = super::files::read_capped(&full, super::files::MAX_MESH_BYTES)
+                    .or_else(|e| self.err(&fpath, format!("{shown}: {e}")))?;
                 let key = format!(
                     "{}|{}|{:016x}|{scale:e}|{:e},{:e},{:e}",
                     full.display(),
-                    meta.len(),
+                    bytes.len(),
                     crate::checkpoint::fnv1a(&bytes, crate::checkpoint::FNV_OFFSET),
                     translate.x,
                     translate.y,
@@ -1404,9 +1429,9 @@ impl Ctx {
                     RawPattern::Ies { file } => {
                         let p = format!("{path}.pattern.file");
                         let full = self.resolve_file(file);
-                        let text = std::fs::read_to_string(&full).or_else(|e| {
-                            self.err(&p, format!("cannot read {}: {e}", full.display()))
-                        })?;
+                        let text =
+                            super::files::read_text_capped(&full, super::files::MAX_TABLE_BYTES)
+                                .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
                         let phot = crate::report::photometric::parse_ies(&text)
                             .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
                         let mean = phot.mean_over_c();

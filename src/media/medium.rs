@@ -80,7 +80,7 @@ impl Medium {
 }
 
 impl MediumAt {
-    /// Free path with density σ_t exp(−σ_t t) (METHOD.md §3): t = −ln ξ / σ_t.
+    /// Free path with density σ_t exp(−σ_t t) (docs/method.md §3): t = −ln ξ / σ_t.
     #[inline]
     pub fn sample_free_path(&self, rng: &mut Rng) -> f64 {
         if self.sigma_t > 0.0 {

@@ -1,5 +1,5 @@
 //! Participating media: coefficients σ_s(λ), σ_a(λ), phase functions, and
-//! free-flight sampling (METHOD.md §3). Mie from particle descriptions is the
+//! free-flight sampling (docs/method.md §3). Mie from particle descriptions is the
 //! next `Phase`/`Coefficient` source (issue 3); its place is `Phase::Tabulated`
 //! today and a `Phase::Mie` arm later.
 

@@ -459,7 +459,8 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
 /// Write DIR/report.html atomically.
 pub fn write_report(dir: &Path) -> Result<(), Error> {
     let html = report_html(dir)?;
-    super::files::write_files_atomically(dir, &[("report.html".into(), html.into_bytes())])
+    super::files::write_files_atomically(dir, &[("report.html".into(), html.into_bytes())])?;
+    super::files::add_run_outputs(dir, &["report.html"])
 }
 
 /// Print DIR/report.html to DIR/report.pdf with the browser's own print
@@ -509,5 +510,7 @@ pub fn print_pdf(dir: &Path) -> Result<(), Error> {
                 .unwrap_or("")
         )));
     }
-    std::fs::rename(&tmp, dir.join("report.pdf")).map_err(|e| Error::io(&dir.join("report.pdf"), e))
+    std::fs::rename(&tmp, dir.join("report.pdf"))
+        .map_err(|e| Error::io(dir.join("report.pdf"), e))?;
+    super::files::add_run_outputs(dir, &["report.pdf"])
 }

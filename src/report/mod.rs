@@ -99,6 +99,6 @@ pub fn write_all(
             outputs.push((format!("camera-{}.exr", g.name), camera::exr(&img)?));
         }
     }
-    files::write_files_atomically(dir, &outputs)?;
+    files::replace_run_outputs(dir, &outputs)?;
     Ok(outputs.into_iter().map(|(n, _)| n).collect())
 }

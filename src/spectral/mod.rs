@@ -1,4 +1,4 @@
-//! Spectra, wavelength sampling and the CIE tables (METHOD.md §4): every ray
+//! Spectra, wavelength sampling and the CIE tables (docs/method.md §4): every ray
 //! carries one continuous wavelength; photometric quantities use V(λ).
 
 pub mod cie;

@@ -241,7 +241,7 @@ impl Spectrum {
     }
 
     /// Luminous efficacy of the radiation that is sampled, lm/W:
-    /// K = Km ∫ V S dλ / ∫ S dλ (METHOD.md §4). Consistent with the tracer's
+    /// K = Km ∫ V S dλ / ∫ S dλ (docs/method.md §4). Consistent with the tracer's
     /// per-ray photometric weight Km·V(λ), so emitted lm tallies to the input.
     pub fn luminous_efficacy(&self) -> f64 {
         match self {

@@ -1,5 +1,5 @@
 //! Tallies: what a batch accumulates, and batch statistics (mean ± standard
-//! error over independent batches, METHOD.md §7). A batch's tally is a flat
+//! error over independent batches, docs/method.md §7). A batch's tally is a flat
 //! vector of scores laid out by `Layout`, so merging and statistics are one
 //! loop and batches merge in index order (bit-reproducible).
 

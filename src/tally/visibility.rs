@@ -1,4 +1,4 @@
-//! The visibility map: query points left by backward rays (METHOD.md §3),
+//! The visibility map: query points left by backward rays (docs/method.md §3),
 //! with a BVH (obvhs) over their spheres, and the two volume estimators'
 //! geometric kernels:
 //!
@@ -127,7 +127,7 @@ pub fn disc_area_in_rect(p: DVec3, r: f64, origin: DVec3, u: DVec3, v: DVec3) ->
     a * (x1 - x0) / n as f64
 }
 
-/// A query on a diffuse (Lambertian) surface, METHOD.md eq. 2: the radiance
+/// A query on a diffuse (Lambertian) surface, docs/method.md eq. 2: the radiance
 /// leaving it toward the observer is Σ_j (ρ/π) Φ_j / (π R²) over the forward
 /// rays arriving on the same face and side within R of it. `beta` already
 /// holds β ρ/(π · π R²).

@@ -1,5 +1,5 @@
 //! The backward pass: unpolarized rays from a luminance map's cells into the
-//! device (METHOD.md §3), leaving query points.
+//! device (docs/method.md §3), leaving query points.
 //!
 //! A backward ray starts on the face, travelling along −view. Its pixel
 //! weight β is carried at the wavelength nodes of tally/visibility.rs, so a

@@ -2,7 +2,7 @@
 //! escape, absorption or truncation, scored into a batch's flat tally.
 //!
 //! Per ray: one wavelength (stratified over the batch jointly with the source
-//! choice), a flux weight in W, a region. Free flight in media (METHOD.md §3),
+//! choice), a flux weight in W, a region. Free flight in media (docs/method.md §3),
 //! Fresnel reflection/refraction chosen stochastically with probability
 //! R = (Rs + Rp)/2, opaque finishes, and a hard bound on events whose flux is
 //! tallied as truncated. Survival mode keeps weights constant (the balance
@@ -60,7 +60,7 @@ pub struct Forward<'a> {
     pub polarized: bool,
     /// Cumulative power fraction of each source (last = 1).
     source_cdf: Vec<f64>,
-    /// Luminance maps (bidirectional estimators, METHOD.md §3).
+    /// Luminance maps (bidirectional estimators, docs/method.md §3).
     pub maps: Vec<MapGeom>,
 }
 
@@ -278,7 +278,7 @@ impl<'a> Forward<'a> {
             }
             let hit = scene.intersect(region, pos, dir, skip);
             c.segments += 1;
-            // Free flight in a medium (METHOD.md §3).
+            // Free flight in a medium (docs/method.md §3).
             if let Some((mk, m)) = here.medium {
                 let profile = scene.media[mk].profile.as_ref();
                 let t_free = match profile {

@@ -48,7 +48,7 @@ pub trait PolState: Copy {
     /// The phase function toward `wo` for light travelling along d, times the
     /// polarized intensity ratio (1 + (S12/S11) Q') where the state polarizes
     /// (Q' referred to the plane of d and wo): the first row of the phase
-    /// matrix applied to the Stokes vector (METHOD.md §5).
+    /// matrix applied to the Stokes vector (docs/method.md §5).
     fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64;
 }
 

@@ -1,5 +1,5 @@
 //! Helpers shared by the whole-device tests: build a device from JSON text,
-//! run it quietly, read tallies, and read the shared reference tables.
+//! run it quietly, read tallies, and read the reference tables in tests/data.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -78,18 +78,18 @@ impl Run {
     }
 }
 
-/// ../shared/reference/<name>, found from the crate root.
+/// tests/data/<name>: the reference tables the tests compare against,
+/// copied into the repository (their sources: tests/data/README.md).
 pub fn reference(name: &str) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for cand in [
-        root.join("../shared/reference").join(name),
-        root.join("shared/reference").join(name),
-    ] {
-        if cand.exists() {
-            return cand;
-        }
-    }
-    panic!("reference table {name} not found beside the repository (../shared/reference)");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name);
+    assert!(
+        path.exists(),
+        "reference table {} is missing",
+        path.display()
+    );
+    path
 }
 
 /// Rows of a CSV with a header, as (header → value) maps of strings.

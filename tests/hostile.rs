@@ -1,0 +1,275 @@
+//! Hostile and careless input through the real binary (issue "a fresh clone,
+//! a careless user, a hostile world"): each case asserts the exit code, the
+//! words of the one message, and that the output folder is left untouched.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const GOOD: &str = r#"{
+  "name": "ok",
+  "media": { "diffuser": { "sigma_s": 0.05, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+  "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 10, 2] }, "material": "pmma", "medium": "diffuser" } ],
+  "sources": [ { "type": "led", "name": "led", "position": [-10.2, 0, 0], "direction": [1, 0, 0], "size": [2, 1],
+                 "pattern": { "type": "lambertian" }, "spectrum": { "type": "white_led", "variant": "warm" }, "flux": { "lm": 10 } } ],
+  "observers": [ { "type": "far_field", "name": "ff" } ],
+  "emitting_face": "guide.+z",
+  "simulation": { "rays": 2000, "batches": 4 }
+}"#;
+
+fn lg(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lightguide"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+struct Case {
+    _dir: tempfile::TempDir,
+    root: PathBuf,
+    device: String,
+    out: PathBuf,
+}
+
+impl Case {
+    fn new(json: &[u8]) -> Case {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path().to_path_buf();
+        let device = root.join("device.json");
+        std::fs::write(&device, json).unwrap();
+        Case {
+            device: device.to_string_lossy().into_owned(),
+            out: root.join("out"),
+            root,
+            _dir: dir,
+        }
+    }
+
+    fn simulate(&self, extra: &[&str]) -> Output {
+        let mut args = vec![
+            "simulate",
+            &self.device,
+            "--quiet",
+            "--out",
+            self.out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        lg(&args)
+    }
+
+    /// A refusal: non-zero exit, one line naming every `words`, no panic,
+    /// and no output folder.
+    fn refused(&self, extra: &[&str], words: &[&str]) {
+        let o = self.simulate(extra);
+        let e = stderr(&o);
+        assert!(!o.status.success(), "accepted {extra:?}: {e}");
+        for w in words {
+            assert!(e.contains(w), "message {e:?} lacks {w:?}");
+        }
+        assert!(!e.contains("panicked"), "{e}");
+        assert!(!self.out.exists(), "{extra:?} wrote {}", self.out.display());
+    }
+}
+
+#[test]
+fn documents_that_are_not_one_json_object() {
+    Case::new(format!("{GOOD} }}}}").as_bytes())
+        .refused(&[], &["device.json", "line 10", "after the end"]);
+    Case::new(b"[1, 2]").refused(&[], &["device.json", "line 1 column 1", "one JSON object"]);
+    Case::new(b"  \n").refused(&[], &["device.json", "empty"]);
+    // A UTF-8 byte-order mark (Windows editors) is accepted.
+    let mut bom = vec![0xef, 0xbb, 0xbf];
+    bom.extend_from_slice(GOOD.as_bytes());
+    let c = Case::new(&bom);
+    let o = c.simulate(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn referenced_files_are_read_with_a_cap() {
+    // A spectrum at /dev/zero used to abort the process allocating memory.
+    let json = GOOD.replace(
+        r#"{ "type": "white_led", "variant": "warm" }"#,
+        r#"{ "type": "csv", "file": "/dev/zero" }"#,
+    );
+    Case::new(json.as_bytes()).refused(
+        &[],
+        &[
+            "sources[0].spectrum.file",
+            "/dev/zero",
+            "not a regular file",
+        ],
+    );
+}
+
+#[test]
+fn cli_numbers_follow_the_device_rules() {
+    let c = Case::new(GOOD.as_bytes());
+    c.refused(&["--rays", "3"], &["--rays 3", "4 batches"]);
+    c.refused(&["--rays", "2e13"], &["--rays", "1e12"]);
+    c.refused(&["--rays", "1.5"], &["--rays", "whole number"]);
+    c.refused(&["--threads", "5000"], &["--threads", "1024"]);
+    // Exponent notation, as in the JSON.
+    let o = c.simulate(&["--rays", "4e3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(c.out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["rays"], 4000, "{s}");
+}
+
+#[test]
+fn the_output_folder_is_checked_before_tracing_and_held_while_running() {
+    let c = Case::new(GOOD.as_bytes());
+    // A file where the folder should be: refused, the file untouched.
+    std::fs::write(&c.out, b"mine").unwrap();
+    let o = c.simulate(&[]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("not a folder"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&c.out).unwrap(), b"mine");
+    std::fs::remove_file(&c.out).unwrap();
+    // A folder that cannot be created.
+    let o = lg(&[
+        "simulate",
+        &c.device,
+        "-q",
+        "--out",
+        "/proc/lightguide-test/x",
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("cannot create"), "{}", stderr(&o));
+    // A folder held by a running process (this test's own, alive) is refused.
+    std::fs::create_dir(&c.out).unwrap();
+    let lock = c.out.join(".lightguide.lock");
+    std::fs::write(&lock, format!("{}\n", std::process::id())).unwrap();
+    let o = c.simulate(&[]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("another lightguide run"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!c.out.join("summary.json").exists());
+    // A lock left by a process that is gone is taken over, and released.
+    std::fs::write(&lock, "4000000000\n").unwrap();
+    let o = c.simulate(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!lock.exists(), "the lock is released at the end");
+}
+
+#[test]
+fn a_finished_folder_holds_only_the_last_runs_files() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("devices");
+    let t = tempfile::tempdir().unwrap();
+    let out = t.path().join("o");
+    let o = out.to_str().unwrap();
+    let pol = root.join("polarization-study.json");
+    let slab = root.join("bare-slab.json");
+    let a = lg(&[
+        "simulate",
+        pol.to_str().unwrap(),
+        "-q",
+        "--rays",
+        "2e4",
+        "--out",
+        o,
+        "--report",
+    ]);
+    assert!(a.status.success(), "{}", stderr(&a));
+    assert!(out.join("goniometric.ies").exists() && out.join("report.html").exists());
+    std::fs::write(out.join("notes.txt"), b"a user's file").unwrap();
+    let b = lg(&[
+        "simulate",
+        slab.to_str().unwrap(),
+        "-q",
+        "--rays",
+        "2e4",
+        "--out",
+        o,
+    ]);
+    assert!(b.status.success(), "{}", stderr(&b));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    // The slab has no far field: no IES, no polar plot, no stale report.html.
+    assert_eq!(names, ["notes.txt", "summary.json"], "{names:?}");
+}
+
+#[test]
+fn damaged_checkpoint_records_are_refused_naming_the_file() {
+    let c = Case::new(GOOD.as_bytes());
+    let r = lg(&[
+        "simulate",
+        &c.device,
+        "-q",
+        "--batches",
+        "0..2",
+        "--out",
+        c.out.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let rec = c.out.join("checkpoint/batch-000001.bin");
+    let good = std::fs::read(&rec).unwrap();
+    let merged = c.root.join("merged");
+    let merge = || {
+        lg(&[
+            "merge",
+            c.out.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ])
+    };
+    // One flipped byte inside the tally.
+    let mut flipped = good.clone();
+    let k = flipped.len() - 20;
+    flipped[k] ^= 0x40;
+    std::fs::write(&rec, &flipped).unwrap();
+    let o = merge();
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("batch-000001.bin") && stderr(&o).contains("checksum"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!merged.exists());
+    // Cut short: said so, not "another run".
+    std::fs::write(&rec, &good[..good.len() / 2]).unwrap();
+    let o = merge();
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("truncated"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("another run"), "{}", stderr(&o));
+    assert!(!merged.exists());
+}
+
+#[test]
+fn progress_in_a_log_is_a_few_lines() {
+    let json = GOOD.replace(
+        r#""rays": 2000, "batches": 4"#,
+        r#""rays": 60000, "batches": 3000"#,
+    );
+    let c = Case::new(json.as_bytes());
+    // --rays 30000: rays/s must count 10 rays per batch, not the device's 20.
+    let o = lg(&[
+        "simulate",
+        &c.device,
+        "--rays",
+        "3e4",
+        "--out",
+        c.out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    let lines: Vec<&str> = e.lines().filter(|l| l.contains("batch")).collect();
+    assert!(
+        (1..=25).contains(&lines.len()),
+        "{} progress lines: {e}",
+        lines.len()
+    );
+    assert!(!e.contains('\r'), "no carriage returns in a log");
+    assert!(lines.last().unwrap().contains("3000/3000"), "{e}");
+}
