@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
+pub use crate::hash::{FNV_OFFSET, fnv1a};
 use crate::transport::Counters;
 
 const MAGIC: &[u8; 4] = b"LGCK";
@@ -56,17 +57,6 @@ pub struct Manifest {
     pub range: [u32; 2],
     pub fingerprint: String,
 }
-
-/// FNV-1a, 64 bit: a stable fingerprint (not a cryptographic hash).
-pub fn fnv1a(bytes: &[u8], mut h: u64) -> u64 {
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x100_0000_01b3);
-    }
-    h
-}
-
-pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// The fingerprint of a run: device bytes, seed, rays, batches and the
 /// program version (a different build may tally differently).

@@ -14,6 +14,9 @@ pub enum Error {
     },
     #[error("{0}")]
     Output(String),
+    /// The run was stopped (Ctrl-C) at a batch boundary: what is kept, and how to go on.
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 impl Error {

@@ -11,6 +11,7 @@ pub mod device;
 pub mod distributed;
 pub mod error;
 pub mod geometry;
+pub mod hash;
 pub mod media;
 pub mod optics;
 pub mod optimize;

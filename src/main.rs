@@ -17,7 +17,13 @@ fn main() {
             src = s.source();
         }
         eprintln!("{msg}");
-        std::process::exit(1);
+        // 130: stopped by SIGINT, as a shell reports it.
+        let code = if matches!(e, lightguide::Error::Interrupted(_)) {
+            130
+        } else {
+            1
+        };
+        std::process::exit(code);
     }
 }
 

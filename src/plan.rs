@@ -6,6 +6,8 @@ use serde::Serialize;
 
 use crate::device::{AbsorptionMode, Device, PolarizationMode};
 use crate::scene::Scene;
+use crate::spectral::LAMBDA_REF;
+use crate::tally::map::{MapGeom, View};
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Plan {
@@ -121,14 +123,14 @@ impl Plan {
         if device.emitting_face.is_none() {
             notes.push("no emitting_face given: efficiency is not computed".into());
         }
-        let luminance_maps: Vec<String> = crate::run::map_geometry(device, scene)
+        let luminance_maps: Vec<String> = map_geometry(device, scene)
             .iter()
             .map(|g| {
                 let sigma = match g.face_def() {
                     Some(def) => scene.regions[scene.bodies[def.face.body].region as usize]
                         .medium
-                        .map(|k| scene.media[k].at(crate::transport::backward::LAMBDA_REF).sigma_t),
-                    None => scene.media.iter().map(|m| m.at(crate::transport::backward::LAMBDA_REF).sigma_t).reduce(f64::max),
+                        .map(|k| scene.media[k].at(LAMBDA_REF).sigma_t),
+                    None => scene.media.iter().map(|m| m.at(LAMBDA_REF).sigma_t).reduce(f64::max),
                 };
                 let est = match (g.point, g.beam) {
                     (true, true) => "point–point and point–beam",
@@ -228,4 +230,98 @@ impl std::fmt::Display for Plan {
         }
         Ok(())
     }
+}
+
+/// σ_t·R below which `auto` picks point–beam (docs/method.md §3: the
+/// track-length estimator wins when the query spheres are optically thin).
+/// Measured by `lightguide bench` (reports/bench/, 2 cores) on the 100×60×4 mm
+/// edge-lit slab, 20×12 cells, R = 2.5 mm, 8 queries per cell: per forward
+/// ray point–beam has 25× (σ_t·R 0.003) to 1.05× (2.5) lower variance, but
+/// each ray deposits into every sphere its segments cross: a run of the same
+/// rays takes 14–17× point–point's time at σ_t·R ≤ 0.01 (few collisions for
+/// point–point to score) and 1.8–6× above. In time point–beam wins at
+/// σ_t·R = 0.0032 (1.75× and 1.89× more efficient in two full runs), ties at
+/// 0.005 (0.94×, 1.23×) and loses from 0.01 up (0.56–0.89×). The threshold
+/// sits between 0.0032 and 0.005.
+pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 0.004;
+
+fn estimators(
+    choice: crate::device::EstimatorChoice,
+    has_medium: bool,
+    sigma_t_r: f64,
+) -> (bool, bool) {
+    use crate::device::EstimatorChoice;
+    match (has_medium, choice) {
+        (_, EstimatorChoice::Forward) => (false, false),
+        // No medium: only diffuse surfaces are seen, scored in the point block.
+        (false, _) => (true, false),
+        (_, EstimatorChoice::Point) => (true, false),
+        (_, EstimatorChoice::Beam) => (false, true),
+        (_, EstimatorChoice::Both) => (true, true),
+        (_, EstimatorChoice::Auto) => {
+            let beam = sigma_t_r < AUTO_BEAM_BELOW_SIGMA_T_R;
+            (!beam, beam)
+        }
+    }
+}
+
+/// What the forward pass needs of each luminance map and camera, estimators resolved.
+pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
+    let mut out: Vec<MapGeom> = device
+        .luminance_maps
+        .iter()
+        .map(|def| {
+            let body = &scene.bodies[def.face.body];
+            let medium = scene.regions[body.region as usize].medium;
+            let sigma_t_r = medium.map_or(0.0, |k| {
+                scene.media[k].at(LAMBDA_REF).sigma_t * def.radius_mm
+            });
+            let (point, beam) = estimators(def.estimator, medium.is_some(), sigma_t_r);
+            let cone = (def.forward_cone_deg > 0.0).then(|| {
+                let c = def.forward_cone_deg.to_radians().cos();
+                (c, 2.0 * std::f64::consts::PI * (1.0 - c))
+            });
+            let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
+            MapGeom {
+                view: View::Face(def.clone()),
+                name: def.name.clone(),
+                cells: def.cells,
+                radius_mm: def.radius_mm,
+                progressive_alpha: def.progressive_alpha,
+                queries: def.queries_per_cell,
+                surface_depth: def.surface_depth,
+                start_region: body.parent,
+                face: body.face_base + def.face.local as u32,
+                point,
+                beam,
+                cone,
+                cell_area,
+            }
+        })
+        .collect();
+    for cam in &device.cameras {
+        // A camera sees every medium; σ_t·R of the densest decides `auto`.
+        let sigma = scene
+            .media
+            .iter()
+            .map(|m| m.at(LAMBDA_REF).sigma_t)
+            .fold(0.0, f64::max);
+        let (point, beam) = estimators(cam.estimator, scene.has_media(), sigma * cam.radius_mm);
+        out.push(MapGeom {
+            view: View::Camera(cam.clone()),
+            name: cam.name.clone(),
+            cells: cam.resolution,
+            radius_mm: cam.radius_mm,
+            progressive_alpha: cam.progressive_alpha,
+            queries: cam.queries_per_pixel,
+            surface_depth: cam.surface_depth,
+            start_region: scene.region_of_point(cam.position),
+            face: u32::MAX,
+            point,
+            beam,
+            cone: None,
+            cell_area: 0.0,
+        });
+    }
+    out
 }

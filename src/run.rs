@@ -9,8 +9,9 @@ use crate::checkpoint::{BatchRecord, Checkpoint};
 use crate::device::Device;
 use crate::plan::Plan;
 use crate::scene::Scene;
+use crate::tally::map::MapGeom;
+pub use crate::tally::map::primary_estimator;
 use crate::tally::{BatchStats, FarFieldBins, Layout};
-use crate::transport::forward::MapGeom;
 use crate::transport::{Counters, Forward};
 
 #[derive(Clone, Debug, Default)]
@@ -33,6 +34,10 @@ pub struct RunOptions {
     /// pushing it into the statistics, which stay empty (MPI ranks send the
     /// records to rank 0, which pushes all of them once).
     pub records_only: bool,
+    /// Set (by a Ctrl-C handler) to stop at the next batch boundary: batches
+    /// not yet started are skipped, finished ones are checkpointed, and the
+    /// run returns `Error::Interrupted`.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// An error target: `--target-error 1% --target efficiency|map:NAME`.
@@ -114,7 +119,7 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
     };
     let plan = Plan::new(device, scene);
     let far_fields: Vec<FarFieldBins> = device.far_fields.iter().map(FarFieldBins::new).collect();
-    let maps = map_geometry(device, scene);
+    let maps = crate::plan::map_geometry(device, scene);
     let layout = Layout::with_maps(
         scene.faces.len(),
         scene.bodies.len(),
@@ -328,7 +333,7 @@ pub fn simulate(
                     .map(|x| x.std_err / x.mean)
                     .collect();
                 if rel.is_empty() {
-                    f64::INFINITY
+                    f64::NAN // every cell dark: no relative error exists
                 } else {
                     rel.iter().sum::<f64>() / rel.len() as f64
                 }
@@ -338,7 +343,7 @@ pub fn simulate(
                 if x.mean > 0.0 {
                     x.std_err / x.mean
                 } else {
-                    f64::INFINITY
+                    f64::NAN // zero efficiency: no relative error exists
                 }
             }
             _ => f64::INFINITY,
@@ -376,16 +381,29 @@ pub fn simulate(
         let todo: Vec<u32> = (first..last)
             .filter(|&b| records[(b - first) as usize].is_none())
             .collect();
-        let results: Vec<(Vec<f64>, Counters)> = pool.install(|| {
+        let stopped = || {
+            opts.stop
+                .as_ref()
+                .is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed))
+        };
+        let results: Vec<Option<(Vec<f64>, Counters)>> = pool.install(|| {
             todo.par_iter()
                 .map(|&b| {
+                    if stopped() {
+                        return None;
+                    }
                     let r = fwd.run_batch(seed, b as u64, rays_of(b));
                     progress.batch_done(rays_of(b));
-                    r
+                    Some(r)
                 })
                 .collect()
         });
-        for (&b, (tally, counters)) in todo.iter().zip(results) {
+        let interrupted = results.iter().any(Option::is_none) || stopped();
+        for (&b, (tally, counters)) in todo
+            .iter()
+            .zip(results)
+            .filter_map(|(b, r)| r.map(|r| (b, r)))
+        {
             let rec = BatchRecord {
                 batch: b,
                 counters,
@@ -396,6 +414,10 @@ pub fn simulate(
             }
             records[(b - first) as usize] = Some(rec);
         }
+        if interrupted {
+            progress.finish();
+            return Err(interrupted_error(opts, b_first, b_last));
+        }
         for rec in records.into_iter().flatten() {
             if opts.records_only {
                 kept.push(rec);
@@ -405,6 +427,16 @@ pub fn simulate(
         }
         first = last;
         if let Some(t) = &opts.target {
+            if first >= MIN_BATCHES_FOR_TARGET && achieved(&acc.stats).is_nan() {
+                stop_reason = format!(
+                    "target error undefined: {} is zero after {first} batches, so it has no relative error",
+                    match &t.output {
+                        TargetOutput::Map(name) => format!("every cell of map {name:?}"),
+                        TargetOutput::Efficiency => "the efficiency".to_string(),
+                    }
+                );
+                break;
+            }
             if first >= MIN_BATCHES_FOR_TARGET && achieved(&acc.stats) <= t.rel_error {
                 stop_reason = format!(
                     "target error: {:.4} ≤ {}",
@@ -431,112 +463,20 @@ pub fn simulate(
     Ok(r)
 }
 
-/// The estimator whose map the uniformity figures use: point–beam when it
-/// runs, else point–point, else the forward-only estimate.
-pub fn primary_estimator(g: &MapGeom) -> usize {
-    if g.beam {
-        crate::transport::forward::EST_BEAM
-    } else if g.point {
-        crate::transport::forward::EST_POINT
-    } else {
-        crate::transport::forward::EST_FORWARD
-    }
-}
-
-/// σ_t·R below which `auto` picks point–beam (docs/method.md §3: the
-/// track-length estimator wins when the query spheres are optically thin).
-/// Measured by `lightguide bench` (reports/bench/, 2 cores) on the 100×60×4 mm
-/// edge-lit slab, 20×12 cells, R = 2.5 mm, 8 queries per cell: per forward
-/// ray point–beam has 25× (σ_t·R 0.003) to 1.05× (2.5) lower variance, but
-/// each ray deposits into every sphere its segments cross: a run of the same
-/// rays takes 14–17× point–point's time at σ_t·R ≤ 0.01 (few collisions for
-/// point–point to score) and 1.8–6× above. In time point–beam wins at
-/// σ_t·R = 0.0032 (1.75× and 1.89× more efficient in two full runs), ties at
-/// 0.005 (0.94×, 1.23×) and loses from 0.01 up (0.56–0.89×). The threshold
-/// sits between 0.0032 and 0.005.
-pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 0.004;
-
-fn estimators(
-    choice: crate::device::EstimatorChoice,
-    has_medium: bool,
-    sigma_t_r: f64,
-) -> (bool, bool) {
-    use crate::device::EstimatorChoice;
-    match (has_medium, choice) {
-        (_, EstimatorChoice::Forward) => (false, false),
-        // No medium: only diffuse surfaces are seen, scored in the point block.
-        (false, _) => (true, false),
-        (_, EstimatorChoice::Point) => (true, false),
-        (_, EstimatorChoice::Beam) => (false, true),
-        (_, EstimatorChoice::Both) => (true, true),
-        (_, EstimatorChoice::Auto) => {
-            let beam = sigma_t_r < AUTO_BEAM_BELOW_SIGMA_T_R;
-            (!beam, beam)
+/// What an interrupted run kept: the checkpointed batches on disk, or none.
+fn interrupted_error(opts: &RunOptions, first: u32, last: u32) -> crate::Error {
+    crate::Error::Interrupted(match &opts.checkpoint {
+        Some(ck) => {
+            let held = (first..last).filter(|&b| ck.holds(b)).count();
+            format!(
+                "interrupted: {held} of {} batches are on disk in {}",
+                last - first,
+                ck.dir.display()
+            )
         }
-    }
-}
-
-/// What the forward pass needs of each luminance map and camera, estimators resolved.
-pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
-    use crate::transport::backward::LAMBDA_REF;
-    use crate::transport::forward::View;
-    let mut out: Vec<MapGeom> = device
-        .luminance_maps
-        .iter()
-        .map(|def| {
-            let body = &scene.bodies[def.face.body];
-            let medium = scene.regions[body.region as usize].medium;
-            let sigma_t_r = medium.map_or(0.0, |k| {
-                scene.media[k].at(LAMBDA_REF).sigma_t * def.radius_mm
-            });
-            let (point, beam) = estimators(def.estimator, medium.is_some(), sigma_t_r);
-            let cone = (def.forward_cone_deg > 0.0).then(|| {
-                let c = def.forward_cone_deg.to_radians().cos();
-                (c, 2.0 * std::f64::consts::PI * (1.0 - c))
-            });
-            let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
-            MapGeom {
-                view: View::Face(def.clone()),
-                name: def.name.clone(),
-                cells: def.cells,
-                radius_mm: def.radius_mm,
-                progressive_alpha: def.progressive_alpha,
-                queries: def.queries_per_cell,
-                surface_depth: def.surface_depth,
-                start_region: body.parent,
-                face: body.face_base + def.face.local as u32,
-                point,
-                beam,
-                cone,
-                cell_area,
-            }
-        })
-        .collect();
-    for cam in &device.cameras {
-        // A camera sees every medium; σ_t·R of the densest decides `auto`.
-        let sigma = scene
-            .media
-            .iter()
-            .map(|m| m.at(LAMBDA_REF).sigma_t)
-            .fold(0.0, f64::max);
-        let (point, beam) = estimators(cam.estimator, scene.has_media(), sigma * cam.radius_mm);
-        out.push(MapGeom {
-            view: View::Camera(cam.clone()),
-            name: cam.name.clone(),
-            cells: cam.resolution,
-            radius_mm: cam.radius_mm,
-            progressive_alpha: cam.progressive_alpha,
-            queries: cam.queries_per_pixel,
-            surface_depth: cam.surface_depth,
-            start_region: scene.region_of_point(cam.position),
-            face: u32::MAX,
-            point,
-            beam,
-            cone: None,
-            cell_area: 0.0,
-        });
-    }
-    out
+        None => "interrupted: nothing was written (run with --checkpoint to keep finished batches)"
+            .into(),
+    })
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use lightguide::tally::Unit;
-use lightguide::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT};
+use lightguide::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT};
 
 /// Mean radiance (W unit) of some cells of map m and its SE (independent cells).
 fn cells_mean(run: &Run, m: usize, est: usize, cells: &[usize]) -> (f64, f64) {

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use lightguide::tally::Unit;
-use lightguide::transport::forward::{EST_FORWARD, EST_POINT};
+use lightguide::tally::map::{EST_FORWARD, EST_POINT};
 
 fn plate(finish: &str, beam_x: f64, radius: f64, observers: &str) -> String {
     // 10 × 10 × 2 mm slab of n = 1 (no Fresnel reflection): a beam from

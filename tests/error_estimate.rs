@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use lightguide::tally::Unit;
-use lightguide::transport::forward::EST_POINT;
+use lightguide::tally::map::EST_POINT;
 
 #[test]
 fn predicted_standard_errors_match_the_spread_of_independent_runs() {

@@ -7,7 +7,7 @@ mod common;
 
 use common::*;
 use lightguide::tally::Unit;
-use lightguide::transport::forward::EST_BEAM;
+use lightguide::tally::map::EST_BEAM;
 
 #[test]
 fn transmission_follows_the_column_of_the_profile() {

@@ -273,3 +273,102 @@ fn progress_in_a_log_is_a_few_lines() {
     assert!(!e.contains('\r'), "no carriage returns in a log");
     assert!(lines.last().unwrap().contains("3000/3000"), "{e}");
 }
+
+#[test]
+fn ctrl_c_stops_at_a_batch_boundary_and_says_how_to_resume() {
+    let json = GOOD.replace(
+        r#""rays": 2000, "batches": 4"#,
+        r#""rays": 4000000, "batches": 40, "threads": 1"#,
+    );
+    let c = Case::new(json.as_bytes());
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lightguide"))
+        .args(["simulate", &c.device, "-q", "--checkpoint", "--out"])
+        .arg(&c.out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let ck = c.out.join("checkpoint");
+    let on_disk = || {
+        std::fs::read_dir(&ck).map_or(0, |r| {
+            r.flatten()
+                .filter(|e| e.file_name().to_string_lossy().starts_with("batch-"))
+                .count()
+        })
+    };
+    let t0 = std::time::Instant::now();
+    while on_disk() < 2 && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(130), "{e}");
+    assert!(
+        e.contains("interrupted") && e.contains("batches are on disk"),
+        "{e}"
+    );
+    assert!(
+        e.contains(&format!("lightguide simulate --resume {}", c.out.display())),
+        "{e}"
+    );
+    assert!(!e.contains("panicked"), "{e}");
+    assert!(
+        !c.out.join("summary.json").exists(),
+        "no report from a stopped run"
+    );
+    assert!(on_disk() >= 2 && on_disk() < 40);
+    let r = lg(&["simulate", "--resume", c.out.to_str().unwrap(), "-q"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(c.out.join("summary.json").exists());
+}
+
+#[test]
+fn a_target_error_on_a_zero_quantity_stops_with_a_reason() {
+    // The LED faces away from the guide: nothing reaches the emitting face.
+    let json = GOOD.replace(r#""direction": [1, 0, 0]"#, r#""direction": [-1, 0, 0]"#);
+    let c = Case::new(json.as_bytes());
+    let o = c.simulate(&["--target-error", "1%"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(c.out.join("summary.json")).unwrap()).unwrap();
+    let why = s["stop_reason"].as_str().unwrap();
+    assert!(
+        why.contains("undefined") && why.contains("efficiency"),
+        "{why}"
+    );
+    assert!(s["batches"].as_u64().unwrap() <= 20, "{s}");
+}
+
+#[test]
+fn sweep_and_report_refuse_what_they_cannot_mean() {
+    let c = Case::new(GOOD.as_bytes());
+    let o = lg(&[
+        "sweep",
+        &c.device,
+        "--set",
+        "media.diffuser.sigma_s=0.01,0.02",
+        "--set",
+        "media.diffuser.sigma_s=0.03",
+        "--out",
+        c.out.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("set twice"), "{}", stderr(&o));
+    assert!(!c.out.exists());
+    // A summary.json that is not one of ours.
+    std::fs::create_dir(&c.out).unwrap();
+    std::fs::write(c.out.join("summary.json"), br#"{"hello": 1}"#).unwrap();
+    let o = lg(&["report", c.out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("not a lightguide run"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!c.out.join("report.html").exists());
+}

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 
 use common::*;
-use lightguide::report::photometric::{Photometry, parse_ies, parse_ldt};
+use lightguide::report::photometric::{from_far_field, parse_ies, parse_ldt};
 use lightguide::run::RunOptions;
 
 fn close(a: f64, b: f64) -> bool {
@@ -27,7 +27,7 @@ fn ies_and_ldt_round_trip_and_parse_independently() {
     let (device, scene, r) = (&run.device, &run.scene, &run.result);
     let dir = tempfile::tempdir().unwrap();
     lightguide::report::write_all(dir.path(), device, scene, r).unwrap();
-    let expect = Photometry::from_far_field(&device.far_fields[0], &r.far_fields[0], r, 0);
+    let expect = from_far_field(&device.far_fields[0], &r.far_fields[0], r, 0);
     let emitted_lm = r
         .stats
         .get(r.layout.emitted(lightguide::tally::Unit::Lm))

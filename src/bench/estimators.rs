@@ -15,10 +15,11 @@ use serde_json::{Value, json};
 use super::Size;
 use crate::Error;
 use crate::device::Device;
-use crate::run::{RunResult, map_geometry};
+use crate::plan::map_geometry;
+use crate::run::RunResult;
 use crate::scene::Scene;
 use crate::tally::Unit;
-use crate::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT};
+use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT};
 
 pub const ESTIMATORS: [(&str, usize); 3] = [
     ("point", EST_POINT),

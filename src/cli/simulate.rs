@@ -171,6 +171,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         batch_range: range,
         checkpoint: None,
         records_only: false,
+        stop: None,
     };
     let sim = &d.simulation;
     let eff_rays = rays.unwrap_or(sim.rays).max(sim.batches as u64);
@@ -214,7 +215,20 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     if !a.run.quiet {
         print!("{plan}");
     }
-    let r = simulate(&d, &scene, &opts)?;
+    // Ctrl-C: finish the batches under way, keep the checkpointed ones, say how to go on.
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = stop.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    opts.stop = Some(stop);
+    let r = match simulate(&d, &scene, &opts) {
+        Err(Error::Interrupted(m)) if opts.checkpoint.is_some() => {
+            return Err(Error::Interrupted(format!(
+                "{m}; resume with: lightguide simulate --resume {}",
+                out.display()
+            )));
+        }
+        other => other?,
+    };
     finish(&out, &d, &scene, &r)?;
     if a.report {
         crate::report::html::write_report(&out)?;

@@ -132,6 +132,15 @@ fn plots(r: &SweepResult) -> Result<Vec<(String, Vec<u8>)>, Error> {
 }
 
 pub fn run(a: SweepArgs) -> Result<(), Error> {
+    // One path swept twice would silently take the second axis's values.
+    for (i, s) in a.sets.iter().enumerate() {
+        if a.sets[..i].iter().any(|t| t.path == s.path) {
+            return Err(Error::Output(format!(
+                "--set {}: this path is set twice; give its values in one --set",
+                s.name()
+            )));
+        }
+    }
     // Validate the unmodified device first: its errors point at the file.
     let base = crate::device::Device::load(&a.device)?;
     let out = a

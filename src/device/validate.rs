@@ -1157,7 +1157,7 @@ impl Ctx {
                     "{}|{}|{:016x}|{scale:e}|{:e},{:e},{:e}",
                     full.display(),
                     bytes.len(),
-                    crate::checkpoint::fnv1a(&bytes, crate::checkpoint::FNV_OFFSET),
+                    crate::hash::fnv1a(&bytes, crate::hash::FNV_OFFSET),
                     translate.x,
                     translate.y,
                     translate.z
@@ -1432,7 +1432,7 @@ impl Ctx {
                         let text =
                             super::files::read_text_capped(&full, super::files::MAX_TABLE_BYTES)
                                 .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
-                        let phot = crate::report::photometric::parse_ies(&text)
+                        let phot = crate::sources::cgamma::parse_ies(&text)
                             .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
                         let mean = phot.mean_over_c();
                         Pattern::Table(self.angular_table(&p, &phot.gamma_deg, &mean)?)

@@ -11,7 +11,7 @@ use super::plot::encode_png;
 use crate::Error;
 use crate::run::{RunResult, primary_estimator};
 use crate::tally::Unit;
-use crate::transport::forward::{MapGeom, View};
+use crate::tally::map::{MapGeom, View};
 
 pub struct Image {
     pub width: usize,

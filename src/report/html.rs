@@ -87,6 +87,18 @@ h2{border-bottom:2px solid #ddd;padding-bottom:3px;margin-top:1.6em}pre{backgrou
 pub fn report_html(dir: &Path) -> Result<String, Error> {
     let s: Value = serde_json::from_slice(&read(dir, "summary.json")?)
         .map_err(|e| Error::Output(format!("{}: {e}", dir.join("summary.json").display())))?;
+    // Ours carries the program's version, the device's name and the run's counts.
+    let ours = s["lightguide_version"].is_string()
+        && s["device"].is_string()
+        && s["rays"].is_u64()
+        && s["batches"].is_u64()
+        && s["plan"].is_object();
+    if !ours {
+        return Err(Error::Output(format!(
+            "{}: not a lightguide run's summary (no lightguide_version, device, rays, batches and plan)",
+            dir.join("summary.json").display()
+        )));
+    }
     let name = s["device"].as_str().unwrap_or("device");
     let mut h = String::new();
     let _ = write!(

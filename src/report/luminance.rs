@@ -9,7 +9,7 @@ use super::plot::{encode_png, ensure_font};
 use crate::Error;
 use crate::run::{RunResult, primary_estimator};
 use crate::tally::Unit;
-use crate::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
+use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
 
 /// W/(mm² sr) → W/(m² sr); lm/(mm² sr) → cd/m².
 const PER_MM2_TO_PER_M2: f64 = 1e6;

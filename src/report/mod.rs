@@ -56,7 +56,7 @@ pub fn write_all(
             format!("{cstem}.csv"),
             goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
         ));
-        let phot = photometric::Photometry::from_far_field(ff, &result.far_fields[k], result, k);
+        let phot = photometric::from_far_field(ff, &result.far_fields[k], result, k);
         let m = result.stats.means();
         let l = &result.layout;
         let emitted_lm = m[l.emitted(crate::tally::Unit::Lm)];

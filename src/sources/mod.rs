@@ -1,6 +1,7 @@
 //! Light sources and emission sampling: LEDs (emitting rectangle, angular
 //! pattern, spectrum, rows) and collimated beams.
 
+pub mod cgamma;
 pub mod pattern;
 
 use glam::DVec3;

@@ -5,6 +5,7 @@
 
 pub mod far_field;
 pub mod layout;
+pub mod map;
 pub mod stats;
 pub mod visibility;
 

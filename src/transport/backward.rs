@@ -26,13 +26,13 @@ use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Hit, Scene, Skip};
+use crate::tally::map::{MapGeom, View};
 use crate::tally::visibility::{BETA_NODES, QueryPoint, SurfaceQuery, beta_lambda};
-use crate::transport::forward::{MapGeom, View};
 use crate::transport::kernel::{query_volume, surface_kernel_area};
 
 /// The wavelength at which backward branch choices and forced-collision
-/// densities are made (the peak of V(λ)).
-pub const LAMBDA_REF: f64 = 555.0;
+/// densities are made (spectral::LAMBDA_REF, the peak of V(λ)).
+pub use crate::spectral::LAMBDA_REF;
 const MAX_EVENTS: u32 = 256;
 
 struct Path {

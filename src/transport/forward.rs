@@ -13,13 +13,13 @@ use glam::DVec3;
 
 use super::polarization::{PolState, Scalar};
 use crate::device::AbsorptionMode;
-use crate::device::{CameraDef, LuminanceMapDef};
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::polarization::Stokes;
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
+use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
 use crate::tally::visibility::VisibilityMap;
 use crate::tally::{FarFieldBins, Layout, Unit};
 
@@ -63,64 +63,6 @@ pub struct Forward<'a> {
     /// Luminance maps (bidirectional estimators, docs/method.md §3).
     pub maps: Vec<MapGeom>,
 }
-
-/// What the forward pass needs of a luminance map.
-#[derive(Clone, Debug)]
-pub struct MapGeom {
-    pub view: View,
-    pub name: String,
-    /// Cells (a face map) or pixels (a camera), first count fastest.
-    pub cells: [usize; 2],
-    /// Radius of the first batch; later batches shrink it (`radius_at`).
-    pub radius_mm: f64,
-    /// Progressive radius schedule R²_{b+1} = R²_b (b + α)/(b + 1) (1: fixed).
-    pub progressive_alpha: f64,
-    /// Backward rays per cell per batch.
-    pub queries: u32,
-    pub surface_depth: u32,
-    /// Region the backward rays start in (the camera's; a face map's outside).
-    pub start_region: u32,
-    /// Global id of the map's face (u32::MAX for a camera).
-    pub face: u32,
-    pub point: bool,
-    pub beam: bool,
-    /// cos of the forward-only cone half-angle (None: off) and its solid angle.
-    pub cone: Option<(f64, f64)>,
-    pub cell_area: f64,
-}
-
-/// What a map looks at.
-#[derive(Clone, Debug)]
-pub enum View {
-    Face(LuminanceMapDef),
-    Camera(CameraDef),
-}
-
-impl MapGeom {
-    /// Query radius of batch b (progressive photon mapping, Hachisuka &
-    /// Jensen 2009: R²_{b+1} = R²_b (b + α)/(b + 1)). Batches are independent
-    /// estimates with a shrinking kernel, so the mean's smoothing bias fades
-    /// as batches are added; R depends only on b (reproducible).
-    pub fn radius_at(&self, batch: u64) -> f64 {
-        let mut r2 = self.radius_mm * self.radius_mm;
-        for k in 0..batch {
-            r2 *= (k as f64 + self.progressive_alpha) / (k as f64 + 1.0);
-        }
-        r2.sqrt()
-    }
-
-    pub fn face_def(&self) -> Option<&LuminanceMapDef> {
-        match &self.view {
-            View::Face(d) => Some(d),
-            View::Camera(_) => None,
-        }
-    }
-}
-
-/// Estimator block indices in the layout (tally/layout.rs `map`).
-pub const EST_POINT: usize = 0;
-pub const EST_BEAM: usize = 1;
-pub const EST_FORWARD: usize = 2;
 
 /// A batch's tally seen from one ray: each score adds w × (1, Km V, Km x̄, Km z̄)
 /// at its W index and the three unit strides after it (tally/layout.rs).

@@ -126,7 +126,7 @@ pub const TIMING_KEYS: [&str; 5] = [
 /// Point–point, point–beam and forward-only estimates of map 0 agree cell by
 /// cell within 4 joint SE; returns (point, beam, forward) per cell.
 pub fn assert_estimators_agree(run: &Run, cells: usize, what: &str) -> Vec<[Estimate; 3]> {
-    use lightguide::transport::forward::{EST_BEAM, EST_FORWARD, EST_POINT};
+    use lightguide::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT};
     let l = &run.result.layout;
     let s = &run.result.stats;
     (0..cells)
