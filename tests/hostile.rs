@@ -103,6 +103,17 @@ fn referenced_files_are_read_with_a_cap() {
             "not a regular file",
         ],
     );
+    // A spectrum where no material is defined (below PMMA's Sellmeier pole).
+    let json = GOOD.replace(
+        r#"{ "type": "white_led", "variant": "warm" }"#,
+        r#"{ "type": "csv", "file": "uv.csv" }"#,
+    );
+    let c = Case::new(json.as_bytes());
+    std::fs::write(c.root.join("uv.csv"), "nm,value\n-100,1\n-50,1\n").unwrap();
+    c.refused(
+        &[],
+        &["sources[0].spectrum.file", "uv.csv line 2", "200..3000 nm"],
+    );
 }
 
 #[test]
@@ -281,7 +292,7 @@ fn ctrl_c_stops_at_a_batch_boundary_and_says_how_to_resume() {
         r#""rays": 4000000, "batches": 40, "threads": 1"#,
     );
     let c = Case::new(json.as_bytes());
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lightguide"))
+    let child = Command::new(env!("CARGO_BIN_EXE_lightguide"))
         .args(["simulate", &c.device, "-q", "--checkpoint", "--out"])
         .arg(&c.out)
         .stderr(std::process::Stdio::piped())
@@ -371,4 +382,76 @@ fn sweep_and_report_refuse_what_they_cannot_mean() {
         stderr(&o)
     );
     assert!(!c.out.join("report.html").exists());
+}
+
+/// Every tallied number (`{"mean", "std_err"}`) in a summary is a finite number.
+fn assert_estimates_finite(v: &serde_json::Value, at: &str) {
+    match v {
+        serde_json::Value::Object(m) => {
+            if m.contains_key("mean") && m.contains_key("std_err") {
+                for k in ["mean", "std_err"] {
+                    assert!(
+                        m[k].as_f64().is_some_and(f64::is_finite),
+                        "{at}.{k} = {}",
+                        m[k]
+                    );
+                }
+            }
+            for (k, x) in m {
+                assert_estimates_finite(x, &format!("{at}.{k}"));
+            }
+        }
+        serde_json::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                assert_estimates_finite(x, &format!("{at}[{i}]"));
+            }
+        }
+        _ => {}
+    }
+}
+
+#[test]
+fn huge_numbers_are_refused_and_large_ones_stay_finite_in_every_output() {
+    let c = Case::new(GOOD.replace(r#""lm": 10"#, r#""w": 1e308"#).as_bytes());
+    c.refused(&[], &["sources[0].flux.w", "1e9 W"]);
+    let c = Case::new(
+        GOOD.replace(r#""sigma_s": 0.05"#, r#""sigma_s": 1e7"#)
+            .as_bytes(),
+    );
+    c.refused(&[], &["media.diffuser.sigma_s", "1e6"]);
+    // The largest accepted flux through every writer: no NaN, inf or null numbers.
+    let json = GOOD.replace(r#""lm": 10"#, r#""w": 1e9"#).replace(
+        r#"[ { "type": "far_field", "name": "ff" } ]"#,
+        r#"[ { "type": "far_field", "name": "ff" }, { "type": "luminance_map", "name": "top", "face": "guide.+z", "cells": [20, 10] } ]"#,
+    );
+    let c = Case::new(json.as_bytes());
+    let o = c.simulate(&["--report"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut seen = 0;
+    for e in std::fs::read_dir(&c.out).unwrap().flatten() {
+        let p = e.path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        let ext = p
+            .extension()
+            .map_or(String::new(), |x| x.to_string_lossy().into_owned());
+        if !["csv", "json", "ies", "ldt"].contains(&ext.as_str()) {
+            continue;
+        }
+        seen += 1;
+        let text = std::fs::read_to_string(&p).unwrap();
+        if ext == "json" {
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            assert_estimates_finite(&v, &name);
+        }
+        for tok in text.split(|c: char| c.is_whitespace() || c == ',' || c == ':') {
+            let t = tok
+                .trim_matches(|c: char| c == '"' || c == '[' || c == ']' || c == '{' || c == '}');
+            let lower = t.to_ascii_lowercase();
+            assert!(
+                !["nan", "inf", "-inf", "+inf", "infinity", "-infinity"].contains(&lower.as_str()),
+                "{name}: {t:?}"
+            );
+        }
+    }
+    assert!(seen >= 6, "{seen} text outputs");
 }

@@ -29,6 +29,13 @@ use num_complex::Complex64 as C;
 const MAX_TRIANGLES: usize = 20_000_000;
 /// Most rows a CSV table may have.
 const MAX_CSV_ROWS: usize = 1_000_000;
+/// Largest radiant flux of one source, W (a gigawatt: far beyond any
+/// luminaire, small enough that squared tallies stay finite).
+const MAX_SOURCE_W: f64 = 1e9;
+/// Largest scattering or absorption coefficient, 1/mm (a 1 nm mean free path).
+const MAX_COEFFICIENT: f64 = 1e6;
+/// Largest query radius, mm (10 km).
+const MAX_RADIUS_MM: f64 = 1e7;
 
 /// Parse JSON into the raw structs; errors carry the JSON path and position.
 /// A UTF-8 byte-order mark is accepted (editors on Windows write one); a
@@ -132,6 +139,14 @@ impl Ctx {
         } else {
             self.err(path, format!("must be positive, got {v}"))
         }
+    }
+
+    fn radius(&self, path: &str, v: f64) -> R<f64> {
+        let v = self.positive(path, v)?;
+        if v > MAX_RADIUS_MM {
+            return self.err(path, format!("must be ≤ {MAX_RADIUS_MM:e} mm, got {v:e}"));
+        }
+        Ok(v)
     }
 
     fn non_negative(&self, path: &str, v: f64) -> R<f64> {
@@ -476,7 +491,7 @@ impl Ctx {
                     let tan_half_fov = (0.5 * fov_deg.to_radians()).tan();
                     // Default radius: two pixel footprints at the look-at distance.
                     let radius_mm = match radius_mm {
-                        Some(r) => self.positive(&format!("{path}.radius_mm"), *r)?,
+                        Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
                         None => 2.0 * 2.0 * dist * tan_half_fov / res[1] as f64,
                     };
                     let queries_per_pixel =
@@ -541,7 +556,7 @@ impl Ctx {
                     let pitch =
                         (u.length() / cells_u[0] as f64).min(v.length() / cells_u[1] as f64);
                     let radius_mm = match radius_mm {
-                        Some(r) => self.positive(&format!("{path}.radius_mm"), *r)?,
+                        Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
                         None => 0.5 * pitch,
                     };
                     let queries_per_cell =
@@ -854,9 +869,22 @@ impl Ctx {
         Ok(model)
     }
 
+    fn coefficient_value(&self, path: &str, v: f64) -> R<f64> {
+        let v = self.non_negative(path, v)?;
+        if v > MAX_COEFFICIENT {
+            return self.err(
+                path,
+                format!("must be ≤ {MAX_COEFFICIENT:e} /mm, got {v:e}"),
+            );
+        }
+        Ok(v)
+    }
+
     fn coefficient(&self, path: &str, c: &RawCoefficient) -> R<Coefficient> {
         match c {
-            RawCoefficient::Constant(v) => Ok(Coefficient::Constant(self.non_negative(path, *v)?)),
+            RawCoefficient::Constant(v) => {
+                Ok(Coefficient::Constant(self.coefficient_value(path, *v)?))
+            }
             RawCoefficient::Table(t) => {
                 if t.lambda_nm.len() < 2 || t.lambda_nm.len() != t.per_mm.len() {
                     return self.err(
@@ -867,7 +895,7 @@ impl Ctx {
                 let mut rows = Vec::new();
                 for (i, (&l, &v)) in t.lambda_nm.iter().zip(&t.per_mm).enumerate() {
                     self.positive(&format!("{path}.lambda_nm[{i}]"), l)?;
-                    self.non_negative(&format!("{path}.per_mm[{i}]"), v)?;
+                    self.coefficient_value(&format!("{path}.per_mm[{i}]"), v)?;
                     if i > 0 && l <= t.lambda_nm[i - 1] {
                         return self.err(
                             format!("{path}.lambda_nm[{i}]"),
@@ -1371,6 +1399,22 @@ impl Ctx {
             }
             RawSpectrum::Csv { file } => {
                 let rows = self.csv2(&format!("{path}.file"), file)?;
+                // The materials' dispersion formulas and the CIE tables hold
+                // within this range; outside it (a Sellmeier pole below
+                // ~150 nm, negative or nonsense wavelengths) nothing is defined.
+                if let Some(i) = rows
+                    .iter()
+                    .position(|&(l, _)| !(200.0..=3000.0).contains(&l))
+                {
+                    return self.err(
+                        format!("{path}.file"),
+                        format!(
+                            "{file} line {}: wavelength {} nm outside 200..3000 nm, where the materials are defined",
+                            i + 2,
+                            rows[i].0
+                        ),
+                    );
+                }
                 let (l, v): (Vec<f64>, Vec<f64>) = rows.into_iter().unzip();
                 Tabulated::new(l, v)
                     .map(Spectrum::Tabulated)
@@ -1394,8 +1438,22 @@ impl Ctx {
                 Ok(lm / k)
             }
             (None, Some(w)) => self.positive(&format!("{path}.w"), w),
-            _ => self.err(path, "give exactly one of lm or w"),
+            _ => return self.err(path, "give exactly one of lm or w"),
         }
+        .and_then(|w| {
+            // Tallies square the weights for their errors: bounded, they stay finite.
+            if w > MAX_SOURCE_W {
+                let key = if f.lm.is_some() { "lm" } else { "w" };
+                self.err(
+                    format!("{path}.{key}"),
+                    format!(
+                        "{w:e} W is beyond the largest source this tool traces ({MAX_SOURCE_W:e} W)"
+                    ),
+                )
+            } else {
+                Ok(w)
+            }
+        })
     }
 
     fn source(&self, path: &str, s: &RawSource) -> R<Source> {
