@@ -5,16 +5,8 @@
 use std::path::Path;
 use std::process::Command;
 
-const GOOD: &str = r#"{
-  "name": "ok",
-  "media": { "diffuser": { "sigma_s": 0.05, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
-  "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 10, 2] }, "material": "pmma", "medium": "diffuser" } ],
-  "sources": [ { "type": "led", "name": "led", "position": [-10.2, 0, 0], "direction": [1, 0, 0], "size": [2, 1],
-                 "pattern": { "type": "lambertian" }, "spectrum": { "type": "white_led", "variant": "warm" }, "flux": { "lm": 10 } } ],
-  "observers": [ { "type": "far_field", "name": "ff" } ],
-  "emitting_face": "guide.+z",
-  "simulation": { "rays": 2000, "batches": 4 }
-}"#;
+mod common;
+use common::GOOD;
 
 fn run(dir: &Path, json: &str, out: &Path) -> (bool, String) {
     let dev = dir.join("device.json");

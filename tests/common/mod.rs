@@ -226,3 +226,16 @@ pub fn ok(args: &[&str]) {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// A small valid device (a doped guide, one LED, a far field) that the
+/// bad-input tests break one field at a time.
+pub const GOOD: &str = r#"{
+  "name": "ok",
+  "media": { "diffuser": { "sigma_s": 0.05, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+  "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 10, 2] }, "material": "pmma", "medium": "diffuser" } ],
+  "sources": [ { "type": "led", "name": "led", "position": [-10.2, 0, 0], "direction": [1, 0, 0], "size": [2, 1],
+                 "pattern": { "type": "lambertian" }, "spectrum": { "type": "white_led", "variant": "warm" }, "flux": { "lm": 10 } } ],
+  "observers": [ { "type": "far_field", "name": "ff" } ],
+  "emitting_face": "guide.+z",
+  "simulation": { "rays": 2000, "batches": 4 }
+}"#;
