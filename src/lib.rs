@@ -27,5 +27,6 @@ pub mod spectral;
 pub mod sweep;
 pub mod tally;
 pub mod transport;
+pub mod warnings;
 
 pub use error::Error;

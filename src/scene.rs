@@ -197,6 +197,147 @@ fn partially_overlap(a: &BodyShape, b: &BodyShape) -> bool {
     }
 }
 
+/// Where the segment p→q (length > 0) crosses the surface of `b` strictly
+/// between its ends (margin `eps` at each end)?
+fn segment_crosses(b: &BodyShape, p: DVec3, q: DVec3, eps: f64) -> bool {
+    let len = (q - p).length();
+    if len <= 2.0 * eps {
+        return false;
+    }
+    let d = (q - p) / len;
+    match b {
+        BodyShape::Mesh(m) => m
+            .intersect(p, d, len - eps, None)
+            .is_some_and(|h| h.t > eps),
+        BodyShape::Box(bx) => {
+            // The line's interval inside the box (slabs); a crossing is an end of it within the segment.
+            let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+            for a in 0..3 {
+                if d[a] == 0.0 {
+                    if p[a] < bx.min[a] || p[a] > bx.max[a] {
+                        return false;
+                    }
+                    continue;
+                }
+                let (u, v) = ((bx.min[a] - p[a]) / d[a], (bx.max[a] - p[a]) / d[a]);
+                t0 = t0.max(u.min(v));
+                t1 = t1.min(u.max(v));
+            }
+            t0 <= t1 && [t0, t1].iter().any(|&t| t > eps && t < len - eps)
+        }
+    }
+}
+
+/// The edges of a body's surface (a box's twelve, a mesh's triangles').
+fn shape_edges(s: &BodyShape) -> Vec<(DVec3, DVec3)> {
+    match s {
+        BodyShape::Box(_) => {
+            let c = shape_points(s);
+            let mut out = Vec::new();
+            for i in 0..8usize {
+                for bit in [1usize, 2, 4] {
+                    if i & bit == 0 {
+                        out.push((c[i], c[i | bit]));
+                    }
+                }
+            }
+            out
+        }
+        BodyShape::Mesh(m) => m.edges().collect(),
+    }
+}
+
+/// Distance from p to the surface of `b` is below `tol`.
+fn on_surface(b: &BodyShape, p: DVec3, tol: f64) -> bool {
+    match b {
+        BodyShape::Mesh(m) => m.any_within(p, tol),
+        BodyShape::Box(bx) => {
+            if bx.contains(p) {
+                (p - bx.min).min(bx.max - p).min_element() < tol
+            } else {
+                bx.distance(p) < tol
+            }
+        }
+    }
+}
+
+/// How two bodies of which one is a mesh may not meet: their surfaces cross
+/// (neither inside the other nor apart), or they touch or coincide (a
+/// shared wall: rays leak between the two meshes' rounding).
+fn mesh_contact(a: &BodyShape, b: &BodyShape) -> Option<&'static str> {
+    let (ba, bb) = (bounds(a), bounds(b));
+    let scale = (ba.max - ba.min)
+        .max_element()
+        .max((bb.max - bb.min).max_element());
+    let tol = 1e-7 * scale;
+    let grown = AaBox {
+        min: bb.min - DVec3::splat(tol),
+        max: bb.max + DVec3::splat(tol),
+    };
+    if !ba.overlaps(&grown) {
+        return None;
+    }
+    let eps = 1e-9 * scale;
+    let crosses = |x: &BodyShape, y: &BodyShape| {
+        shape_edges(x)
+            .iter()
+            .any(|&(p, q)| segment_crosses(y, p, q, eps))
+    };
+    if crosses(a, b) || crosses(b, a) {
+        return Some("its surface crosses");
+    }
+    let touches =
+        |x: &BodyShape, y: &BodyShape| shape_points(x).iter().any(|&p| on_surface(y, p, tol));
+    if touches(a, b) || touches(b, a) {
+        return Some("it touches or coincides with");
+    }
+    None
+}
+
+/// Positions are f64: 1e15 mm from the origin one ulp is 0.125 mm, and a
+/// 4 mm slab or a 0.1 mm air gap there is no longer geometry. The smallest
+/// dimension (a box's size, a mesh's extent, an emitter's size) must span at
+/// least 1e-9 of the largest coordinate (≈ 4.5e6 ulps), the scale the hit
+/// tolerances assume. The error names the smallest one.
+fn check_resolution(device: &Device) -> Result<(), (String, String)> {
+    let mut far: f64 = 0.0;
+    let mut smallest: Option<(String, f64)> = None;
+    let mut feature = |path: String, v: f64| {
+        if v > 0.0 && smallest.as_ref().is_none_or(|(_, s)| v < *s) {
+            smallest = Some((path, v));
+        }
+    };
+    for (i, b) in device.bodies.iter().enumerate() {
+        let (lo, hi, path) = match &b.shape {
+            Shape::Box(a) => (a.min, a.max, format!("bodies[{i}].shape.size")),
+            Shape::Mesh { mesh, .. } => (mesh.min, mesh.max, format!("bodies[{i}].shape")),
+        };
+        far = far.max(lo.abs().max_element()).max(hi.abs().max_element());
+        feature(path, (hi - lo).min_element());
+    }
+    for (i, s) in device.sources.iter().enumerate() {
+        for c in &s.centers {
+            far = far.max(c.abs().max_element());
+        }
+        match &s.emitter {
+            Emitter::Led { size, .. } => {
+                feature(format!("sources[{i}].size"), size[0].min(size[1]))
+            }
+            Emitter::Beam { radius, .. } => feature(format!("sources[{i}].radius"), *radius),
+        }
+    }
+    match smallest {
+        Some((path, g)) if g < 1e-9 * far => Err((
+            path,
+            format!(
+                "the smallest dimension, {g:e} mm, is below what positions resolve {far:e} mm from the origin (one step of f64 there is {:e} mm); move the device near the origin",
+                far * f64::EPSILON
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 impl Scene {
     pub fn build(device: &Device, file: &str) -> Result<Scene, DeviceError> {
         let err = |location: String, message: String| DeviceError {
@@ -204,6 +345,7 @@ impl Scene {
             location,
             message,
         };
+        check_resolution(device).map_err(|(l, m)| err(l, m))?;
         let mut bodies = Vec::new();
         let mut faces = Vec::new();
         for (i, b) in device.bodies.iter().enumerate() {
@@ -233,8 +375,26 @@ impl Scene {
                 face_base,
             });
         }
-        // Nesting: the parent is the smallest body that contains all of it.
+        // A mesh must lie wholly inside or wholly apart from every other body.
         let n = bodies.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                let (a, b) = (&bodies[i].shape, &bodies[j].shape);
+                if !matches!(a, BodyShape::Mesh(_)) && !matches!(b, BodyShape::Mesh(_)) {
+                    continue;
+                }
+                if let Some(how) = mesh_contact(a, b) {
+                    return Err(err(
+                        format!("bodies[{j}]"),
+                        format!(
+                            "{how} bodies[{i}] ({:?}); a mesh body must lie wholly inside another body, or apart from it, with a gap",
+                            bodies[i].name
+                        ),
+                    ));
+                }
+            }
+        }
+        // Nesting: the parent is the smallest body that contains all of it.
         for i in 0..n {
             let mut parent: Option<(usize, f64)> = None;
             for j in 0..n {

@@ -25,6 +25,7 @@ const ORDER: &[&str] = &[
     "transport",
     "checkpoint",
     "run",
+    "warnings",
     "report",
     "sweep",
     "optimize",

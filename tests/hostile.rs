@@ -447,3 +447,187 @@ fn huge_numbers_are_refused_and_large_ones_stay_finite_in_every_output() {
     }
     assert!(seen >= 6, "{seen} text outputs");
 }
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// A run that succeeds (exit 0) with a warning naming `words`, in summary.json and on stderr.
+fn warned(json: &str, words: &[&str]) {
+    let c = Case::new(json.as_bytes());
+    let o = c.simulate(&[]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    let s = summary(&c.out);
+    let w: Vec<String> = s["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap().to_string())
+        .collect();
+    for word in words {
+        assert!(
+            w.iter().any(|x| x.contains(word)),
+            "warnings {w:?} lack {word:?}"
+        );
+        assert!(e.contains(word), "stderr {e:?} lacks {word:?}");
+    }
+}
+
+#[test]
+fn mistakes_that_run_get_a_warning() {
+    // The good device itself is silent.
+    let c = Case::new(GOOD.as_bytes());
+    assert!(c.simulate(&[]).status.success());
+    assert_eq!(summary(&c.out)["warnings"], serde_json::json!([]));
+    // Light trapped until max_events: the truncated share and the cause.
+    warned(
+        &GOOD.replace(r#""batches": 4"#, r#""batches": 4, "max_events": 3"#),
+        &[
+            "of the emitted flux was truncated",
+            "simulation.max_events = 3",
+        ],
+    );
+    // An LED facing away from the guide.
+    warned(
+        &GOOD.replace(r#""direction": [1, 0, 0]"#, r#""direction": [-1, 0, 0]"#),
+        &["source \"led\"", "misses the device"],
+    );
+    // A guide written in metres (0.02 × 0.01 × 0.002): most light misses it.
+    warned(
+        &GOOD
+            .replace(r#""size": [20, 10, 2]"#, r#""size": [0.02, 0.01, 0.002]"#)
+            .replace(
+                r#""position": [-10.2, 0, 0]"#,
+                r#""position": [-0.3, 0, 0]"#,
+            )
+            .replace(r#""size": [2, 1]"#, r#""size": [0.2, 0.1]"#),
+        &["more than half its flux is lost"],
+    );
+    // An LED placed inside the guide.
+    warned(
+        &GOOD.replace(r#""position": [-10.2, 0, 0]"#, r#""position": [-5, 0, 0]"#),
+        &["sits inside body \"guide\""],
+    );
+    // `check` prints each source's region and pilot fraction, and the warnings.
+    let c = Case::new(
+        GOOD.replace(r#""direction": [1, 0, 0]"#, r#""direction": [-1, 0, 0]"#)
+            .as_bytes(),
+    );
+    let o = lg(&["check", &c.device]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success());
+    assert!(
+        out.contains("source \"led\": in ambient; 0.0 % of 4096 pilot rays"),
+        "{out}"
+    );
+    assert!(out.contains("warning: source \"led\""), "{out}");
+}
+
+#[test]
+fn a_device_far_from_the_origin_is_refused_naming_the_dimension() {
+    let json = GOOD
+        .replace(r#""center": [0, 0, 0]"#, r#""center": [1e15, 0, 0]"#)
+        .replace(
+            r#""position": [-10.2, 0, 0]"#,
+            r#""position": [999999999999989.8, 0, 0]"#,
+        );
+    // The LED's 1 mm height is the smallest dimension; one f64 step there is 0.22 mm.
+    Case::new(json.as_bytes()).refused(
+        &[],
+        &[
+            "sources[0].size",
+            "smallest dimension, 1e0 mm",
+            "from the origin",
+        ],
+    );
+}
+
+const CUBE: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+f 1 2 3 4\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+fn mesh_device(bodies: &str) -> String {
+    GOOD.replace(
+        r#"[ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 10, 2] }, "material": "pmma", "medium": "diffuser" } ]"#,
+        bodies,
+    )
+}
+
+#[test]
+fn meshes_must_be_closed_solids_apart_from_or_inside_others() {
+    let body = |name: &str, shape: &str| {
+        format!(
+            r#"{{ "name": "{name}", "shape": {shape}, "material": "pmma", "medium": "diffuser" }}"#
+        )
+    };
+    let guide = body(
+        "guide",
+        r#"{ "type": "box", "center": [0, 0, 0], "size": [20, 10, 2] }"#,
+    );
+    let mesh = |file: &str, scale: f64, t: [f64; 3]| {
+        body(
+            "part",
+            &format!(
+                r#"{{ "type": "mesh", "file": "{file}", "scale": {scale}, "translate": [{}, {}, {}] }}"#,
+                t[0], t[1], t[2]
+            ),
+        )
+    };
+    let case = |bodies: String, obj: &str| {
+        let c = Case::new(mesh_device(&format!("[ {bodies} ]")).as_bytes());
+        std::fs::write(c.root.join("part.obj"), obj).unwrap();
+        c
+    };
+    // A cube with one face missing; a single triangle.
+    let open = CUBE.replace("f 4 1 5 8\n", "");
+    case(
+        format!("{guide}, {}", mesh("part.obj", 1.0, [0.0, 0.0, 5.0])),
+        &open,
+    )
+    .refused(
+        &[],
+        &[
+            "bodies[1].shape.file",
+            "part.obj",
+            "not a closed surface",
+            "4 edges belong to one triangle",
+        ],
+    );
+    case(
+        format!("{guide}, {}", mesh("part.obj", 1.0, [0.0, 0.0, 5.0])),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .refused(&[], &["not a closed surface"]);
+    // A cube mesh half inside the guide box.
+    case(
+        format!("{guide}, {}", mesh("part.obj", 2.0, [9.0, 0.0, -1.0])),
+        CUBE,
+    )
+    .refused(
+        &[],
+        &["bodies[1]", "surface crosses bodies[0]", "\"guide\""],
+    );
+    // A cube mesh standing on the guide's top face (touching).
+    case(
+        format!("{guide}, {}", mesh("part.obj", 1.0, [0.0, 0.0, 1.0])),
+        CUBE,
+    )
+    .refused(&[], &["bodies[1]", "touches or coincides"]);
+    // The same mesh twice.
+    case(
+        format!(
+            "{guide}, {}, {}",
+            mesh("part.obj", 1.0, [0.0, 0.0, 5.0]),
+            mesh("part.obj", 1.0, [0.0, 0.0, 5.0]).replace("\"part\"", "\"twin\"")
+        ),
+        CUBE,
+    )
+    .refused(&[], &["bodies[2]", "bodies[1]", "\"part\""]);
+    // Inside the guide with a gap, or apart: accepted.
+    let inside = case(
+        format!("{guide}, {}", mesh("part.obj", 0.5, [0.0, 0.0, -0.25])),
+        CUBE,
+    );
+    let o = inside.simulate(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

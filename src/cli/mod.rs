@@ -103,6 +103,19 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 d.far_fields.len()
             );
             print!("{plan}");
+            let checks = crate::warnings::check_sources(&scene);
+            for c in &checks {
+                println!(
+                    "source {:?}: in {}; {:.1} % of {} pilot rays meet a body",
+                    c.name,
+                    c.regions.join(", "),
+                    100.0 * c.hit_fraction,
+                    crate::warnings::PILOT_RAYS
+                );
+            }
+            for w in crate::warnings::load_warnings(&scene, &checks) {
+                println!("warning: {w}");
+            }
             Ok(())
         }
         Command::Bench {

@@ -337,6 +337,9 @@ fn finish(out: &Path, d: &Device, scene: &Scene, r: &RunResult) -> Result<(), Er
         l.balance_residual(r.stats.means(), Unit::W) / em.mean
     );
     println!("wrote {} into {}", files.join(", "), out.display());
+    for w in crate::warnings::all(d, scene, r) {
+        eprintln!("warning: {w}");
+    }
     Ok(())
 }
 

@@ -1237,6 +1237,19 @@ impl Ctx {
                 }
                 match Mesh::new(tris) {
                     Some(mesh) => {
+                        // A body is a closed solid: an open or non-manifold
+                        // surface has no inside, and rays leak through it.
+                        let edges = mesh.edge_check();
+                        if edges.open + edges.non_manifold > 0 {
+                            let at = edges.example.unwrap_or_default();
+                            return self.err(
+                                fpath,
+                                format!(
+                                    "{shown}: not a closed surface: {} edges belong to one triangle only and {} to more than two (first near ({:.4}, {:.4}, {:.4}) mm); every edge must be shared by exactly two triangles",
+                                    edges.open, edges.non_manifold, at.x, at.y, at.z
+                                ),
+                            );
+                        }
                         let mesh = Arc::new(mesh);
                         if let Ok(mut c) = mesh_cache().lock() {
                             if c.len() >= MESH_CACHE_ENTRIES {

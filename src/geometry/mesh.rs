@@ -13,6 +13,16 @@ use obvhs::{
 
 use super::rounding_bound;
 
+/// What `Mesh::edge_check` found: edges with one triangle (a hole, an open
+/// sheet) or with more than two (surfaces meeting along an edge), and a
+/// vertex of the first such edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeCheck {
+    pub open: usize,
+    pub non_manifold: usize,
+    pub example: Option<DVec3>,
+}
+
 pub struct Mesh {
     center: DVec3,
     /// Triangles in local f64 coordinates, in BVH primitive order.
@@ -290,6 +300,57 @@ impl Mesh {
             .filter(|t| intersect_tri(lo, d, t).is_some_and(|t| t > 0.0))
             .count();
         crossings % 2 == 1
+    }
+
+    /// Whether the surface is closed: after welding vertices closer than
+    /// 1e-7 of the mesh's size, every edge must be shared by exactly two
+    /// triangles (zero-area triangles were dropped already).
+    pub fn edge_check(&self) -> EdgeCheck {
+        let size = (self.max - self.min).max_element().max(f64::MIN_POSITIVE);
+        let q = 1e-7 * size;
+        let key = |v: DVec3| -> [i64; 3] {
+            let k = (v / q).round();
+            [k.x as i64, k.y as i64, k.z as i64]
+        };
+        let mut edges: std::collections::HashMap<([i64; 3], [i64; 3]), u32> =
+            std::collections::HashMap::with_capacity(3 * self.tris.len());
+        for t in &self.tris {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                let (ka, kb) = (key(a), key(b));
+                let e = if ka <= kb { (ka, kb) } else { (kb, ka) };
+                *edges.entry(e).or_insert(0) += 1;
+            }
+        }
+        let mut check = EdgeCheck {
+            open: 0,
+            non_manifold: 0,
+            example: None,
+        };
+        for (&(a, _), &n) in &edges {
+            if n == 2 {
+                continue;
+            }
+            if n == 1 {
+                check.open += 1;
+            } else {
+                check.non_manifold += 1;
+            }
+            if check.example.is_none() {
+                check.example =
+                    Some(DVec3::new(a[0] as f64, a[1] as f64, a[2] as f64) * q + self.center);
+            }
+        }
+        check
+    }
+
+    /// Every triangle's three edges (world coordinates; shared edges twice).
+    pub fn edges(&self) -> impl Iterator<Item = (DVec3, DVec3)> + '_ {
+        self.tris.iter().flat_map(move |t| {
+            let c = self.center;
+            [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]
+                .into_iter()
+                .map(move |(a, b)| (a + c, b + c))
+        })
     }
 
     /// Every vertex (world coordinates).

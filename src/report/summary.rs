@@ -129,6 +129,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
         "threads": r.threads,
         "wall_s": r.wall_s,
         "stop_reason": r.stop_reason,
+        "warnings": crate::warnings::all(device, scene, r),
         "rays_per_s": r.rays as f64 / r.wall_s.max(1e-12),
         "segments_per_s": r.counters.segments as f64 / r.wall_s.max(1e-12),
         "backward_pass_thread_s": r.counters.backward_ns as f64 * 1e-9,
