@@ -16,6 +16,7 @@ fn mpirun(ranks: u32, args: &[&str]) {
         // ranks than cores without --oversubscribe.
         .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
         .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .env("SOURCE_DATE_EPOCH", "1765800000")
         .args(["--oversubscribe", "-n", &ranks.to_string()])
         .arg(env!("CARGO_BIN_EXE_lightguide"))
         .args(args)

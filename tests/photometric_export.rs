@@ -48,6 +48,34 @@ fn ies_and_ldt_round_trip_and_parse_independently() {
         assert!(close(*a, *b), "LDT {a} vs {b}");
     }
 
+    // The poles are one direction each: one value shared by every C-plane
+    // (bit for bit), and not a tally artefact (the cap holds flux).
+    let last = expect.gamma_deg.len() - 1;
+    for pole in [0, last] {
+        let v0 = ies.cd[0][pole];
+        assert!(
+            ies.cd.iter().all(|row| row[pole] == v0),
+            "γ index {pole}: {:?}",
+            ies.cd.iter().map(|r| r[pole]).collect::<Vec<_>>()
+        );
+    }
+    assert!(ies.cd[0][0] > 0.0);
+    // LM-63-2002 header keywords, and an EULUMDAT that names itself.
+    assert!(
+        ies_text.lines().any(|l| {
+            let date = l.strip_prefix("[ISSUEDATE] ").unwrap_or("");
+            date.len() == 11 && date.as_bytes()[2] == b'-' && date.as_bytes()[6] == b'-'
+        }),
+        "no [ISSUEDATE] DD-MMM-YYYY line"
+    );
+    let lines: Vec<&str> = ldt_text.lines().collect();
+    assert_eq!(
+        lines[1], "3",
+        "Ityp 3 (no rotational symmetry) goes with Isym 0"
+    );
+    assert_eq!(lines[2], "0");
+    assert_eq!(lines[10], "goniometric.ldt", "line 11 names the file");
+
     // The independent implementation.
     let data = eulumdat::IesParser::parse_to_ies_data(&ies_text)
         .unwrap_or_else(|e| panic!("eulumdat rejects our IES: {e}"));

@@ -69,7 +69,16 @@ pub fn write_all(
         ));
         outputs.push((
             format!("{stem}.ldt"),
-            photometric::ldt(device, ff, &phot, emitted_lm, 0.0, cct).into_bytes(),
+            photometric::ldt(
+                device,
+                ff,
+                &format!("{stem}.ldt"),
+                &phot,
+                emitted_lm,
+                0.0,
+                cct,
+            )
+            .into_bytes(),
         ));
         if result.plan.polarized {
             let pstem = far_field_stem("polarization", k, &ff.name);

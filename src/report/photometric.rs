@@ -97,6 +97,7 @@ pub fn ies(
         env!("CARGO_PKG_VERSION")
     ));
     s.push_str("[TESTLAB] lightguide (simulated)\n");
+    s.push_str(&format!("[ISSUEDATE] {}\n", issue_date().ies));
     s.push_str("[MANUFAC] lightguide\n");
     s.push_str(&format!("[LUMINAIRE] {}\n", device.name));
     s.push_str(&format!(
@@ -123,10 +124,52 @@ pub fn ies(
     s
 }
 
-/// EULUMDAT, no symmetry (Isym 0), intensities in cd/klm of the lamp flux.
+/// The date a photometric file is issued, UTC: today, or the day of
+/// `SOURCE_DATE_EPOCH` (seconds since 1970) when set, the reproducible-builds
+/// convention for byte-identical reruns.
+pub struct IssueDate {
+    /// LM-63 style, "15-DEC-2026".
+    pub ies: String,
+    /// ISO 8601, "2026-12-15".
+    pub iso: String,
+}
+
+pub fn issue_date() -> IssueDate {
+    let secs = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|v| v.trim().parse::<i64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs() as i64)
+        });
+    // Civil date from days since 1970-01-01 (H. Hinnant, "chrono-Compatible
+    // Low-Level Date Algorithms", days_from_civil inverted).
+    let z = secs.div_euclid(86_400) + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    const MONTHS: [&str; 12] = [
+        "JAN", "FEB", "MAR", "APR", "MAY", "JUN", "JUL", "AUG", "SEP", "OCT", "NOV", "DEC",
+    ];
+    IssueDate {
+        ies: format!("{d:02}-{}-{y}", MONTHS[(m - 1) as usize]),
+        iso: format!("{y}-{m:02}-{d:02}"),
+    }
+}
+
+/// EULUMDAT, no symmetry (Isym 0, so Ityp 3: "point source with any other
+/// symmetry"), intensities in cd/klm of the lamp flux. `file_name` is the
+/// name it is written under (its line 11).
 pub fn ldt(
     device: &Device,
     def: &FarFieldDef,
+    file_name: &str,
     p: &Photometry,
     emitted_lm: f64,
     input_w: f64,
@@ -158,8 +201,8 @@ pub fn ldt(
         &mut s,
         format!("lightguide {} simulation", env!("CARGO_PKG_VERSION")),
     );
-    line(&mut s, "1".into()); // Ityp: point source
-    line(&mut s, "0".into()); // Isym: no symmetry
+    line(&mut s, "3".into()); // Ityp: point source with any other symmetry (Isym 0 below)
+    line(&mut s, "0".into()); // Isym: no symmetry, all Mc planes given
     line(&mut s, format!("{mc}"));
     line(&mut s, format!("{}", def.phi_step_deg));
     line(&mut s, format!("{ng}"));
@@ -167,8 +210,11 @@ pub fn ldt(
     line(&mut s, format!("far field {}", def.name));
     line(&mut s, device.name.clone());
     line(&mut s, device.name.clone());
-    line(&mut s, format!("{}.ldt", device.name));
-    line(&mut s, "simulated".into());
+    line(&mut s, file_name.to_string());
+    line(
+        &mut s,
+        format!("{} lightguide (simulated)", issue_date().iso),
+    );
     line(&mut s, format!("{len:.1}"));
     line(&mut s, format!("{wid:.1}"));
     line(&mut s, "0".into());

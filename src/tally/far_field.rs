@@ -3,6 +3,8 @@
 //! centred on the grid a goniophotometer reports: θ_j = jΔθ (j = 0..180/Δθ;
 //! the first and last are half-width caps), φ_k = kΔφ (k = 0..360/Δφ − 1,
 //! each spanning φ_k ± Δφ/2). Intensity = flux in the bin / its solid angle.
+//! The two pole caps are one direction each: a photon there is shared by all
+//! the cap's φ bins, so they hold the cap's mean and every C-plane agrees.
 
 use glam::DVec3;
 
@@ -60,6 +62,18 @@ impl FarFieldBins {
             .rem_euclid(2.0 * std::f64::consts::PI);
         let k = ((phi / self.phi_step + 0.5).floor() as usize) % self.n_phi;
         j * self.n_phi + k
+    }
+
+    /// The bins a photon in `bin` is scored into: the bin itself, or every φ
+    /// bin of its ring when it is a pole cap (θ = 0 or 180°).
+    #[inline]
+    pub fn bins_of_direction(&self, bin: usize) -> std::ops::Range<usize> {
+        let j = bin / self.n_phi;
+        if j == 0 || j == self.n_theta - 1 {
+            j * self.n_phi..(j + 1) * self.n_phi
+        } else {
+            bin..bin + 1
+        }
     }
 
     /// The E direction an analyser passes for light travelling along d. The

@@ -345,26 +345,36 @@ impl<'a> Forward<'a> {
                     }
                     for (o, ff) in self.far_fields.iter().enumerate() {
                         let b = ff.bin(dir);
-                        t.add(l.far_field(o, Unit::W, b), l.far_field_stride(o), w);
-                        match pol.stokes() {
-                            Some(st) => {
-                                let mut st = *st;
-                                st.rotate_to(ff.e_theta(dir), dir);
-                                for k in 0..3 {
-                                    t.v[l.far_field_stokes(o, k, b)] += w * st.s[k + 1];
+                        // A pole cap is one direction: its flux is shared
+                        // equally by the ring's φ bins, so every C-plane
+                        // reads the cap's one intensity (IES γ = 0).
+                        let ring = ff.bins_of_direction(b);
+                        let w = w / ring.len() as f64;
+                        let stokes = pol.stokes().map(|st| {
+                            let mut st = *st;
+                            st.rotate_to(ff.e_theta(dir), dir);
+                            st
+                        });
+                        for b in ring {
+                            t.add(l.far_field(o, Unit::W, b), l.far_field_stride(o), w);
+                            match &stokes {
+                                Some(st) => {
+                                    for k in 0..3 {
+                                        t.v[l.far_field_stokes(o, k, b)] += w * st.s[k + 1];
+                                    }
+                                    for a in 0..ff.analysers.len() {
+                                        let pass = match ff.analyser_passed_axis(a, dir) {
+                                            Some(p) => st.analyser_pass(p, dir),
+                                            None => 1.0,
+                                        };
+                                        t.v[l.far_field_analyser(o, a, b)] += w * pass;
+                                    }
                                 }
-                                for a in 0..ff.analysers.len() {
-                                    let pass = match ff.analyser_passed_axis(a, dir) {
-                                        Some(p) => st.analyser_pass(p, dir),
-                                        None => 1.0,
-                                    };
-                                    t.v[l.far_field_analyser(o, a, b)] += w * pass;
-                                }
-                            }
-                            // Scalar tracing: the light is taken as unpolarized.
-                            None => {
-                                for a in 0..ff.analysers.len() {
-                                    t.v[l.far_field_analyser(o, a, b)] += 0.5 * w;
+                                // Scalar tracing: the light is taken as unpolarized.
+                                None => {
+                                    for a in 0..ff.analysers.len() {
+                                        t.v[l.far_field_analyser(o, a, b)] += 0.5 * w;
+                                    }
                                 }
                             }
                         }

@@ -213,6 +213,9 @@ pub fn small_run_device(dir: &Path) -> String {
 pub fn lg(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_lightguide"))
         .args(args)
+        // A fixed issue date in IES/LDT files: runs compared byte for byte
+        // may straddle midnight.
+        .env("SOURCE_DATE_EPOCH", "1765800000")
         .output()
         .expect("run lightguide")
 }
