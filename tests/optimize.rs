@@ -174,8 +174,17 @@ fn optimizer_refuses_designs_that_do_not_fit_the_map() {
 #[test]
 fn optimize_writes_a_design_page_with_the_three_runs() {
     let t = tempfile::tempdir().unwrap();
-    let dev = t.path().join("slab.json");
+    // The device in its own folder, with a CSV spectrum beside it: the
+    // device-optimized.json written elsewhere must still find it.
+    std::fs::create_dir(t.path().join("src")).unwrap();
+    let dev = t.path().join("src/slab.json");
     slab(&dev);
+    let text = std::fs::read_to_string(&dev).unwrap().replace(
+        r#"{ "type": "monochromatic", "wavelength_nm": 555 }"#,
+        r#"{ "type": "csv", "file": "spec.csv" }"#,
+    );
+    std::fs::write(&dev, text).unwrap();
+    std::fs::write(t.path().join("src/spec.csv"), "nm,w\n540,1\n570,1\n").unwrap();
     let out = t.path().join("opt");
     let (d, o) = (dev.to_string_lossy(), out.to_string_lossy());
     ok(&[
@@ -195,6 +204,11 @@ fn optimize_writes_a_design_page_with_the_three_runs() {
         "--out",
         &o,
     ]);
+    let optimized = out.join("device-optimized.json");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&optimized).unwrap()).unwrap();
+    assert_eq!(doc["sources"][0]["spectrum"]["file"], "../src/spec.csv");
+    ok(&["check", &optimized.to_string_lossy()]);
     for f in [
         "before/report.html",
         "start/report.html",

@@ -238,7 +238,19 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         ("luminance-along-v.png".to_string(), r.profiles_png(false)?),
         (
             "device-optimized.json".to_string(),
-            serde_json::to_vec_pretty(&r.optimized_json).unwrap_or_default(),
+            serde_json::to_vec_pretty(&{
+                // It lives in OUT: its file references must resolve from there.
+                let mut doc = r.optimized_json.clone();
+                let from = a.device.parent().unwrap_or(std::path::Path::new("."));
+                let from = if from.as_os_str().is_empty() {
+                    std::path::Path::new(".")
+                } else {
+                    from
+                };
+                crate::device::files::relocate_references(&mut doc, from, &out);
+                doc
+            })
+            .unwrap_or_default(),
         ),
         (
             "optimize.json".to_string(),

@@ -73,3 +73,97 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+/// `p` with `.` and `..` resolved by name (for a path that does not exist).
+fn lexical(p: &Path) -> std::path::PathBuf {
+    use std::path::Component;
+    let mut out = std::path::PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `target` relative to folder `base` (both absolute): "../../meshes/a.obj".
+fn relative_to(target: &Path, base: &Path) -> std::path::PathBuf {
+    let t: Vec<_> = target.components().collect();
+    let b: Vec<_> = base.components().collect();
+    let common = t.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut out = std::path::PathBuf::new();
+    for _ in common..b.len() {
+        out.push("..");
+    }
+    for c in &t[common..] {
+        out.push(c);
+    }
+    out
+}
+
+/// A device document written into another folder than its source (the
+/// optimizer's device-optimized.json): every relative file reference (`file`
+/// fields: meshes, CSV spectra and tables, IES patterns) and a relative
+/// `$schema` are rewritten so that they resolve from `to` as they did from
+/// `from`. Absolute paths and URLs are left as they are.
+pub fn relocate_references(doc: &mut serde_json::Value, from: &Path, to: &Path) {
+    let abs = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let (from, to) = (abs(from), abs(to));
+    let fix = |v: &mut serde_json::Value| {
+        if let Some(s) = v.as_str() {
+            let p = Path::new(s);
+            if p.is_relative() && !s.contains("://") {
+                let target = from.join(p);
+                let target = std::fs::canonicalize(&target).unwrap_or_else(|_| lexical(&target));
+                *v = serde_json::Value::String(relative_to(&target, &to).display().to_string());
+            }
+        }
+    };
+    fn walk(v: &mut serde_json::Value, fix: &dyn Fn(&mut serde_json::Value)) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m.iter_mut() {
+                    if k == "file" || k == "$schema" {
+                        fix(x);
+                    } else {
+                        walk(x, fix);
+                    }
+                }
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(|x| walk(x, fix)),
+            _ => {}
+        }
+    }
+    walk(doc, &fix);
+}
+
+#[cfg(test)]
+mod relocate_tests {
+    use super::*;
+
+    #[test]
+    fn references_resolve_from_the_new_folder() {
+        let root = std::env::temp_dir().join(format!("lg-reloc-{}", std::process::id()));
+        let (src, out) = (root.join("devices"), root.join("reports/run"));
+        std::fs::create_dir_all(src.join("meshes")).unwrap();
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::write(src.join("meshes/a.obj"), "").unwrap();
+        let mut doc = serde_json::json!({
+            "$schema": "../schema/device.schema.json",
+            "bodies": [ { "shape": { "type": "mesh", "file": "meshes/a.obj" } } ],
+            "sources": [ { "spectrum": { "type": "csv", "file": "/abs/s.csv" } } ]
+        });
+        relocate_references(&mut doc, &src, &out);
+        assert_eq!(
+            doc["bodies"][0]["shape"]["file"],
+            "../../devices/meshes/a.obj"
+        );
+        assert_eq!(doc["$schema"], "../../schema/device.schema.json");
+        assert_eq!(doc["sources"][0]["spectrum"]["file"], "/abs/s.csv");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+}
