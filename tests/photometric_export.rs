@@ -165,3 +165,111 @@ fn an_led_can_take_its_pattern_from_an_ies_file() {
         );
     }
 }
+
+/// ⟨cos C⟩ of g(C) = 1 + 0.8 cos C interpolated linearly between 10° nodes.
+fn interpolated_mean_cos_c() -> f64 {
+    let node = |k: usize| 1.0 + 0.8 * (10.0 * k as f64).to_radians().cos();
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..360_000 {
+        let x = (i as f64 + 0.5) / 1000.0;
+        let k = ((x / 10.0).floor() as usize).min(35);
+        let g = node(k) + (node(k + 1) - node(k)) * (x - 10.0 * k as f64) / 10.0;
+        num += g * x.to_radians().cos();
+        den += g;
+    }
+    num / den
+}
+
+#[test]
+fn an_led_takes_a_c_resolved_pattern_from_ies_and_ldt() {
+    // I(C, γ) = cos γ (1 + 0.8 cos C): brighter toward C0. Written as a full
+    // 0–360 IES and as a bilateral (Isym 2, C 0–180) EULUMDAT; either as an
+    // LED pattern must put ⟨cos C⟩ of the emitted flux at the table's value
+    // (an average over C would give 0).
+    let dir = tempfile::tempdir().unwrap();
+    let gammas: Vec<f64> = (0..=18).map(|j| 5.0 * j as f64).collect();
+    let cs: Vec<f64> = (0..=36).map(|k| 10.0 * k as f64).collect();
+    let value = |c: f64, g: f64| 100.0 * g.to_radians().cos() * (1.0 + 0.8 * c.to_radians().cos());
+    let join = |v: Vec<String>| v.join(" ");
+    let mut ies = String::from("IESNA:LM-63-2002\n[TEST] c-resolved\nTILT=NONE\n");
+    ies += &format!("1 -1 1 {} {} 1 2 0 0 0\n1 1 0\n", gammas.len(), cs.len());
+    ies += &(join(gammas.iter().map(|g| format!("{g}")).collect()) + "\n");
+    ies += &(join(cs.iter().map(|c| format!("{c}")).collect()) + "\n");
+    for &c in &cs {
+        ies += &(join(gammas.iter().map(|&g| format!("{}", value(c, g))).collect()) + "\n");
+    }
+    std::fs::write(dir.path().join("led.ies"), ies).unwrap();
+    // EULUMDAT, Isym 2: Mc = 36 planes listed, C 0–180 (19 planes) stored.
+    let mut ldt: Vec<String> = vec![
+        "test".into(),
+        "3".into(),
+        "2".into(),
+        "36".into(),
+        "10".into(),
+    ];
+    ldt.push(format!("{}", gammas.len()));
+    ldt.push("5".into());
+    ldt.extend(std::iter::repeat_n("0".to_string(), 18)); // report, names, dimensions, DFF…
+    // One lamp set: count, lamps, type, flux (lm), colour, CRI, watts.
+    ldt.extend(["1", "1", "led", "1000", "3000", "80", "1"].map(String::from));
+    ldt.extend(std::iter::repeat_n("0".to_string(), 10)); // direct ratios
+    ldt.extend(cs[..36].iter().map(|c| format!("{c}")));
+    ldt.extend(gammas.iter().map(|g| format!("{g}")));
+    for &c in &cs[..19] {
+        ldt.extend(gammas.iter().map(|&g| format!("{}", value(c, g))));
+    }
+    std::fs::write(dir.path().join("led.ldt"), ldt.join("\r\n") + "\r\n").unwrap();
+    let want = interpolated_mean_cos_c();
+    assert!((want - 0.4).abs() < 0.01, "{want}");
+    for (kind, file) in [("ies", "led.ies"), ("ldt", "led.ldt")] {
+        let json = format!(
+            r#"{{
+          "name": "c-led", "ambient": "vacuum",
+          "bodies": [ {{ "name": "dot", "shape": {{ "type": "box", "center": [0, 0, -1000], "size": [0.001, 0.001, 0.001] }}, "finish": {{ "type": "absorber" }} }} ],
+          "sources": [ {{ "type": "led", "name": "led", "position": [0, 0, 0], "direction": [0, 0, 1], "size": [1, 1],
+                         "pattern": {{ "type": "{kind}", "file": "{file}" }}, "spectrum": {{ "type": "monochromatic", "wavelength_nm": 555 }}, "flux": {{ "w": 1 }} }} ],
+          "observers": [ {{ "type": "far_field", "name": "ff", "axis": [0, 0, 1], "theta_step_deg": 5, "phi_step_deg": 5 }} ],
+          "simulation": {{ "rays": 400000, "batches": 20, "seed": 8 }}
+        }}"#
+        );
+        let run = run_json_in(
+            &json,
+            dir.path(),
+            RunOptions {
+                records_only: true,
+                ..Default::default()
+            },
+        );
+        let r = &run.result;
+        let bins = &r.far_fields[0];
+        // Per batch ⟨cos φ⟩ over the rings off the poles (C = 360° − φ, so
+        // cos C = cos φ), each bin's cos φ corrected for its 5° width.
+        let half = 2.5f64.to_radians();
+        let width = half.sin() / half;
+        let n = bins.n_phi;
+        let per_batch: Vec<f64> = r
+            .records
+            .iter()
+            .map(|rec| {
+                let v = &rec.tally;
+                let (mut num, mut den) = (0.0, 0.0);
+                for b in n..(bins.n_theta - 1) * n {
+                    let w = v[r.layout.far_field(0, lightguide::tally::Unit::W, b)];
+                    let phi = bins.centre_deg(b).1.to_radians();
+                    num += w * phi.cos() / width;
+                    den += w;
+                }
+                num / den
+            })
+            .collect();
+        let m = per_batch.iter().sum::<f64>() / per_batch.len() as f64;
+        let var =
+            per_batch.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (per_batch.len() - 1) as f64;
+        let se = (var / per_batch.len() as f64).sqrt();
+        eprintln!("{kind}: ⟨cos C⟩ = {m:.4} ± {se:.4}, table {want:.4}");
+        assert!(
+            (m - want).abs() <= 4.0 * se + 1e-3,
+            "{kind}: {m} ± {se} vs {want}"
+        );
+    }
+}

@@ -280,8 +280,13 @@ pub enum RawPattern {
     Table {
         file: String,
     },
-    /// An IES LM-63 file (Type C); I(γ) averaged over its C-planes.
+    /// An IES LM-63 file (Type C): I(C, γ) as measured, C-planes resolved
+    /// (symmetric C ranges 0, 0–90, 0–180 filled in by their symmetry).
     Ies {
+        file: String,
+    },
+    /// A EULUMDAT (.ldt) file, any symmetry Isym 0–4: I(C, γ) as for `ies`.
+    Ldt {
         file: String,
     },
 }

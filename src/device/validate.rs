@@ -1119,6 +1119,47 @@ impl Ctx {
         })
     }
 
+    /// A measured C-γ table as an LED pattern: a table I(γ) when every
+    /// C-plane is the same (rotational symmetry), else I(C, γ) resolved.
+    fn c_gamma_pattern(&self, path: &str, phot: &crate::sources::cgamma::Photometry) -> R<Pattern> {
+        let rows = &phot.cd;
+        if rows.iter().all(|r| r == &rows[0]) {
+            return Ok(Pattern::Table(self.angular_table(
+                path,
+                &phot.gamma_deg,
+                &phot.mean_over_c(),
+            )?));
+        }
+        // Every value finite and ≥ 0; the γ grid checked as a table's (with the
+        // C-summed values, so that a dark C-plane is allowed); C increasing.
+        for (k, row) in rows.iter().enumerate() {
+            if let Some(v) = row.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return self.err(
+                    path,
+                    format!("C = {}°: intensity {v} must be ≥ 0", phot.c_deg[k]),
+                );
+            }
+        }
+        let summed: Vec<f64> = (0..phot.gamma_deg.len())
+            .map(|j| rows.iter().map(|r| r.get(j).copied().unwrap_or(0.0)).sum())
+            .collect();
+        self.angular_table(path, &phot.gamma_deg, &summed)?;
+        if rows.iter().any(|r| r.len() != phot.gamma_deg.len()) {
+            return self.err(path, "every C-plane needs one value per γ angle");
+        }
+        if phot.c_deg.windows(2).any(|w| w[1] <= w[0]) {
+            return self.err(path, "C angles must be strictly increasing");
+        }
+        match crate::sources::pattern::CGammaPattern::new(
+            &phot.gamma_deg,
+            &phot.c_deg,
+            rows.clone(),
+        ) {
+            Some(p) => Ok(Pattern::CGamma(Box::new(p))),
+            None => self.err(path, "the table has no positive values"),
+        }
+    }
+
     fn angular_table(&self, path: &str, theta_deg: &[f64], value: &[f64]) -> R<AngularTable> {
         if theta_deg.len() < 2 || theta_deg.len() != value.len() {
             return self.err(path, "angles and values need the same length, at least 2");
@@ -1497,16 +1538,20 @@ impl Ctx {
                         }
                         Pattern::CosN(n)
                     }
-                    RawPattern::Ies { file } => {
+                    RawPattern::Ies { file } | RawPattern::Ldt { file } => {
                         let p = format!("{path}.pattern.file");
                         let full = self.resolve_file(file);
                         let text =
                             super::files::read_text_capped(&full, super::files::MAX_TABLE_BYTES)
                                 .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
-                        let phot = crate::sources::cgamma::parse_ies(&text)
+                        let parsed = match pattern {
+                            RawPattern::Ldt { .. } => crate::sources::cgamma::parse_ldt(&text),
+                            _ => crate::sources::cgamma::parse_ies(&text),
+                        };
+                        let phot = parsed
+                            .and_then(|t| t.full_circle())
                             .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
-                        let mean = phot.mean_over_c();
-                        Pattern::Table(self.angular_table(&p, &phot.gamma_deg, &mean)?)
+                        self.c_gamma_pattern(&p, &phot)?
                     }
                     RawPattern::Table { file } => {
                         let p = format!("{path}.pattern.file");

@@ -78,8 +78,7 @@ impl Source {
                 let a = (rng.uniform() - 0.5) * size[0];
                 let b = (rng.uniform() - 0.5) * size[1];
                 let origin = c + frame.s * a + frame.t * b;
-                let cos_t = pattern.sample_cos(rng);
-                let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+                let (cos_t, phi) = pattern.sample(rng);
                 Emission {
                     origin,
                     dir: frame.direction(cos_t, phi),
