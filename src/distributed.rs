@@ -180,6 +180,7 @@ fn simulate_mpi(
     }
     let mut r = acc.finish(s, 0.0, String::new());
     r.wall_s = start.elapsed().as_secs_f64();
+    r.traced = r.counters; // every batch was traced by the ranks of this run
     r.stop_reason = format!("rays ({} MPI ranks)", me.size);
     Ok(Some(r))
 }

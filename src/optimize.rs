@@ -496,6 +496,7 @@ impl Outcome {
                 self.face_size_mm,
                 self.pattern_cells,
                 c,
+                &crate::report::luminance::GridMarks::mm(),
             ),
             Some((axis, lo, hi)) => {
                 let name = ["x", "y", "z"][axis];

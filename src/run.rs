@@ -78,6 +78,9 @@ pub struct RunResult {
     pub map_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
+    /// What this process traced (resumed runs skip the checkpointed batches,
+    /// merges trace none): the rays and segments its rates are over.
+    pub traced: Counters,
     /// The batches' raw tallies, in batch order, when `records_only` asked.
     pub records: Vec<BatchRecord>,
 }
@@ -198,6 +201,7 @@ impl Accumulator {
             maps: s.maps,
             map_batches: self.map_batches,
             stop_reason,
+            traced: Counters::default(),
             records: Vec::new(),
         }
     }
@@ -369,6 +373,7 @@ pub fn simulate(
     let mut first = b_first;
     let mut stop_reason = "rays".to_string();
     let mut kept = Vec::new();
+    let mut traced = Counters::default();
     while first < b_last {
         let last = (first + chunk).min(b_last);
         // Batches a checkpoint already holds are read, the rest computed.
@@ -404,6 +409,7 @@ pub fn simulate(
             .zip(results)
             .filter_map(|(b, r)| r.map(|r| (b, r)))
         {
+            traced.add(&counters);
             let rec = BatchRecord {
                 batch: b,
                 counters,
@@ -460,6 +466,7 @@ pub fn simulate(
     let wall_s = start.elapsed().as_secs_f64();
     let mut r = acc.finish(setup, wall_s, stop_reason);
     r.records = kept;
+    r.traced = traced;
     Ok(r)
 }
 

@@ -31,6 +31,46 @@ impl Axis {
     pub fn name(&self) -> String {
         self.path.join(".")
     }
+
+    /// The axis label of plots: the path and the unit of the device field
+    /// it sets ("media.diffuser.sigma_s (1/mm)").
+    pub fn label(&self) -> String {
+        // `bodies.0.shape.size.2`: the field is the last key that is not an index.
+        let key = self
+            .path
+            .iter()
+            .rev()
+            .find(|k| k.parse::<usize>().is_err())
+            .map_or("", String::as_str);
+        match unit_of(key) {
+            Some(u) => format!("{} ({u})", self.name()),
+            None => self.name(),
+        }
+    }
+}
+
+/// The unit of a device field by its name (devices/README.md); None for
+/// pure numbers (reflectance, coverage, g, counts, indices).
+pub fn unit_of(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "sigma_s" | "sigma_a" | "per_mm" => "1/mm",
+        "lm" => "lm",
+        "w" => "W",
+        "temperature_k" => "K",
+        "radius_um" => "µm",
+        "volume_fraction" => "volume fraction",
+        k if k.ends_with("_mm")
+            || k == "size"
+            || k == "center"
+            || k == "position"
+            || k == "translate" =>
+        {
+            "mm"
+        }
+        k if k.ends_with("_nm") => "nm",
+        k if k.ends_with("_deg") => "°",
+        _ => return None,
+    })
 }
 
 /// Parse `PATH=a..b:log:n`, `PATH=a..b:lin:n`, `PATH=a..b:n` or `PATH=v1,v2,…`.
@@ -367,5 +407,21 @@ mod tests {
         assert_eq!(g[0], vec![json!(1), json!(10)]);
         assert_eq!(g[1], vec![json!(2), json!(10)]);
         assert_eq!(g[2], vec![json!(1), json!(20)]);
+    }
+
+    #[test]
+    fn plot_labels_carry_the_fields_unit() {
+        let label = |set: &str| parse_set(set).unwrap().label();
+        assert_eq!(label("media.m.sigma_s=0.01,0.02"), "media.m.sigma_s (1/mm)");
+        assert_eq!(
+            label("bodies.0.shape.size.2=2,4"),
+            "bodies.0.shape.size.2 (mm)"
+        );
+        assert_eq!(label("sources.0.flux.lm=10,20"), "sources.0.flux.lm (lm)");
+        assert_eq!(
+            label("observers.0.forward_cone_deg=5,10"),
+            "observers.0.forward_cone_deg (°)"
+        );
+        assert_eq!(label("media.m.phase.g=0.5,0.7"), "media.m.phase.g");
     }
 }

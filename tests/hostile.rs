@@ -324,9 +324,23 @@ fn ctrl_c_stops_at_a_batch_boundary_and_says_how_to_resume() {
         "no report from a stopped run"
     );
     assert!(on_disk() >= 2 && on_disk() < 40);
+    let held = on_disk() as u64;
     let r = lg(&["simulate", "--resume", c.out.to_str().unwrap(), "-q"]);
     assert!(r.status.success(), "{}", stderr(&r));
-    assert!(c.out.join("summary.json").exists());
+    // Its rates are over the rays it traced: the batches that were missing.
+    let s = summary(&c.out);
+    assert_eq!(s["rays"], 4_000_000);
+    assert_eq!(
+        s["rays_traced"],
+        (40 - held) * 100_000,
+        "{held} batches were on disk"
+    );
+    let rate = s["rays_per_s"].as_f64().unwrap();
+    let wall = s["wall_s"].as_f64().unwrap();
+    assert!(
+        (rate * wall - (40 - held) as f64 * 1e5).abs() < 1.0,
+        "{rate} × {wall}"
+    );
 }
 
 #[test]

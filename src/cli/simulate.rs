@@ -311,15 +311,30 @@ fn finish(out: &Path, d: &Device, scene: &Scene, r: &RunResult) -> Result<(), Er
     let l = &r.layout;
     let em = r.stats.get(l.emitted(Unit::W));
     let em_lm = r.stats.get(l.emitted(Unit::Lm));
-    println!(
-        "{} rays in {} batches, {} threads: {:.2} s, {:.3e} rays/s, {:.3e} segments/s",
-        r.rays,
-        r.batches,
-        r.threads,
-        r.wall_s,
-        r.rays as f64 / r.wall_s.max(1e-12),
-        r.counters.segments as f64 / r.wall_s.max(1e-12)
-    );
+    if r.traced.rays == 0 {
+        println!(
+            "{} rays in {} batches, merged from batch records (none traced here)",
+            r.rays, r.batches
+        );
+    } else {
+        let resumed = if r.traced.rays < r.rays {
+            format!(
+                " ({} traced now, the rest from the checkpoint)",
+                r.traced.rays
+            )
+        } else {
+            String::new()
+        };
+        println!(
+            "{} rays in {} batches{resumed}, {} threads: {:.2} s, {:.3e} rays/s, {:.3e} segments/s",
+            r.rays,
+            r.batches,
+            r.threads,
+            r.wall_s,
+            r.traced.rays as f64 / r.wall_s.max(1e-12),
+            r.traced.segments as f64 / r.wall_s.max(1e-12)
+        );
+    }
     println!(
         "emitted {:.6} W ({:.4} ± {:.4} lm)",
         em.mean, em_lm.mean, em_lm.std_err

@@ -74,7 +74,7 @@ fn plots(r: &SweepResult) -> Result<Vec<(String, Vec<u8>)>, Error> {
             .collect()
     };
     let mut out = Vec::new();
-    let x = ax.name();
+    let x = ax.label();
     if r.columns.iter().any(|c| c.name == "efficiency") {
         out.push((
             "sweep-efficiency.png".to_string(),

@@ -277,20 +277,47 @@ pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Ve
     let vals: Vec<f64> = (0..nu * nv)
         .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean * PER_MM2_TO_PER_M2)
         .collect();
+    // Face coordinates, as the HTML report and luminance-*.csv give them:
+    // mm from the face's minimum corner along its u and v axes.
     let (lu, lv) = (def.u.length(), def.v.length());
-    let (ou, ov) = (def.origin.dot(def.u / lu), def.origin.dot(def.v / lv));
     grid_png(
         &format!("{device_name}: luminance of {} (cd/m²)", g.name),
         "cd/m²",
-        [ou, ov],
+        [0.0, 0.0],
         [lu, lv],
         [nu, nv],
         &vals,
+        &GridMarks {
+            axes: ["u (mm, face coordinates)", "v (mm)"],
+            points9: sample_points(9),
+            points13: sample_points(13)[9..].to_vec(),
+        },
     )
 }
 
-/// A grid of cells coloured by value (0 … max) with a colour bar: cell
-/// (i, j) = values[j·nu + i] covers [o + i·l/nu, o + (i+1)·l/nu] on each axis (mm).
+/// Axis names and the measuring points (fractions of the face) drawn on a grid picture.
+pub struct GridMarks {
+    pub axes: [&'static str; 2],
+    /// The VESA 9 points (drawn as rings) and the 4 more of the 13-point layout (crosses).
+    pub points9: Vec<[f64; 2]>,
+    pub points13: Vec<[f64; 2]>,
+}
+
+impl GridMarks {
+    /// Plain mm axes, no points.
+    pub fn mm() -> GridMarks {
+        GridMarks {
+            axes: ["mm", "mm"],
+            points9: Vec::new(),
+            points13: Vec::new(),
+        }
+    }
+}
+
+/// A grid of cells coloured by value (0 … max) with a colour bar whose
+/// range is written under it: cell (i, j) = values[j·nu + i] covers
+/// [o + i·l/nu, o + (i+1)·l/nu] on each axis (mm); `marks` names the axes and
+/// places measuring points.
 pub fn grid_png(
     title: &str,
     unit: &str,
@@ -298,6 +325,7 @@ pub fn grid_png(
     size: [f64; 2],
     cells: [usize; 2],
     vals: &[f64],
+    marks: &GridMarks,
 ) -> Result<Vec<u8>, Error> {
     ensure_font();
     let (w, h) = (1000u32, 640u32);
@@ -323,8 +351,8 @@ pub fn grid_png(
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("mm")
-            .y_desc("mm")
+            .x_desc(marks.axes[0])
+            .y_desc(marks.axes[1])
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(|x| e(x.to_string()))?;
@@ -339,7 +367,38 @@ pub fn grid_png(
                 )
             }))
             .map_err(|x| e(x.to_string()))?;
-        // Colour bar.
+        let at = |p: &[f64; 2]| (ou + p[0] * lu, ov + p[1] * lv);
+        chart
+            .draw_series(
+                marks
+                    .points9
+                    .iter()
+                    .map(|p| Circle::new(at(p), 7, ShapeStyle::from(&BLACK).stroke_width(2))),
+            )
+            .map_err(|x| e(x.to_string()))?;
+        chart
+            .draw_series(
+                marks
+                    .points13
+                    .iter()
+                    .map(|p| Cross::new(at(p), 6, ShapeStyle::from(&BLACK).stroke_width(2))),
+            )
+            .map_err(|x| e(x.to_string()))?;
+        if !marks.points9.is_empty() {
+            root.draw(&Text::new(
+                "○ VESA 9 points   × the 4 more of the 13-point layout",
+                (20, h as i32 - 18),
+                ("sans-serif", 13),
+            ))
+            .map_err(|x| e(x.to_string()))?;
+        }
+        // Colour bar, with its range written out.
+        root.draw(&Text::new(
+            format!("0 … {} {unit}", super::svg::num(vmax)),
+            ((w - 135) as i32, h as i32 - 30),
+            ("sans-serif", 13),
+        ))
+        .map_err(|x| e(x.to_string()))?;
         let mut bar = ChartBuilder::on(&right)
             .margin_top(50)
             .margin_bottom(55)

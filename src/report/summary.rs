@@ -130,8 +130,11 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
         "wall_s": r.wall_s,
         "stop_reason": r.stop_reason,
         "warnings": crate::warnings::all(device, scene, r),
-        "rays_per_s": r.rays as f64 / r.wall_s.max(1e-12),
-        "segments_per_s": r.counters.segments as f64 / r.wall_s.max(1e-12),
+        // Rates over what this process traced (0 for a merge, the missing
+        // batches for a resumed run).
+        "rays_traced": r.traced.rays,
+        "rays_per_s": r.traced.rays as f64 / r.wall_s.max(1e-12),
+        "segments_per_s": r.traced.segments as f64 / r.wall_s.max(1e-12),
         "backward_pass_thread_s": r.counters.backward_ns as f64 * 1e-9,
         "plan": serde_json::to_value(&r.plan).unwrap_or(Value::Null),
         "sources": sources,

@@ -63,7 +63,33 @@ pub fn xy_png(
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
-        let mut b = ChartBuilder::on(&root);
+        // The legend has its own column right of the plot: it never hides a curve.
+        let legend_w = if series.len() > 1 || series.iter().any(|s| !s.name.is_empty()) {
+            230
+        } else {
+            0
+        };
+        let (plot, legend) = root.split_horizontally(w - legend_w);
+        for (k, s) in series.iter().enumerate() {
+            let c = COLOURS[k % COLOURS.len()];
+            let y = 60 + 22 * k as i32;
+            legend
+                .draw(&PathElement::new(
+                    vec![(8, y), (30, y)],
+                    ShapeStyle::from(&c).stroke_width(2),
+                ))
+                .map_err(|x| e(x.to_string()))?;
+            match (k / COLOURS.len()) % 3 {
+                0 => legend.draw(&Circle::new((19, y), 4, c.filled())),
+                1 => legend.draw(&TriangleMarker::new((19, y), 6, c.filled())),
+                _ => legend.draw(&Cross::new((19, y), 5, c)),
+            }
+            .map_err(|x| e(x.to_string()))?;
+            legend
+                .draw(&Text::new(s.name.clone(), (36, y - 7), ("sans-serif", 13)))
+                .map_err(|x| e(x.to_string()))?;
+        }
+        let mut b = ChartBuilder::on(&plot);
         b.caption(title, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(45)
@@ -90,16 +116,18 @@ pub fn xy_png(
                         ok.iter().map(|p| (p.0, p.1)),
                         ShapeStyle::from(&c).stroke_width(2),
                     ))
-                    .map_err(|x| e(x.to_string()))?
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| {
-                        PathElement::new(
-                            vec![(x, y), (x + 20, y)],
-                            ShapeStyle::from(&c).stroke_width(2),
-                        )
-                    });
-                    ch.draw_series(ok.iter().map(|p| Circle::new((p.0, p.1), 4, c.filled())))
-                        .map_err(|x| e(x.to_string()))?;
+                    .map_err(|x| e(x.to_string()))?;
+                    // Past the palette, the marker tells series of one colour apart.
+                    match (k / COLOURS.len()) % 3 {
+                        0 => ch
+                            .draw_series(ok.iter().map(|p| Circle::new((p.0, p.1), 4, c.filled()))),
+                        1 => ch.draw_series(
+                            ok.iter()
+                                .map(|p| TriangleMarker::new((p.0, p.1), 6, c.filled())),
+                        ),
+                        _ => ch.draw_series(ok.iter().map(|p| Cross::new((p.0, p.1), 5, c))),
+                    }
+                    .map_err(|x| e(x.to_string()))?;
                     ch.draw_series(
                         ok.iter()
                             .filter(|p| p.2.is_finite())
@@ -107,12 +135,6 @@ pub fn xy_png(
                     )
                     .map_err(|x| e(x.to_string()))?;
                 }
-                ch.configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 13))
-                    .draw()
-                    .map_err(|x| e(x.to_string()))?;
             }};
         }
         if log_x {

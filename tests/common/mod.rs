@@ -155,8 +155,9 @@ pub fn assert_estimators_agree(run: &Run, cells: usize, what: &str) -> Vec<[Esti
 pub fn outputs(dir: &Path) -> (serde_json::Value, Vec<(String, Vec<u8>)>) {
     let mut s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    // Timings, and how the run stopped (a merge says "merged").
-    for k in TIMING_KEYS.iter().chain(&["stop_reason"]) {
+    // Timings, and how the run was made: how it stopped (a merge says
+    // "merged") and how many rays this process traced (a merge none).
+    for k in TIMING_KEYS.iter().chain(&["stop_reason", "rays_traced"]) {
         s.as_object_mut().unwrap().remove(*k);
     }
     let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
