@@ -645,3 +645,57 @@ fn meshes_must_be_closed_solids_apart_from_or_inside_others() {
     let o = inside.simulate(&[]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn budgets_and_counts_that_cannot_be_met_are_refused() {
+    let c = Case::new(GOOD.as_bytes());
+    // The device's batches hold 500 rays: an open-ended run needs two of them.
+    c.refused(
+        &["--time", "10s", "--rays", "600"],
+        &["--rays 600", "at least 1000"],
+    );
+    let o = c.simulate(&["--time", "10s", "--rays", "1500"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(summary(&c.out)["rays"].as_u64().unwrap() <= 1500);
+    std::fs::remove_dir_all(&c.out).unwrap();
+    for (flag, v) in [("--iterations", "0"), ("--final-rays", "0")] {
+        let o = lg(&[
+            "optimize",
+            &c.device,
+            "--face",
+            "guide.-z",
+            flag,
+            v,
+            "--out",
+            c.out.to_str().unwrap(),
+        ]);
+        assert!(!o.status.success(), "{flag} {v} accepted");
+        assert!(stderr(&o).contains(flag), "{}", stderr(&o));
+        assert!(!c.out.exists());
+    }
+    // A coefficient tabulated where no material is defined.
+    let json = GOOD.replace(
+        r#""sigma_s": 0.05"#,
+        r#""sigma_s": { "lambda_nm": [10, 20], "per_mm": [0.05, 0.05] }"#,
+    );
+    Case::new(json.as_bytes()).refused(&[], &["media.diffuser.sigma_s.lambda_nm[0]", "200..3000"]);
+}
+
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    // The reader hangs up before the schema is written (as `| head` that has
+    // had its fill): the write meets a closed pipe.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lightguide"))
+        .arg("schema")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let e = stderr(&o);
+    assert!(!e.contains("panicked"), "{e}");
+    assert!(e.is_empty(), "{e}");
+    // 141 = 128 + SIGPIPE when the write failed (0 if it won the race).
+    assert!(matches!(o.status.code(), Some(141) | Some(0)), "{:?}", o.status);
+}

@@ -128,6 +128,14 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     };
     let (d, scene) = load(&device_path)?;
     let open_ended = a.time.is_some() || a.target_error.is_some();
+    // Open-ended runs add batches of the device's batch size; --rays is their budget.
+    let batch_size = (d.simulation.rays / u64::from(d.simulation.batches)).max(1);
+    if let Some(r) = rays.filter(|&r| open_ended && r < 2 * batch_size) {
+        return Err(Error::Output(format!(
+            "--rays {r}: with --time or --target-error the run adds batches of the device's {batch_size} rays (simulation.rays / simulation.batches), and an error bar needs two; give at least {}",
+            2 * batch_size
+        )));
+    }
     if let Some(r) = rays.filter(|&r| r < u64::from(d.simulation.batches) && !open_ended) {
         return Err(Error::Output(format!(
             "--rays {r}: fewer rays than the device's {} batches (simulation.batches); give at least {0}",

@@ -895,6 +895,14 @@ impl Ctx {
                 let mut rows = Vec::new();
                 for (i, (&l, &v)) in t.lambda_nm.iter().zip(&t.per_mm).enumerate() {
                     self.positive(&format!("{path}.lambda_nm[{i}]"), l)?;
+                    if !(200.0..=3000.0).contains(&l) {
+                        return self.err(
+                            format!("{path}.lambda_nm[{i}]"),
+                            format!(
+                                "{l} nm lies outside 200..3000 nm, where the materials are defined"
+                            ),
+                        );
+                    }
                     self.coefficient_value(&format!("{path}.per_mm[{i}]"), v)?;
                     if i > 0 && l <= t.lambda_nm[i - 1] {
                         return self.err(
