@@ -697,5 +697,9 @@ fn a_closed_pipe_ends_the_output_quietly() {
     assert!(!e.contains("panicked"), "{e}");
     assert!(e.is_empty(), "{e}");
     // 141 = 128 + SIGPIPE when the write failed (0 if it won the race).
-    assert!(matches!(o.status.code(), Some(141) | Some(0)), "{:?}", o.status);
+    assert!(
+        matches!(o.status.code(), Some(141) | Some(0)),
+        "{:?}",
+        o.status
+    );
 }

@@ -1,0 +1,310 @@
+//! Bodies: shapes (boxes, OBJ meshes read, checked closed and cached),
+//! face finishes and printed-dot coverage tables.
+
+use super::*;
+
+impl Ctx {
+    pub(super) fn shape(&self, path: &str, s: &RawShape) -> R<Shape> {
+        match s {
+            RawShape::Box { center, size } => {
+                let c = self.vec3(&format!("{path}.center"), *center)?;
+                for (i, v) in size.iter().enumerate() {
+                    self.positive(&format!("{path}.size[{i}]"), *v)?;
+                }
+                Ok(Shape::Box(AaBox::from_center_size(
+                    c,
+                    DVec3::from_array(*size),
+                )))
+            }
+            RawShape::Mesh {
+                file,
+                scale,
+                translate,
+            } => {
+                let scale = match scale {
+                    Some(s) => self.positive(&format!("{path}.scale"), *s)?,
+                    None => 1.0,
+                };
+                let translate = match translate {
+                    Some(t) => self.vec3(&format!("{path}.translate"), *t)?,
+                    None => DVec3::ZERO,
+                };
+                let full = self.resolve_file(file);
+                let shown = full.display().to_string();
+                let fpath = format!("{path}.file");
+                // The same file (path and bytes) placed the same way was read
+                // and its BVH built before in this process (sweep points,
+                // optimizer iterations): reuse it. The bytes are read once
+                // (capped), hashed, and parsed from memory on a miss.
+                let bytes =
+                    crate::device::files::read_capped(&full, crate::device::files::MAX_MESH_BYTES)
+                        .or_else(|e| self.err(&fpath, format!("{shown}: {e}")))?;
+                let key = format!(
+                    "{}|{}|{:016x}|{scale:e}|{:e},{:e},{:e}",
+                    full.display(),
+                    bytes.len(),
+                    crate::hash::fnv1a(&bytes, crate::hash::FNV_OFFSET),
+                    translate.x,
+                    translate.y,
+                    translate.z
+                );
+                if let Some(mesh) = mesh_cache().lock().ok().and_then(|c| c.get(&key).cloned()) {
+                    return Ok(Shape::Mesh {
+                        mesh,
+                        file: file.clone(),
+                    });
+                }
+                let opts = tobj::LoadOptions {
+                    triangulate: true,
+                    single_index: false,
+                    ..Default::default()
+                };
+                // Materials are not used: the loader refuses any mtllib.
+                let (models, _) = tobj::load_obj_buf(&mut bytes.as_slice(), &opts, |_| {
+                    Err(tobj::LoadError::OpenFileFailed)
+                })
+                .or_else(|e| self.err(&fpath, format!("{shown}: not a readable OBJ file: {e}")))?;
+                let mut tris = Vec::new();
+                for m in &models {
+                    let p = &m.mesh.positions;
+                    let idx = &m.mesh.indices;
+                    if idx.len() / 3 + tris.len() > MAX_TRIANGLES {
+                        return self.err(
+                            &fpath,
+                            format!("{shown}: more than {MAX_TRIANGLES} triangles"),
+                        );
+                    }
+                    let vert = |k: u32| -> R<DVec3> {
+                        let k = k as usize * 3;
+                        if k + 2 >= p.len() {
+                            return self
+                                .err(&fpath, format!("{shown}: face references a missing vertex"));
+                        }
+                        let v = DVec3::new(p[k] as f64, p[k + 1] as f64, p[k + 2] as f64);
+                        if !v.is_finite() {
+                            return self.err(&fpath, format!("{shown}: vertex is not finite"));
+                        }
+                        Ok(v * scale + translate)
+                    };
+                    for f in idx.chunks_exact(3) {
+                        tris.push([vert(f[0])?, vert(f[1])?, vert(f[2])?]);
+                    }
+                }
+                if tris.is_empty() {
+                    return self.err(fpath, format!("{shown}: contains no faces"));
+                }
+                match Mesh::new(tris) {
+                    Some(mesh) => {
+                        // A body is a closed solid: an open or non-manifold
+                        // surface has no inside, and rays leak through it.
+                        let edges = mesh.edge_check();
+                        if edges.open + edges.non_manifold > 0 {
+                            let at = edges.example.unwrap_or_default();
+                            return self.err(
+                                fpath,
+                                format!(
+                                    "{shown}: not a closed surface: {} edges belong to one triangle only and {} to more than two (first near ({:.4}, {:.4}, {:.4}) mm); every edge must be shared by exactly two triangles",
+                                    edges.open, edges.non_manifold, at.x, at.y, at.z
+                                ),
+                            );
+                        }
+                        let mesh = Arc::new(mesh);
+                        if let Ok(mut c) = mesh_cache().lock() {
+                            if c.len() >= MESH_CACHE_ENTRIES {
+                                c.clear();
+                            }
+                            c.insert(key, mesh.clone());
+                        }
+                        Ok(Shape::Mesh {
+                            mesh,
+                            file: file.clone(),
+                        })
+                    }
+                    None => self.err(fpath, format!("{shown}: every triangle has zero area")),
+                }
+            }
+        }
+    }
+
+    pub(super) fn finish(&self, path: &str, f: &RawFinish) -> R<Finish> {
+        Ok(match f {
+            RawFinish::Fresnel => Finish::Fresnel,
+            RawFinish::Mirror { reflectance } => Finish::Mirror {
+                reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)?,
+            },
+            RawFinish::Lambertian { reflectance } => Finish::Lambertian {
+                reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)?,
+            },
+            RawFinish::Absorber => Finish::Absorber,
+            RawFinish::Dots { .. } => {
+                return self.err(path, "printed dots go on box faces (`faces`)");
+            }
+        })
+    }
+
+    /// Dot coverage: a number (uniform), {"axis": "u"|"v", "values": [...]}
+    /// (cells along one face axis), or {"cells": [nu, nv], "values": [...]}
+    /// (first index fastest); each value in [0, 1].
+    pub(super) fn coverage(&self, path: &str, c: &RawCoverage) -> R<([usize; 2], Vec<f64>)> {
+        let (cells, values) = match c {
+            RawCoverage::Uniform(x) => ([1, 1], vec![*x]),
+            RawCoverage::Axis(RawCoverageAxis { axis, values }) => match axis.as_str() {
+                "u" => ([values.len(), 1], values.clone()),
+                "v" => ([1, values.len()], values.clone()),
+                o => return self.err(format!("{path}.axis"), format!("{o:?}: use \"u\" or \"v\"")),
+            },
+            RawCoverage::Grid(RawCoverageGrid { cells, values }) => {
+                ([cells[0] as usize, cells[1] as usize], values.clone())
+            }
+        };
+        if cells[0] == 0 || cells[1] == 0 || cells[0] * cells[1] > 1_000_000 {
+            return self.err(format!("{path}.cells"), "need 1..1e6 cells");
+        }
+        if values.len() != cells[0] * cells[1] {
+            return self.err(
+                format!("{path}.values"),
+                format!(
+                    "{} values for {}×{} cells",
+                    values.len(),
+                    cells[0],
+                    cells[1]
+                ),
+            );
+        }
+        if let Some(k) = values
+            .iter()
+            .position(|x| !(x.is_finite() && (0.0..=1.0).contains(x)))
+        {
+            return self.err(
+                format!("{path}.values[{k}]"),
+                format!("coverage must lie in 0..1, got {}", values[k]),
+            );
+        }
+        Ok((cells, values))
+    }
+
+    /// The bodies in file order, and the printed-dot coverage tables their faces use.
+    pub(super) fn bodies(
+        &self,
+        raw: &[RawBody],
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+        medium_names: &[String],
+    ) -> R<(Vec<BodyDef>, Vec<crate::optics::CoveragePattern>)> {
+        if raw.is_empty() {
+            return self.err("bodies", "a device needs at least one body");
+        }
+        let mut seen = HashSet::new();
+        let mut bodies = Vec::new();
+        let mut patterns: Vec<crate::optics::CoveragePattern> = Vec::new();
+        for (i, b) in raw.iter().enumerate() {
+            let path = format!("bodies[{i}]");
+            if b.name.is_empty() || b.name.contains('.') {
+                return self.err(
+                    format!("{path}.name"),
+                    "must be non-empty and contain no '.'",
+                );
+            }
+            if !seen.insert(b.name.clone()) {
+                return self.err(
+                    format!("{path}.name"),
+                    format!("duplicate body name {:?}", b.name),
+                );
+            }
+            let shape = self.shape(&format!("{path}.shape"), &b.shape)?;
+            let n_faces = match shape {
+                Shape::Box(_) => 6,
+                Shape::Mesh { .. } => 1,
+            };
+            let base = match &b.finish {
+                Some(RawFinish::Dots { .. }) => {
+                    return self.err(
+                        format!("{path}.finish"),
+                        "printed dots go on one box face: put them in `faces`, e.g. faces.-z",
+                    );
+                }
+                Some(f) => self.finish(&format!("{path}.finish"), f)?,
+                None => Finish::Fresnel,
+            };
+            let mut finishes = vec![base; n_faces];
+            if !b.faces.is_empty() && n_faces == 1 {
+                return self.err(
+                    format!("{path}.faces"),
+                    "per-face finishes apply to boxes only; use `finish` for a mesh",
+                );
+            }
+            for (key, f) in &b.faces {
+                let fpath = format!("{path}.faces.{key}");
+                let Some(face) = BoxFace::from_name(key) else {
+                    return self.err(
+                        fpath,
+                        format!("unknown face {key:?}; valid: {}", names(BoxFace::NAMES)),
+                    );
+                };
+                finishes[face as usize] = match (f, &shape) {
+                    (
+                        RawFinish::Dots {
+                            reflectance,
+                            coverage,
+                        },
+                        Shape::Box(bx),
+                    ) => {
+                        let (origin, u, v) = bx.face_frame(face as usize);
+                        let (cells, values) =
+                            self.coverage(&format!("{fpath}.coverage"), coverage)?;
+                        patterns.push(crate::optics::CoveragePattern {
+                            origin,
+                            u,
+                            v,
+                            cells,
+                            values,
+                        });
+                        Finish::Dots {
+                            reflectance: self
+                                .reflectance(&format!("{fpath}.reflectance"), *reflectance)?,
+                            pattern: (patterns.len() - 1) as u32,
+                        }
+                    }
+                    _ => self.finish(&fpath, f)?,
+                };
+            }
+            let transmissive = finishes.iter().any(|f| !f.is_opaque());
+            let index = match (&b.material, transmissive) {
+                (Some(m), _) => Some(material(&format!("{path}.material"), m)?),
+                (None, false) => None,
+                (None, true) => {
+                    return self.err(
+                        format!("{path}.material"),
+                        "required: the body has a fresnel (transmissive) face",
+                    );
+                }
+            };
+            let medium = match &b.medium {
+                None => None,
+                Some(m) => {
+                    let Some(k) = medium_names.iter().position(|x| x == m) else {
+                        return self.err(
+                            format!("{path}.medium"),
+                            format!("no medium named {m:?}; known: {}", names(medium_names)),
+                        );
+                    };
+                    if !transmissive && b.material.is_none() {
+                        return self.err(
+                            format!("{path}.medium"),
+                            "an opaque body (no fresnel face) holds a medium only as an enclosure (a room): give it a material for its interior, and put the sources or cameras inside",
+                        );
+                    }
+                    Some(k)
+                }
+            };
+            bodies.push(BodyDef {
+                name: b.name.clone(),
+                shape,
+                index,
+                material: b.material.clone(),
+                medium,
+                finishes,
+            });
+        }
+        Ok((bodies, patterns))
+    }
+}

@@ -1,0 +1,370 @@
+//! Observers: far fields, luminance maps and cameras, their estimator
+//! choices, kernel schedules and face references.
+
+use super::*;
+
+impl Ctx {
+    /// Observer names are unique and non-empty (they name output files).
+    pub(super) fn unique_observer(
+        &self,
+        seen: &mut HashSet<String>,
+        path: &str,
+        name: &str,
+    ) -> R<()> {
+        if name.is_empty() || !seen.insert(name.to_string()) {
+            return self.err(
+                format!("{path}.name"),
+                format!("observer names must be unique and non-empty: {name:?}"),
+            );
+        }
+        Ok(())
+    }
+
+    pub(super) fn alpha(&self, path: &str, a: Option<f64>) -> R<f64> {
+        let a = a.unwrap_or(0.7);
+        if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+            return self.err(
+                path,
+                format!("must lie in (0, 1] (1: fixed radius), got {a}"),
+            );
+        }
+        Ok(a)
+    }
+
+    /// Backward rays per cell or pixel per batch: 1..10000 (default `default`).
+    pub(super) fn queries(&self, path: &str, q: Option<u32>, default: u32) -> R<u32> {
+        let q = q.unwrap_or(default);
+        if !(1..=10_000).contains(&q) {
+            return self.err(path, "must lie in 1..10000");
+        }
+        Ok(q)
+    }
+
+    /// Diffuse bounces a backward ray follows before its surface query: ≤ 16.
+    pub(super) fn surface_depth(&self, path: &str, d: Option<u32>) -> R<u32> {
+        let d = d.unwrap_or(0);
+        if d > 16 {
+            return self.err(path, "must be ≤ 16");
+        }
+        Ok(d)
+    }
+
+    /// `forward` (the forward-only cone estimate alone) exists for face maps only.
+    pub(super) fn estimator_choice(
+        &self,
+        path: &str,
+        e: Option<&str>,
+        allow_forward: bool,
+    ) -> R<EstimatorChoice> {
+        let valid = if allow_forward {
+            "auto, point, beam, both, forward"
+        } else {
+            "auto, point, beam, both"
+        };
+        Ok(match e {
+            None | Some("auto") => EstimatorChoice::Auto,
+            Some("point") => EstimatorChoice::Point,
+            Some("beam") => EstimatorChoice::Beam,
+            Some("both") => EstimatorChoice::Both,
+            Some("forward") if allow_forward => EstimatorChoice::Forward,
+            Some(o) => {
+                return self.err(path, format!("unknown estimator {o:?}; valid: {valid}"));
+            }
+        })
+    }
+
+    pub(super) fn face_ref(&self, path: &str, s: &str, bodies: &[BodyDef]) -> R<FaceRef> {
+        let (body, face) = match s.split_once('.') {
+            Some((b, f)) => (b, Some(f)),
+            None => (s, None),
+        };
+        let Some(bi) = bodies.iter().position(|b| b.name == body) else {
+            return self.err(
+                path,
+                format!(
+                    "no body named {body:?}; known: {}",
+                    names(bodies.iter().map(|b| b.name.as_str()))
+                ),
+            );
+        };
+        match (&bodies[bi].shape, face) {
+            (Shape::Box(_), Some(f)) => match BoxFace::from_name(f) {
+                Some(face) => Ok(FaceRef {
+                    body: bi,
+                    local: face as usize,
+                }),
+                None => self.err(
+                    path,
+                    format!("unknown face {f:?}; valid: {}", names(BoxFace::NAMES)),
+                ),
+            },
+            (Shape::Box(_), None) => self.err(
+                path,
+                format!("name a face of box {body:?}, e.g. \"{body}.+z\""),
+            ),
+            (Shape::Mesh { .. }, None) => Ok(FaceRef { body: bi, local: 0 }),
+            (Shape::Mesh { .. }, Some(_)) => {
+                self.err(path, format!("{body:?} is a mesh: name it without a face"))
+            }
+        }
+    }
+
+    /// Far fields, luminance maps and cameras, names unique; a far field's
+    /// axis defaults to the emitting face's outward normal.
+    pub(super) fn observers(
+        &self,
+        raw: &[RawObserver],
+        bodies: &[BodyDef],
+        emitting_face: Option<FaceRef>,
+    ) -> R<(Vec<FarFieldDef>, Vec<LuminanceMapDef>, Vec<CameraDef>)> {
+        let default_axis = emitting_face
+            .and_then(|f| match bodies[f.body].shape {
+                Shape::Box(_) => Some(BoxFace::ALL[f.local].normal()),
+                Shape::Mesh { .. } => None,
+            })
+            .unwrap_or(DVec3::Z);
+        let mut seen = HashSet::new();
+        let mut far_fields = Vec::new();
+        let mut luminance_maps = Vec::new();
+        let mut cameras = Vec::new();
+        for (i, o) in raw.iter().enumerate() {
+            let path = format!("observers[{i}]");
+            match o {
+                RawObserver::Camera {
+                    name,
+                    position,
+                    look_at,
+                    up,
+                    fov_deg,
+                    resolution,
+                    radius_mm,
+                    queries_per_pixel,
+                    estimator,
+                    surface_depth,
+                    progressive_alpha,
+                } => {
+                    let progressive_alpha =
+                        self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
+                    self.unique_observer(&mut seen, &path, name)?;
+                    let position = self.vec3(&format!("{path}.position"), *position)?;
+                    let target = self.vec3(&format!("{path}.look_at"), *look_at)?;
+                    let dist = (target - position).length();
+                    if !(dist > 0.0) {
+                        return self.err(format!("{path}.look_at"), "must differ from position");
+                    }
+                    let forward = (target - position) / dist;
+                    let up = match up {
+                        Some(u) => self.unit(&format!("{path}.up"), *u)?,
+                        None => {
+                            if forward.z.abs() < 0.9 {
+                                DVec3::Z
+                            } else {
+                                DVec3::Y
+                            }
+                        }
+                    };
+                    let right = forward.cross(up);
+                    if right.length() < 1e-6 {
+                        return self.err(
+                            format!("{path}.up"),
+                            "must not be parallel to the viewing direction",
+                        );
+                    }
+                    let right = right.normalize();
+                    let up = right.cross(forward);
+                    if !(fov_deg.is_finite() && *fov_deg > 0.1 && *fov_deg < 170.0) {
+                        return self
+                            .err(format!("{path}.fov_deg"), "must lie in (0.1, 170) degrees");
+                    }
+                    let res = [resolution[0] as usize, resolution[1] as usize];
+                    if res[0] == 0 || res[1] == 0 || res[0] * res[1] > 4_000_000 {
+                        return self.err(format!("{path}.resolution"), "need 1..4e6 pixels in all");
+                    }
+                    let tan_half_fov = (0.5 * fov_deg.to_radians()).tan();
+                    // Default radius: two pixel footprints at the look-at distance.
+                    let radius_mm = match radius_mm {
+                        Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
+                        None => 2.0 * 2.0 * dist * tan_half_fov / res[1] as f64,
+                    };
+                    let queries_per_pixel =
+                        self.queries(&format!("{path}.queries_per_pixel"), *queries_per_pixel, 1)?;
+                    let estimator = self.estimator_choice(
+                        &format!("{path}.estimator"),
+                        estimator.as_deref(),
+                        false,
+                    )?;
+                    let surface_depth =
+                        self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
+                    cameras.push(CameraDef {
+                        name: name.clone(),
+                        position,
+                        forward,
+                        right,
+                        up,
+                        tan_half_fov,
+                        resolution: res,
+                        radius_mm,
+                        queries_per_pixel,
+                        estimator,
+                        surface_depth,
+                        progressive_alpha,
+                    });
+                }
+                RawObserver::LuminanceMap {
+                    name,
+                    face,
+                    view,
+                    cells,
+                    radius_mm,
+                    queries_per_cell,
+                    estimator,
+                    forward_cone_deg,
+                    surface_depth,
+                    progressive_alpha,
+                } => {
+                    let progressive_alpha =
+                        self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
+                    self.unique_observer(&mut seen, &path, name)?;
+                    let f = self.face_ref(&format!("{path}.face"), face, bodies)?;
+                    let Shape::Box(bx) = &bodies[f.body].shape else {
+                        return self.err(format!("{path}.face"), "luminance maps are of box faces");
+                    };
+                    let normal = BoxFace::ALL[f.local].normal();
+                    let (origin, u, v) = bx.face_frame(f.local);
+                    let view = match view {
+                        Some(w) => self.unit(&format!("{path}.view"), *w)?,
+                        None => normal,
+                    };
+                    if view.dot(normal) < 0.05 {
+                        return self.err(
+                            format!("{path}.view"),
+                            "must look at the face from outside, less than ~87° from its normal",
+                        );
+                    }
+                    let cells_u = [cells[0] as usize, cells[1] as usize];
+                    if cells_u[0] == 0 || cells_u[1] == 0 || cells_u[0] * cells_u[1] > 4_000_000 {
+                        return self.err(format!("{path}.cells"), "need 1..4e6 cells in all");
+                    }
+                    let pitch =
+                        (u.length() / cells_u[0] as f64).min(v.length() / cells_u[1] as f64);
+                    let radius_mm = match radius_mm {
+                        Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
+                        None => 0.5 * pitch,
+                    };
+                    let queries_per_cell =
+                        self.queries(&format!("{path}.queries_per_cell"), *queries_per_cell, 4)?;
+                    let estimator = self.estimator_choice(
+                        &format!("{path}.estimator"),
+                        estimator.as_deref(),
+                        true,
+                    )?;
+                    let forward_cone_deg = forward_cone_deg.unwrap_or(10.0);
+                    if !(forward_cone_deg.is_finite() && (0.0..=60.0).contains(&forward_cone_deg)) {
+                        return self.err(
+                            format!("{path}.forward_cone_deg"),
+                            "must lie in 0..60 degrees",
+                        );
+                    }
+                    if estimator == EstimatorChoice::Forward && forward_cone_deg == 0.0 {
+                        return self.err(
+                            format!("{path}.forward_cone_deg"),
+                            "must be > 0 with estimator \"forward\" (the cone is the estimate)",
+                        );
+                    }
+                    let surface_depth =
+                        self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
+                    luminance_maps.push(LuminanceMapDef {
+                        name: name.clone(),
+                        face: f,
+                        origin,
+                        u,
+                        v,
+                        normal,
+                        view,
+                        cells: cells_u,
+                        radius_mm,
+                        queries_per_cell,
+                        estimator,
+                        forward_cone_deg,
+                        surface_depth,
+                        progressive_alpha,
+                    });
+                }
+                RawObserver::FarField {
+                    name,
+                    axis,
+                    phi_zero,
+                    theta_step_deg,
+                    phi_step_deg,
+                    analysers_deg,
+                } => {
+                    self.unique_observer(&mut seen, &path, name)?;
+                    let axis = match axis {
+                        Some(a) => self.unit(&format!("{path}.axis"), *a)?,
+                        None => default_axis,
+                    };
+                    let phi_zero = match phi_zero {
+                        Some(p) => {
+                            let p = self.unit(&format!("{path}.phi_zero"), *p)?;
+                            let q = p - p.dot(axis) * axis;
+                            if q.length() < 1e-6 {
+                                return self.err(
+                                    format!("{path}.phi_zero"),
+                                    "must not be parallel to the axis",
+                                );
+                            }
+                            q.normalize()
+                        }
+                        None => {
+                            let r = if axis.x.abs() < 0.9 {
+                                DVec3::X
+                            } else {
+                                DVec3::Y
+                            };
+                            (r - r.dot(axis) * axis).normalize()
+                        }
+                    };
+                    let step = |p: &str, v: Option<f64>, default: f64, span: f64| -> R<f64> {
+                        let v = v.unwrap_or(default);
+                        let k = span / v;
+                        if !(v.is_finite() && (0.5..=90.0).contains(&v))
+                            || (k - k.round()).abs() > 1e-9
+                        {
+                            return self.err(
+                                p,
+                                format!("must be within 0.5..90 and divide {span} evenly, got {v}"),
+                            );
+                        }
+                        Ok(v)
+                    };
+                    let theta_step_deg = step(
+                        &format!("{path}.theta_step_deg"),
+                        *theta_step_deg,
+                        5.0,
+                        180.0,
+                    )?;
+                    let phi_step_deg =
+                        step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
+                    let mut analysers = Vec::new();
+                    for (k, &a) in analysers_deg.iter().enumerate() {
+                        let a = self.finite(&format!("{path}.analysers_deg[{k}]"), a)?;
+                        let r = a.to_radians();
+                        analysers.push((a, r.cos() * phi_zero + r.sin() * axis.cross(phi_zero)));
+                    }
+                    if analysers.len() > 16 {
+                        return self.err(format!("{path}.analysers_deg"), "at most 16 analysers");
+                    }
+                    far_fields.push(FarFieldDef {
+                        name: name.clone(),
+                        axis,
+                        phi_zero,
+                        theta_step_deg,
+                        phi_step_deg,
+                        analysers,
+                    });
+                }
+            }
+        }
+        Ok((far_fields, luminance_maps, cameras))
+    }
+}
