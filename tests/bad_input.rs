@@ -128,7 +128,7 @@ fn unknown_names_list_the_known_ones() {
     );
     expect_error(
         &bad("\"variant\": \"warm\"", "\"variant\": \"tepid\""),
-        &["sources[0].spectrum.variant", "warm, neutral, cool"],
+        &["sources[0].spectrum.variant", "`warm`, `neutral`, `cool`"],
         |_| {},
     );
 }

@@ -703,3 +703,40 @@ fn a_closed_pipe_ends_the_output_quietly() {
         o.status
     );
 }
+
+#[test]
+fn closed_choices_are_named_by_path_with_their_values() {
+    // Each is a serde enum (the schema lists the values); a wrong value is
+    // refused naming its full path, even inside tagged sources and observers.
+    let cases: [(&str, &str, &[&str]); 3] = [
+        (
+            r#""variant": "warm""#,
+            r#""variant": "tepid""#,
+            &["sources[0].spectrum.variant", "`warm`, `neutral`, `cool`"],
+        ),
+        (
+            r#""batches": 4"#,
+            r#""batches": 4, "absorption": "wieght""#,
+            &["simulation.absorption", "`survival` or `weight`"],
+        ),
+        (
+            r#""name": "ff""#,
+            r#""name": "ff", "axis": [0, 0, 1] }, { "type": "luminance_map", "name": "m", "face": "guide.+z", "cells": [2, 2], "estimator": "beem""#,
+            &["observers[1].estimator", "`beam`"],
+        ),
+    ];
+    for (from, to, words) in cases {
+        assert!(GOOD.contains(from), "{from}");
+        Case::new(GOOD.replacen(from, to, 1).as_bytes()).refused(&[], words);
+    }
+    let schema = lg(&["schema"]);
+    let text = String::from_utf8_lossy(&schema.stdout);
+    for values in [
+        r#""survival""#,
+        r#""right_circular""#,
+        r#""forward""#,
+        r#""neutral""#,
+    ] {
+        assert!(text.contains(values), "the schema lists {values}");
+    }
+}

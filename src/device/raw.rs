@@ -95,7 +95,7 @@ pub struct RawMedium {
 #[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawProfile {
-    pub axis: String,
+    pub axis: RawWorldAxis,
     pub from_mm: f64,
     pub to_mm: f64,
     pub values: Vec<f64>,
@@ -251,6 +251,10 @@ pub struct RawFlux {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawSpectrum {
     WhiteLed {
+        // Parsed as text and checked by the validator, so that a wrong value
+        // is named by its full JSON path (serde loses the path inside tagged
+        // enums); the schema lists the values of the enum.
+        #[schemars(with = "RawWhiteLed")]
         variant: String,
     },
     Blackbody {
@@ -344,6 +348,7 @@ pub enum RawSource {
     expecting = "expected \"unpolarized\", \"right_circular\", \"left_circular\", {\"linear_deg\": angle} or {\"stokes\": [I, Q, U, V]}"
 )]
 pub enum RawPolarization {
+    #[schemars(with = "RawNamedPolarization")]
     Named(String),
     Linear(RawLinear),
     Stokes(RawStokes),
@@ -383,6 +388,7 @@ pub enum RawObserver {
         #[serde(default)]
         progressive_alpha: Option<f64>,
         #[serde(default)]
+        #[schemars(with = "Option<RawEstimator>")]
         estimator: Option<String>,
         #[serde(default)]
         surface_depth: Option<u32>,
@@ -409,6 +415,7 @@ pub enum RawObserver {
         progressive_alpha: Option<f64>,
         /// "auto", "point", "beam", "both" or "forward".
         #[serde(default)]
+        #[schemars(with = "Option<RawEstimator>")]
         estimator: Option<String>,
         /// Half-angle of the forward-only cross-check cone (default 10°; 0: off).
         #[serde(default)]
@@ -451,11 +458,11 @@ pub struct RawSimulation {
     pub max_events: Option<u32>,
     /// "survival" (analog) or "weight" (implicit capture + roulette).
     #[serde(default)]
-    pub absorption: Option<String>,
+    pub absorption: Option<RawAbsorption>,
     /// "auto" (trace Stokes vectors when the device has a polarizing element
     /// or output), "on", or "off" (scalar: Fresnel averaged).
     #[serde(default)]
-    pub polarization: Option<String>,
+    pub polarization: Option<RawPolarizationMode>,
 }
 
 /// Accept 1000000 or 1e6 (a whole, non-negative number below 2^53) as u64.
@@ -473,6 +480,8 @@ fn whole_number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<u64>, D
 #[derive(Debug, Deserialize, Clone, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawCoverageAxis {
+    /// Checked by the validator (inside a tagged finish serde would lose the path).
+    #[schemars(with = "RawFaceAxis")]
     pub axis: String,
     pub values: Vec<f64>,
 }
@@ -482,4 +491,70 @@ pub struct RawCoverageAxis {
 pub struct RawCoverageGrid {
     pub cells: [u32; 2],
     pub values: Vec<f64>,
+}
+
+/// The closed choices of the device file, as serde enums: the schema lists
+/// their values, and a wrong one is refused by the parser naming the field.
+///
+/// A luminance map's or camera's estimator (`forward`: face maps only).
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawEstimator {
+    Auto,
+    Point,
+    Beam,
+    Both,
+    Forward,
+}
+
+/// How absorption is traced: survival (Russian roulette on absorption) or weight.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawAbsorption {
+    Survival,
+    Weight,
+}
+
+/// Whether rays carry Stokes vectors: decided by the plan (auto), or forced.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawPolarizationMode {
+    Auto,
+    On,
+    Off,
+}
+
+/// The phosphor-converted white LED spectra.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawWhiteLed {
+    Warm,
+    Neutral,
+    Cool,
+}
+
+/// A world axis (a concentration profile's).
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawWorldAxis {
+    X,
+    Y,
+    Z,
+}
+
+/// One of a box face's two axes (a coverage table along one of them).
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawFaceAxis {
+    U,
+    V,
+}
+
+/// The polarization states a source can name.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RawNamedPolarization {
+    Unpolarized,
+    RightCircular,
+    LeftCircular,
 }

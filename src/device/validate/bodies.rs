@@ -148,11 +148,12 @@ impl Ctx {
     pub(super) fn coverage(&self, path: &str, c: &RawCoverage) -> R<([usize; 2], Vec<f64>)> {
         let (cells, values) = match c {
             RawCoverage::Uniform(x) => ([1, 1], vec![*x]),
-            RawCoverage::Axis(RawCoverageAxis { axis, values }) => match axis.as_str() {
-                "u" => ([values.len(), 1], values.clone()),
-                "v" => ([1, values.len()], values.clone()),
-                o => return self.err(format!("{path}.axis"), format!("{o:?}: use \"u\" or \"v\"")),
-            },
+            RawCoverage::Axis(RawCoverageAxis { axis, values }) => {
+                match self.choice(&format!("{path}.axis"), axis)? {
+                    RawFaceAxis::U => ([values.len(), 1], values.clone()),
+                    RawFaceAxis::V => ([1, values.len()], values.clone()),
+                }
+            }
             RawCoverage::Grid(RawCoverageGrid { cells, values }) => {
                 ([cells[0] as usize, cells[1] as usize], values.clone())
             }

@@ -308,16 +308,10 @@ impl Ctx {
     /// A concentration profile: {"axis": "x", "from_mm": a, "to_mm": b,
     /// "values": [...]}, multipliers ≥ 0 of σ_s and σ_a over equal cells.
     pub(super) fn profile(&self, path: &str, p: &RawProfile) -> R<crate::media::profile::Profile> {
-        let axis = match p.axis.as_str() {
-            "x" => 0,
-            "y" => 1,
-            "z" => 2,
-            o => {
-                return self.err(
-                    format!("{path}.axis"),
-                    format!("{o:?}: use \"x\", \"y\" or \"z\""),
-                );
-            }
+        let axis = match p.axis {
+            RawWorldAxis::X => 0,
+            RawWorldAxis::Y => 1,
+            RawWorldAxis::Z => 2,
         };
         if !(p.from_mm.is_finite() && p.to_mm.is_finite() && p.to_mm > p.from_mm) {
             return self.err(format!("{path}.to_mm"), "need finite from_mm < to_mm");

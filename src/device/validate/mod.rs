@@ -189,6 +189,13 @@ impl Ctx {
         }
     }
 
+    /// A closed choice written as text, read into its serde enum (the
+    /// parser's own message, "unknown variant …, expected one of …", at `path`).
+    fn choice<T: serde::de::DeserializeOwned>(&self, path: &str, value: &str) -> R<T> {
+        T::deserialize(serde_json::Value::String(value.to_string()))
+            .or_else(|e| self.err(path, e.to_string()))
+    }
+
     fn resolve_file(&self, file: &str) -> PathBuf {
         let p = Path::new(file);
         if p.is_absolute() {

@@ -56,19 +56,18 @@ impl Ctx {
         e: Option<&str>,
         allow_forward: bool,
     ) -> R<EstimatorChoice> {
-        let valid = if allow_forward {
-            "auto, point, beam, both, forward"
-        } else {
-            "auto, point, beam, both"
-        };
+        let e: Option<RawEstimator> = e.map(|s| self.choice(path, s)).transpose()?;
         Ok(match e {
-            None | Some("auto") => EstimatorChoice::Auto,
-            Some("point") => EstimatorChoice::Point,
-            Some("beam") => EstimatorChoice::Beam,
-            Some("both") => EstimatorChoice::Both,
-            Some("forward") if allow_forward => EstimatorChoice::Forward,
-            Some(o) => {
-                return self.err(path, format!("unknown estimator {o:?}; valid: {valid}"));
+            None | Some(RawEstimator::Auto) => EstimatorChoice::Auto,
+            Some(RawEstimator::Point) => EstimatorChoice::Point,
+            Some(RawEstimator::Beam) => EstimatorChoice::Beam,
+            Some(RawEstimator::Both) => EstimatorChoice::Both,
+            Some(RawEstimator::Forward) if allow_forward => EstimatorChoice::Forward,
+            Some(RawEstimator::Forward) => {
+                return self.err(
+                    path,
+                    "\"forward\" is for face maps only; valid here: auto, point, beam, both",
+                );
             }
         })
     }

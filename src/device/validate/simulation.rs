@@ -27,26 +27,14 @@ impl Ctx {
         if threads > 1024 {
             return self.err("simulation.threads", "must be ≤ 1024 (0: all cores)");
         }
-        let absorption = match s.absorption.as_deref() {
-            None | Some("survival") => AbsorptionMode::Survival,
-            Some("weight") => AbsorptionMode::Weight,
-            Some(o) => {
-                return self.err(
-                    "simulation.absorption",
-                    format!("unknown mode {o:?}; valid: survival, weight"),
-                );
-            }
+        let absorption = match s.absorption {
+            None | Some(RawAbsorption::Survival) => AbsorptionMode::Survival,
+            Some(RawAbsorption::Weight) => AbsorptionMode::Weight,
         };
-        let polarization = match s.polarization.as_deref() {
-            None | Some("auto") => PolarizationMode::Auto,
-            Some("on") => PolarizationMode::On,
-            Some("off") => PolarizationMode::Off,
-            Some(o) => {
-                return self.err(
-                    "simulation.polarization",
-                    format!("unknown mode {o:?}; valid: auto, on, off"),
-                );
-            }
+        let polarization = match s.polarization {
+            None | Some(RawPolarizationMode::Auto) => PolarizationMode::Auto,
+            Some(RawPolarizationMode::On) => PolarizationMode::On,
+            Some(RawPolarizationMode::Off) => PolarizationMode::Off,
         };
         Ok(Simulation {
             rays,

@@ -88,16 +88,10 @@ impl Ctx {
         };
         match s {
             RawSpectrum::WhiteLed { variant } => {
-                let v = match variant.as_str() {
-                    "warm" => WhiteLed::Warm,
-                    "neutral" => WhiteLed::Neutral,
-                    "cool" => WhiteLed::Cool,
-                    other => {
-                        return self.err(
-                            format!("{path}.variant"),
-                            format!("unknown white LED {other:?}; valid: warm, neutral, cool"),
-                        );
-                    }
+                let v = match self.choice(&format!("{path}.variant"), variant)? {
+                    RawWhiteLed::Warm => WhiteLed::Warm,
+                    RawWhiteLed::Neutral => WhiteLed::Neutral,
+                    RawWhiteLed::Cool => WhiteLed::Cool,
                 };
                 Ok(Spectrum::white_led(v))
             }
@@ -329,11 +323,12 @@ impl Ctx {
     pub(super) fn polarization(&self, path: &str, p: Option<&RawPolarization>) -> R<[f64; 4]> {
         Ok(match p {
             None => [1.0, 0.0, 0.0, 0.0],
-            Some(RawPolarization::Named(n)) => match n.as_str() {
-                "unpolarized" => [1.0, 0.0, 0.0, 0.0],
-                "right_circular" => [1.0, 0.0, 0.0, 1.0],
-                "left_circular" => [1.0, 0.0, 0.0, -1.0],
-                o => return self.err(path, format!("unknown polarization {o:?}; valid: unpolarized, right_circular, left_circular, {{\"linear_deg\": a}}, {{\"stokes\": [I, Q, U, V]}}")),
+            Some(RawPolarization::Named(n)) => match self.choice(path, n).or_else(|_| {
+                self.err(path, format!("unknown polarization {n:?}; valid: unpolarized, right_circular, left_circular, {{\"linear_deg\": a}}, {{\"stokes\": [I, Q, U, V]}}"))
+            })? {
+                RawNamedPolarization::Unpolarized => [1.0, 0.0, 0.0, 0.0],
+                RawNamedPolarization::RightCircular => [1.0, 0.0, 0.0, 1.0],
+                RawNamedPolarization::LeftCircular => [1.0, 0.0, 0.0, -1.0],
             },
             Some(RawPolarization::Linear(l)) => {
                 let a = self.finite(&format!("{path}.linear_deg"), l.linear_deg)?.to_radians();
