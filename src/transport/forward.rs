@@ -282,30 +282,9 @@ impl<'a> Forward<'a> {
                         }
                     }
                     let body = (region - 1) as usize;
-                    match self.absorption {
-                        AbsorptionMode::Survival => {
-                            if rng.uniform() >= m.albedo {
-                                t.add(l.absorbed_volume(Unit::W, body), st, w);
-                                return;
-                            }
-                        }
-                        AbsorptionMode::Weight => {
-                            let absorbed = w * (1.0 - m.albedo);
-                            t.add(l.absorbed_volume(Unit::W, body), st, absorbed);
-                            w -= absorbed;
-                            if w < roulette_weight {
-                                let after = if rng.uniform() * roulette_weight < w {
-                                    roulette_weight
-                                } else {
-                                    0.0
-                                };
-                                t.add(l.roulette(Unit::W), st, w - after);
-                                w = after;
-                                if w == 0.0 {
-                                    return;
-                                }
-                            }
-                        }
+                    let absorbed_at = l.absorbed_volume(Unit::W, body);
+                    if !self.absorb(m.albedo, absorbed_at, &mut w, rng, &mut t, roulette_weight) {
+                        return;
                     }
                     dir = pol.scatter(&scene.media[mk].phase, lambda, dir, rng);
                     skip = Skip::NONE;
@@ -498,8 +477,7 @@ impl<'a> Forward<'a> {
         }
     }
 
-    /// Opaque reflection with reflectance ρ: analog (survive with ρ) or by
-    /// weight (w × ρ, roulette below the threshold). Returns false if the ray ended.
+    /// Opaque reflection with reflectance ρ (see `absorb`). Returns false if the ray ended.
     #[inline]
     fn reflect_or_absorb(
         &self,
@@ -510,19 +488,40 @@ impl<'a> Forward<'a> {
         body: usize,
         roulette_weight: f64,
     ) -> bool {
+        let absorbed_at = self.layout.absorbed_surface(Unit::W, body);
+        self.absorb(rho, absorbed_at, w, rng, t, roulette_weight)
+    }
+
+    /// An event that keeps the fraction `keep` of the flux (the albedo at a
+    /// collision, the reflectance at an opaque face), the rest scored at
+    /// `absorbed_at`: analog (the ray survives with probability `keep`), or by
+    /// weight (w × keep, then Russian roulette below `roulette_weight`,
+    /// survivors raised to it and the difference scored as roulette flux, so
+    /// the balance closes ray by ray). The one roulette of the forward pass.
+    /// Returns false if the ray ended.
+    #[inline]
+    fn absorb(
+        &self,
+        keep: f64,
+        absorbed_at: usize,
+        w: &mut f64,
+        rng: &mut Rng,
+        t: &mut Tally,
+        roulette_weight: f64,
+    ) -> bool {
         let l = self.layout;
         let st = l.stride();
         match self.absorption {
             AbsorptionMode::Survival => {
-                if rng.uniform() >= rho {
-                    t.add(l.absorbed_surface(Unit::W, body), st, *w);
+                if rng.uniform() >= keep {
+                    t.add(absorbed_at, st, *w);
                     return false;
                 }
                 true
             }
             AbsorptionMode::Weight => {
-                let absorbed = *w * (1.0 - rho);
-                t.add(l.absorbed_surface(Unit::W, body), st, absorbed);
+                let absorbed = *w * (1.0 - keep);
+                t.add(absorbed_at, st, absorbed);
                 *w -= absorbed;
                 if *w < roulette_weight {
                     let after = if rng.uniform() * roulette_weight < *w {
