@@ -12,7 +12,7 @@ use crate::tally::map::{MapGeom, View};
 #[derive(Clone, Debug, Serialize)]
 pub struct Plan {
     pub forward_pass: bool,
-    /// Skipped: no observer needs query points (luminance maps and cameras arrive with issue 4).
+    /// Whether any observer (a luminance map or camera) needs query points.
     pub backward_pass: bool,
     /// Bodies whose interior is a scattering/absorbing medium (free-flight code runs only there).
     pub volume_transport: Vec<String>,

@@ -1,4 +1,4 @@
-//! `lightguide bench`: run time against error, measured (issue 5).
+//! `lightguide bench`: run time against error, measured.
 //!
 //! Four studies, each in its own file, all run in this process on built-in
 //! devices so the figures are reproducible anywhere:

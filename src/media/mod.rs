@@ -1,7 +1,6 @@
 //! Participating media: coefficients σ_s(λ), σ_a(λ), phase functions, and
-//! free-flight sampling (docs/method.md §3). Mie from particle descriptions is the
-//! next `Phase`/`Coefficient` source (issue 3); its place is `Phase::Tabulated`
-//! today and a `Phase::Mie` arm later.
+//! free-flight sampling (docs/method.md §3). Particle media (Mie theory over
+//! a size distribution) become tabulated coefficients and `Phase::Mie`.
 
 pub mod medium;
 pub mod mie;

@@ -1,6 +1,7 @@
-//! Where a query's kernel lies in the medium: the volume estimator (eq. 1)
-//! divides by the part of the query sphere inside the query's region, and
-//! the surface estimator (eq. 2) by the part of the query disc on its face.
+//! Where a query's kernel lies in the medium: the volume estimators
+//! (docs/method.md eqs. 3–4) divide by the part of the query sphere inside the
+//! query's region, and the surface estimator (eq. 2) by the part of the query
+//! disc on its face.
 //! A kernel cut by a boundary but divided by its whole size would read low
 //! within R of every wall.
 //!

@@ -1,5 +1,5 @@
-//! Transport: the forward pass from the sources (this issue), the backward
-//! pass from observers (issue 4). Batches are the unit of parallel work.
+//! Transport: the forward pass from the sources and the backward pass from
+//! the observers (docs/method.md §3). Batches are the unit of parallel work.
 
 pub mod backward;
 pub mod forward;

@@ -1,5 +1,6 @@
 //! Henyey–Greenstein (1941): p(cosθ) = (1 − g²) / (4π (1 + g² − 2g cosθ)^{3/2}).
-//! Carries no polarization (issue 3 documents the choice for the polarized tracer).
+//! Carries no polarization: the polarized tracer applies it as a depolarizing
+//! scatterer, the intensity row only (docs/method.md §5).
 
 #[inline]
 pub fn eval(g: f64, cos_theta: f64) -> f64 {
