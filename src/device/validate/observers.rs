@@ -145,41 +145,9 @@ impl Ctx {
                     let progressive_alpha =
                         self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
                     self.unique_observer(&mut seen, &path, name)?;
-                    let position = self.vec3(&format!("{path}.position"), *position)?;
-                    let target = self.vec3(&format!("{path}.look_at"), *look_at)?;
-                    let dist = (target - position).length();
-                    if !(dist > 0.0) {
-                        return self.err(format!("{path}.look_at"), "must differ from position");
-                    }
-                    let forward = (target - position) / dist;
-                    let up = match up {
-                        Some(u) => self.unit(&format!("{path}.up"), *u)?,
-                        None => {
-                            if forward.z.abs() < 0.9 {
-                                DVec3::Z
-                            } else {
-                                DVec3::Y
-                            }
-                        }
-                    };
-                    let right = forward.cross(up);
-                    if right.length() < 1e-6 {
-                        return self.err(
-                            format!("{path}.up"),
-                            "must not be parallel to the viewing direction",
-                        );
-                    }
-                    let right = right.normalize();
-                    let up = right.cross(forward);
-                    if !(fov_deg.is_finite() && *fov_deg > 0.1 && *fov_deg < 170.0) {
-                        return self
-                            .err(format!("{path}.fov_deg"), "must lie in (0.1, 170) degrees");
-                    }
-                    let res = [resolution[0] as usize, resolution[1] as usize];
-                    if res[0] == 0 || res[1] == 0 || res[0] * res[1] > 4_000_000 {
-                        return self.err(format!("{path}.resolution"), "need 1..4e6 pixels in all");
-                    }
-                    let tan_half_fov = (0.5 * fov_deg.to_radians()).tan();
+                    let (position, dist, [forward, right, up]) =
+                        self.camera_frame(&path, *position, *look_at, *up)?;
+                    let (tan_half_fov, res) = self.camera_grid(&path, *fov_deg, *resolution)?;
                     // Default radius: two pixel footprints at the look-at distance.
                     let radius_mm = match radius_mm {
                         Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
@@ -224,22 +192,8 @@ impl Ctx {
                     let progressive_alpha =
                         self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
                     self.unique_observer(&mut seen, &path, name)?;
-                    let f = self.face_ref(&format!("{path}.face"), face, bodies)?;
-                    let Shape::Box(bx) = &bodies[f.body].shape else {
-                        return self.err(format!("{path}.face"), "luminance maps are of box faces");
-                    };
-                    let normal = BoxFace::ALL[f.local].normal();
-                    let (origin, u, v) = bx.face_frame(f.local);
-                    let view = match view {
-                        Some(w) => self.unit(&format!("{path}.view"), *w)?,
-                        None => normal,
-                    };
-                    if view.dot(normal) < 0.05 {
-                        return self.err(
-                            format!("{path}.view"),
-                            "must look at the face from outside, less than ~87° from its normal",
-                        );
-                    }
+                    let (f, [origin, u, v, normal, view]) =
+                        self.map_face(&path, face, *view, bodies)?;
                     let cells_u = [cells[0] as usize, cells[1] as usize];
                     if cells_u[0] == 0 || cells_u[1] == 0 || cells_u[0] * cells_u[1] > 4_000_000 {
                         return self.err(format!("{path}.cells"), "need 1..4e6 cells in all");
@@ -257,19 +211,8 @@ impl Ctx {
                         estimator.as_deref(),
                         true,
                     )?;
-                    let forward_cone_deg = forward_cone_deg.unwrap_or(10.0);
-                    if !(forward_cone_deg.is_finite() && (0.0..=60.0).contains(&forward_cone_deg)) {
-                        return self.err(
-                            format!("{path}.forward_cone_deg"),
-                            "must lie in 0..60 degrees",
-                        );
-                    }
-                    if estimator == EstimatorChoice::Forward && forward_cone_deg == 0.0 {
-                        return self.err(
-                            format!("{path}.forward_cone_deg"),
-                            "must be > 0 with estimator \"forward\" (the cone is the estimate)",
-                        );
-                    }
+                    let forward_cone_deg =
+                        self.forward_cone(&path, *forward_cone_deg, estimator)?;
                     let surface_depth =
                         self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
                     luminance_maps.push(LuminanceMapDef {
@@ -298,52 +241,20 @@ impl Ctx {
                     analysers_deg,
                 } => {
                     self.unique_observer(&mut seen, &path, name)?;
-                    let axis = match axis {
-                        Some(a) => self.unit(&format!("{path}.axis"), *a)?,
-                        None => default_axis,
-                    };
-                    let phi_zero = match phi_zero {
-                        Some(p) => {
-                            let p = self.unit(&format!("{path}.phi_zero"), *p)?;
-                            let q = p - p.dot(axis) * axis;
-                            if q.length() < 1e-6 {
-                                return self.err(
-                                    format!("{path}.phi_zero"),
-                                    "must not be parallel to the axis",
-                                );
-                            }
-                            q.normalize()
-                        }
-                        None => {
-                            let r = if axis.x.abs() < 0.9 {
-                                DVec3::X
-                            } else {
-                                DVec3::Y
-                            };
-                            (r - r.dot(axis) * axis).normalize()
-                        }
-                    };
-                    let step = |p: &str, v: Option<f64>, default: f64, span: f64| -> R<f64> {
-                        let v = v.unwrap_or(default);
-                        let k = span / v;
-                        if !(v.is_finite() && (0.5..=90.0).contains(&v))
-                            || (k - k.round()).abs() > 1e-9
-                        {
-                            return self.err(
-                                p,
-                                format!("must be within 0.5..90 and divide {span} evenly, got {v}"),
-                            );
-                        }
-                        Ok(v)
-                    };
-                    let theta_step_deg = step(
+                    let (axis, phi_zero) =
+                        self.far_field_frame(&path, *axis, *phi_zero, default_axis)?;
+                    let theta_step_deg = self.angle_step(
                         &format!("{path}.theta_step_deg"),
                         *theta_step_deg,
                         5.0,
                         180.0,
                     )?;
-                    let phi_step_deg =
-                        step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
+                    let phi_step_deg = self.angle_step(
+                        &format!("{path}.phi_step_deg"),
+                        *phi_step_deg,
+                        15.0,
+                        360.0,
+                    )?;
                     let mut analysers = Vec::new();
                     for (k, &a) in analysers_deg.iter().enumerate() {
                         let a = self.finite(&format!("{path}.analysers_deg[{k}]"), a)?;
@@ -365,5 +276,144 @@ impl Ctx {
             }
         }
         Ok((far_fields, luminance_maps, cameras))
+    }
+
+    /// A camera's position, look-at distance and (forward, right, up) frame.
+    fn camera_frame(
+        &self,
+        path: &str,
+        position: Vec3,
+        look_at: Vec3,
+        up: Option<Vec3>,
+    ) -> R<(DVec3, f64, [DVec3; 3])> {
+        let position = self.vec3(&format!("{path}.position"), position)?;
+        let target = self.vec3(&format!("{path}.look_at"), look_at)?;
+        let dist = (target - position).length();
+        if !(dist > 0.0) {
+            return self.err(format!("{path}.look_at"), "must differ from position");
+        }
+        let forward = (target - position) / dist;
+        let up = match up {
+            Some(u) => self.unit(&format!("{path}.up"), u)?,
+            None if forward.z.abs() < 0.9 => DVec3::Z,
+            None => DVec3::Y,
+        };
+        let right = forward.cross(up);
+        if right.length() < 1e-6 {
+            return self.err(
+                format!("{path}.up"),
+                "must not be parallel to the viewing direction",
+            );
+        }
+        let right = right.normalize();
+        Ok((position, dist, [forward, right, right.cross(forward)]))
+    }
+
+    /// tan of half the vertical field of view, and the pixel grid.
+    fn camera_grid(&self, path: &str, fov_deg: f64, resolution: [u32; 2]) -> R<(f64, [usize; 2])> {
+        if !(fov_deg.is_finite() && fov_deg > 0.1 && fov_deg < 170.0) {
+            return self.err(format!("{path}.fov_deg"), "must lie in (0.1, 170) degrees");
+        }
+        let res = [resolution[0] as usize, resolution[1] as usize];
+        if res[0] == 0 || res[1] == 0 || res[0] * res[1] > 4_000_000 {
+            return self.err(format!("{path}.resolution"), "need 1..4e6 pixels in all");
+        }
+        Ok(((0.5 * fov_deg.to_radians()).tan(), res))
+    }
+
+    /// A luminance map's box face: its reference, (origin, u, v, outward
+    /// normal) and the viewing direction, which must look at it from outside.
+    fn map_face(
+        &self,
+        path: &str,
+        face: &str,
+        view: Option<Vec3>,
+        bodies: &[BodyDef],
+    ) -> R<(FaceRef, [DVec3; 5])> {
+        let f = self.face_ref(&format!("{path}.face"), face, bodies)?;
+        let Shape::Box(bx) = &bodies[f.body].shape else {
+            return self.err(format!("{path}.face"), "luminance maps are of box faces");
+        };
+        let normal = BoxFace::ALL[f.local].normal();
+        let (origin, u, v) = bx.face_frame(f.local);
+        let view = match view {
+            Some(w) => self.unit(&format!("{path}.view"), w)?,
+            None => normal,
+        };
+        if view.dot(normal) < 0.05 {
+            return self.err(
+                format!("{path}.view"),
+                "must look at the face from outside, less than ~87° from its normal",
+            );
+        }
+        Ok((f, [origin, u, v, normal, view]))
+    }
+
+    /// The forward-only cross-check cone's half-angle (default 10°; the
+    /// estimate itself when the estimator is `forward`).
+    fn forward_cone(&self, path: &str, deg: Option<f64>, estimator: EstimatorChoice) -> R<f64> {
+        let deg = deg.unwrap_or(10.0);
+        if !(deg.is_finite() && (0.0..=60.0).contains(&deg)) {
+            return self.err(
+                format!("{path}.forward_cone_deg"),
+                "must lie in 0..60 degrees",
+            );
+        }
+        if estimator == EstimatorChoice::Forward && deg == 0.0 {
+            return self.err(
+                format!("{path}.forward_cone_deg"),
+                "must be > 0 with estimator \"forward\" (the cone is the estimate)",
+            );
+        }
+        Ok(deg)
+    }
+
+    /// A far field's axis and φ = 0 direction (made ⊥ the axis).
+    fn far_field_frame(
+        &self,
+        path: &str,
+        axis: Option<Vec3>,
+        phi_zero: Option<Vec3>,
+        default_axis: DVec3,
+    ) -> R<(DVec3, DVec3)> {
+        let axis = match axis {
+            Some(a) => self.unit(&format!("{path}.axis"), a)?,
+            None => default_axis,
+        };
+        let phi_zero = match phi_zero {
+            Some(p) => {
+                let p = self.unit(&format!("{path}.phi_zero"), p)?;
+                let q = p - p.dot(axis) * axis;
+                if q.length() < 1e-6 {
+                    return self.err(
+                        format!("{path}.phi_zero"),
+                        "must not be parallel to the axis",
+                    );
+                }
+                q.normalize()
+            }
+            None => {
+                let r = if axis.x.abs() < 0.9 {
+                    DVec3::X
+                } else {
+                    DVec3::Y
+                };
+                (r - r.dot(axis) * axis).normalize()
+            }
+        };
+        Ok((axis, phi_zero))
+    }
+
+    /// A bin step in degrees within 0.5..90 that divides `span` evenly.
+    fn angle_step(&self, p: &str, v: Option<f64>, default: f64, span: f64) -> R<f64> {
+        let v = v.unwrap_or(default);
+        let k = span / v;
+        if !(v.is_finite() && (0.5..=90.0).contains(&v)) || (k - k.round()).abs() > 1e-9 {
+            return self.err(
+                p,
+                format!("must be within 0.5..90 and divide {span} evenly, got {v}"),
+            );
+        }
+        Ok(v)
     }
 }
