@@ -302,8 +302,9 @@ fn ctrl_c_stops_at_a_batch_boundary_and_says_how_to_resume() {
     while on_disk() < 2 && t0.elapsed().as_secs() < 60 {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let sent = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+    // The shell's own `kill` builtin: no procps needed.
+    let sent = Command::new("sh")
+        .args(["-c", &format!("kill -INT {}", child.id())])
         .status()
         .unwrap();
     assert!(sent.success());
