@@ -16,11 +16,12 @@ pub struct Plan {
     pub backward_pass: bool,
     /// Bodies whose interior is a scattering/absorbing medium (free-flight code runs only there).
     pub volume_transport: Vec<String>,
-    /// Whether forward rays carry Stokes vectors, and why.
-    pub polarized: bool,
-    pub polarization: String,
-    /// "sampled" (continuous λ from each source spectrum) or "monochromatic λ nm".
-    pub spectral: String,
+    /// Whether forward rays carry Stokes vectors, and why (summary.json:
+    /// `polarized` and `polarization`).
+    #[serde(flatten)]
+    pub polarization: Polarization,
+    /// One continuous wavelength per ray, or one wavelength for all.
+    pub spectral: Spectral,
     pub dispersion: bool,
     pub mesh_bvh: Vec<String>,
     pub absorption: AbsorptionMode,
@@ -31,7 +32,72 @@ pub struct Plan {
     pub notes: Vec<String>,
 }
 
+/// The ray state the forward pass runs with: a zero-sized scalar state or a
+/// Stokes vector (transport/polarization.rs), with the reason it was chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Polarization {
+    Stokes { why: String },
+    Scalar { why: String },
+}
+
+impl Polarization {
+    pub fn is_stokes(&self) -> bool {
+        matches!(self, Polarization::Stokes { .. })
+    }
+}
+
+impl std::fmt::Display for Polarization {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Polarization::Stokes { why } => write!(f, "Stokes vectors ({why})"),
+            Polarization::Scalar { why } => write!(f, "scalar ({why})"),
+        }
+    }
+}
+
+/// summary.json keeps its documented keys: `polarized` (bool) and
+/// `polarization` (the sentence the plan prints).
+impl Serialize for Polarization {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(2))?;
+        m.serialize_entry("polarized", &self.is_stokes())?;
+        m.serialize_entry("polarization", &self.to_string())?;
+        m.end()
+    }
+}
+
+/// Wavelength sampling: none when every source is one and the same line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Spectral {
+    Monochromatic { nm: f64 },
+    Sampled,
+}
+
+impl std::fmt::Display for Spectral {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Spectral::Monochromatic { nm } => {
+                write!(f, "monochromatic {nm} nm (no spectral sampling)")
+            }
+            Spectral::Sampled => write!(f, "sampled: one continuous wavelength per ray"),
+        }
+    }
+}
+
+/// Stored as the sentence the plan prints (summary.json `plan.spectral`).
+impl Serialize for Spectral {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 impl Plan {
+    /// Whether forward rays carry Stokes vectors.
+    pub fn polarized(&self) -> bool {
+        self.polarization.is_stokes()
+    }
+
     pub fn new(device: &Device, scene: &Scene) -> Plan {
         let volume_transport = scene
             .bodies
@@ -55,9 +121,9 @@ impl Plan {
         let lambdas: Vec<(f64, f64)> = device.sources.iter().map(|s| s.spectrum.range()).collect();
         let mono = lambdas.iter().all(|&(a, b)| a == b && a == lambdas[0].0);
         let spectral = if mono {
-            format!("monochromatic {} nm (no spectral sampling)", lambdas[0].0)
+            Spectral::Monochromatic { nm: lambdas[0].0 }
         } else {
-            "sampled: one continuous wavelength per ray".into()
+            Spectral::Sampled
         };
         let dispersion = device.ambient.is_dispersive()
             || device
@@ -96,19 +162,24 @@ impl Plan {
                 needs.push(format!("analysers on far field {:?}", f.name));
             }
         }
-        let (polarized, polarization) = match device.simulation.polarization {
-            PolarizationMode::On => (true, "Stokes vectors (simulation.polarization = on)".to_string()),
+        let polarization = match device.simulation.polarization {
+            PolarizationMode::On => Polarization::Stokes {
+                why: "simulation.polarization = on".into(),
+            },
             PolarizationMode::Off => {
                 if !needs.is_empty() {
                     notes.push(format!("polarization is off although the device has {}: results approximate them", needs.join(", ")));
                 }
-                (false, "scalar (off: Fresnel reflectance (Rs+Rp)/2, scattering from p(θ) alone)".to_string())
+                Polarization::Scalar {
+                    why: "off: Fresnel reflectance (Rs+Rp)/2, scattering from p(θ) alone".into(),
+                }
             }
-            PolarizationMode::Auto if needs.is_empty() => (
-                false,
-                "scalar (auto: nothing polarizing; Fresnel reflectance (Rs+Rp)/2, an approximation below 1e-3 for depolarizing scatterers)".to_string(),
-            ),
-            PolarizationMode::Auto => (true, format!("Stokes vectors (auto: {})", needs.join(", "))),
+            PolarizationMode::Auto if needs.is_empty() => Polarization::Scalar {
+                why: "auto: nothing polarizing; Fresnel reflectance (Rs+Rp)/2, an approximation below 1e-3 for depolarizing scatterers".into(),
+            },
+            PolarizationMode::Auto => Polarization::Stokes {
+                why: format!("auto: {}", needs.join(", ")),
+            },
         };
         for b in &device.bodies {
             if let crate::device::Shape::Mesh { mesh, file } = &b.shape {
@@ -163,7 +234,6 @@ impl Plan {
             backward_pass: !luminance_maps.is_empty(),
             luminance_maps,
             volume_transport,
-            polarized,
             polarization,
             spectral,
             dispersion,

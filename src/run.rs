@@ -252,8 +252,18 @@ pub fn simulate(
     scene: &Scene,
     opts: &RunOptions,
 ) -> Result<RunResult, crate::Error> {
+    simulate_with(device, scene, opts, setup(device, scene, opts))
+}
+
+/// `simulate` with its setup made by the caller (`setup`), who may print the
+/// plan first: the plan is decided once.
+pub fn simulate_with(
+    device: &Device,
+    scene: &Scene,
+    opts: &RunOptions,
+    setup: Setup,
+) -> Result<RunResult, crate::Error> {
     let sim = &device.simulation;
-    let setup = setup(device, scene, opts);
     let (rays, seed, threads) = (setup.rays, setup.seed, setup.threads);
     let layout = &setup.layout;
     let maps = &setup.maps;
@@ -263,7 +273,7 @@ pub fn simulate(
         &setup.far_fields,
         sim.max_events,
         sim.absorption,
-        setup.plan.polarized,
+        setup.plan.polarized(),
     );
     fwd.maps = maps.clone();
     let pool = rayon::ThreadPoolBuilder::new()

@@ -137,7 +137,7 @@ fn rayleigh_like_medium_colour_matches_the_forward_only_estimate() {
     }}"#
     );
     let run = run_json(&json, 0);
-    assert!(run.result.plan.polarized);
+    assert!(run.result.plan.polarized());
     let l = &run.result.layout;
     // Per-batch chromaticity of each estimator's single cell, from the batch
     // means of X, Y, Z (ratio of means; SE by the delta method from the

@@ -77,7 +77,7 @@ fn single_rayleigh_scattering_polarizes_fully_at_90_degrees_and_analysers_obey_m
     }"#;
     let run = run_json(json, 0);
     assert!(
-        run.result.plan.polarized,
+        run.result.plan.polarized(),
         "auto switches Stokes on for a Rayleigh medium"
     );
     let l = &run.result.layout;

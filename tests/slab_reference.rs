@@ -48,7 +48,7 @@ fn run_slab(n: f64, albedo: f64, tau: f64, g: f64, rays: u64, seed: u64) -> Rt {
 fn run_slab_pol(n: f64, albedo: f64, tau: f64, g: f64, rays: u64, seed: u64, pol: &str) -> Rt {
     let json = slab_json_pol(n, albedo * tau, (1.0 - albedo) * tau, g, rays, seed, pol);
     let run = run_json(&json, 0);
-    assert_eq!(run.result.plan.polarized, pol == "on");
+    assert_eq!(run.result.plan.polarized(), pol == "on");
     let (bw, blm) = run.balance();
     assert!(
         bw.abs() < 1e-9 && blm.abs() < 1e-9,

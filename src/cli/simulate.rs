@@ -8,7 +8,7 @@ use super::{load, parse_duration, parse_fraction};
 use crate::Error;
 use crate::checkpoint::{Checkpoint, FNV_OFFSET, Manifest, checkpoint_dir, fnv1a, run_fingerprint};
 use crate::device::Device;
-use crate::run::{RunOptions, RunResult, simulate};
+use crate::run::{RunOptions, RunResult};
 use crate::scene::Scene;
 use crate::tally::Unit;
 
@@ -219,16 +219,16 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
             fingerprint: fp,
         });
     }
-    let plan = crate::plan::Plan::new(&d, &scene);
+    let setup = crate::run::setup(&d, &scene, &opts);
     if !a.run.quiet {
-        print!("{plan}");
+        print!("{}", setup.plan);
     }
     // Ctrl-C: finish the batches under way, keep the checkpointed ones, say how to go on.
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = stop.clone();
     let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
     opts.stop = Some(stop);
-    let r = match simulate(&d, &scene, &opts) {
+    let r = match crate::run::simulate_with(&d, &scene, &opts, setup) {
         Err(Error::Interrupted(m)) if opts.checkpoint.is_some() => {
             return Err(Error::Interrupted(format!(
                 "{m}; resume with: lightguide simulate --resume {}",

@@ -80,7 +80,7 @@ pub fn write_all(
             )
             .into_bytes(),
         ));
-        if result.plan.polarized {
+        if result.plan.polarized() {
             let pstem = far_field_stem("polarization", k, &ff.name);
             outputs.push((
                 format!("{pstem}.png"),
