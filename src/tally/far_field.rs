@@ -9,6 +9,9 @@
 use glam::DVec3;
 
 use crate::device::FarFieldDef;
+use crate::polarization::Stokes;
+use crate::tally::layout::Layout;
+use crate::tally::ray::RayTally;
 
 #[derive(Clone, Debug)]
 pub struct FarFieldBins {
@@ -73,6 +76,54 @@ impl FarFieldBins {
             j * self.n_phi..(j + 1) * self.n_phi
         } else {
             bin..bin + 1
+        }
+    }
+
+    /// Score a ray escaping along `dir` with flux `w` into observer `o`'s
+    /// bins: intensity in every unit, and — with a Stokes state — Q, U, V in
+    /// the bin's (e_θ, e⊥) frame and what each analyser passes; scalar
+    /// tracing takes the light as unpolarized (each analyser passes half).
+    #[inline(always)]
+    pub fn score(
+        &self,
+        o: usize,
+        l: &Layout,
+        t: &mut RayTally,
+        dir: DVec3,
+        w: f64,
+        stokes: Option<&Stokes>,
+    ) {
+        let b = self.bin(dir);
+        // A pole cap is one direction: its flux is shared equally by the
+        // ring's φ bins, so every C-plane reads the cap's one intensity (IES γ = 0).
+        let ring = self.bins_of_direction(b);
+        let w = w / ring.len() as f64;
+        let stokes = stokes.map(|st| {
+            let mut st = *st;
+            st.rotate_to(self.e_theta(dir), dir);
+            st
+        });
+        for b in ring {
+            t.add(l.far_field(o, super::Unit::W, b), l.far_field_stride(o), w);
+            match &stokes {
+                Some(st) => {
+                    for k in 0..3 {
+                        t.v[l.far_field_stokes(o, k, b)] += w * st.s[k + 1];
+                    }
+                    for a in 0..self.analysers.len() {
+                        let pass = match self.analyser_passed_axis(a, dir) {
+                            Some(p) => st.analyser_pass(p, dir),
+                            None => 1.0,
+                        };
+                        t.v[l.far_field_analyser(o, a, b)] += w * pass;
+                    }
+                }
+                None => {
+                    for a in 0..self.analysers.len() {
+                        t.v[l.far_field_analyser(o, a, b)] += 0.5 * w;
+                    }
+                }
+            }
         }
     }
 

@@ -6,6 +6,7 @@
 pub mod far_field;
 pub mod layout;
 pub mod map;
+pub mod ray;
 pub mod stats;
 pub mod visibility;
 

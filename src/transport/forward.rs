@@ -20,6 +20,7 @@ use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
 use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
+use crate::tally::ray::RayTally as Tally;
 use crate::tally::visibility::VisibilityMap;
 use crate::tally::{FarFieldBins, Layout, Unit};
 
@@ -62,22 +63,6 @@ pub struct Forward<'a> {
     source_cdf: Vec<f64>,
     /// Luminance maps (bidirectional estimators, docs/method.md §3).
     pub maps: Vec<MapGeom>,
-}
-
-/// A batch's tally seen from one ray: each score adds w × (1, Km V, Km x̄, Km z̄)
-/// at its W index and the three unit strides after it (tally/layout.rs).
-struct Tally<'t> {
-    v: &'t mut [f64],
-    k: [f64; 4],
-}
-
-impl Tally<'_> {
-    #[inline]
-    fn add(&mut self, w_index: usize, stride: usize, w: f64) {
-        for (u, k) in self.k.iter().enumerate() {
-            self.v[w_index + u * stride] += w * k;
-        }
-    }
 }
 
 impl<'a> Forward<'a> {
@@ -282,9 +267,30 @@ impl<'a> Forward<'a> {
                         }
                     }
                     let body = (region - 1) as usize;
-                    let absorbed_at = l.absorbed_volume(Unit::W, body);
-                    if !self.absorb(m.albedo, absorbed_at, &mut w, rng, &mut t, roulette_weight) {
-                        return;
+                    match self.absorption {
+                        AbsorptionMode::Survival => {
+                            if rng.uniform() >= m.albedo {
+                                t.add(l.absorbed_volume(Unit::W, body), st, w);
+                                return;
+                            }
+                        }
+                        AbsorptionMode::Weight => {
+                            let absorbed = w * (1.0 - m.albedo);
+                            t.add(l.absorbed_volume(Unit::W, body), st, absorbed);
+                            w -= absorbed;
+                            if w < roulette_weight {
+                                let after = if rng.uniform() * roulette_weight < w {
+                                    roulette_weight
+                                } else {
+                                    0.0
+                                };
+                                t.add(l.roulette(Unit::W), st, w - after);
+                                w = after;
+                                if w == 0.0 {
+                                    return;
+                                }
+                            }
+                        }
                     }
                     dir = pol.scatter(&scene.media[mk].phase, lambda, dir, rng);
                     skip = Skip::NONE;
@@ -323,40 +329,7 @@ impl<'a> Forward<'a> {
                         }
                     }
                     for (o, ff) in self.far_fields.iter().enumerate() {
-                        let b = ff.bin(dir);
-                        // A pole cap is one direction: its flux is shared
-                        // equally by the ring's φ bins, so every C-plane
-                        // reads the cap's one intensity (IES γ = 0).
-                        let ring = ff.bins_of_direction(b);
-                        let w = w / ring.len() as f64;
-                        let stokes = pol.stokes().map(|st| {
-                            let mut st = *st;
-                            st.rotate_to(ff.e_theta(dir), dir);
-                            st
-                        });
-                        for b in ring {
-                            t.add(l.far_field(o, Unit::W, b), l.far_field_stride(o), w);
-                            match &stokes {
-                                Some(st) => {
-                                    for k in 0..3 {
-                                        t.v[l.far_field_stokes(o, k, b)] += w * st.s[k + 1];
-                                    }
-                                    for a in 0..ff.analysers.len() {
-                                        let pass = match ff.analyser_passed_axis(a, dir) {
-                                            Some(p) => st.analyser_pass(p, dir),
-                                            None => 1.0,
-                                        };
-                                        t.v[l.far_field_analyser(o, a, b)] += w * pass;
-                                    }
-                                }
-                                // Scalar tracing: the light is taken as unpolarized.
-                                None => {
-                                    for a in 0..ff.analysers.len() {
-                                        t.v[l.far_field_analyser(o, a, b)] += 0.5 * w;
-                                    }
-                                }
-                            }
-                        }
+                        ff.score(o, l, &mut t, dir, w, pol.stokes());
                     }
                 } else {
                     c.leaks += 1;
@@ -477,7 +450,8 @@ impl<'a> Forward<'a> {
         }
     }
 
-    /// Opaque reflection with reflectance ρ (see `absorb`). Returns false if the ray ended.
+    /// Opaque reflection with reflectance ρ: analog (survive with ρ) or by
+    /// weight (w × ρ, roulette below the threshold). Returns false if the ray ended.
     #[inline]
     fn reflect_or_absorb(
         &self,
@@ -488,40 +462,19 @@ impl<'a> Forward<'a> {
         body: usize,
         roulette_weight: f64,
     ) -> bool {
-        let absorbed_at = self.layout.absorbed_surface(Unit::W, body);
-        self.absorb(rho, absorbed_at, w, rng, t, roulette_weight)
-    }
-
-    /// An event that keeps the fraction `keep` of the flux (the albedo at a
-    /// collision, the reflectance at an opaque face), the rest scored at
-    /// `absorbed_at`: analog (the ray survives with probability `keep`), or by
-    /// weight (w × keep, then Russian roulette below `roulette_weight`,
-    /// survivors raised to it and the difference scored as roulette flux, so
-    /// the balance closes ray by ray). The one roulette of the forward pass.
-    /// Returns false if the ray ended.
-    #[inline]
-    fn absorb(
-        &self,
-        keep: f64,
-        absorbed_at: usize,
-        w: &mut f64,
-        rng: &mut Rng,
-        t: &mut Tally,
-        roulette_weight: f64,
-    ) -> bool {
         let l = self.layout;
         let st = l.stride();
         match self.absorption {
             AbsorptionMode::Survival => {
-                if rng.uniform() >= keep {
-                    t.add(absorbed_at, st, *w);
+                if rng.uniform() >= rho {
+                    t.add(l.absorbed_surface(Unit::W, body), st, *w);
                     return false;
                 }
                 true
             }
             AbsorptionMode::Weight => {
-                let absorbed = *w * (1.0 - keep);
-                t.add(absorbed_at, st, absorbed);
+                let absorbed = *w * (1.0 - rho);
+                t.add(l.absorbed_surface(Unit::W, body), st, absorbed);
                 *w -= absorbed;
                 if *w < roulette_weight {
                     let after = if rng.uniform() * roulette_weight < *w {
