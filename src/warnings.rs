@@ -109,10 +109,10 @@ pub fn run_warnings(device: &Device, r: &RunResult) -> Vec<String> {
     if emitted > 0.0 && truncated / emitted > LOST_FRACTION {
         let c = &r.counters;
         let mut causes = Vec::new();
-        let hit_cap = c.truncated_rays;
-        if hit_cap > 0 {
+        if c.truncated_rays > 0 {
             causes.push(format!(
-                "{hit_cap} rays reached simulation.max_events = {} (raise it; or light is trapped for good: a lossless mirror box, a clear guide with nothing to extract it)",
+                "{} rays reached simulation.max_events = {} (raise it; or light is trapped for good: a lossless mirror box, a clear guide with nothing to extract it)",
+                c.truncated_rays,
                 device.simulation.max_events
             ));
         }

@@ -684,25 +684,19 @@ fn budgets_and_counts_that_cannot_be_met_are_refused() {
 
 #[test]
 fn a_closed_pipe_ends_the_output_quietly() {
-    // The reader hangs up before the schema is written (as `| head` that has
-    // had its fill): the write meets a closed pipe.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_lightguide"))
+    // stdout is a pipe whose reader is gone before the program starts (as
+    // `| head` that has had its fill): every write meets a closed pipe.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_lightguide"))
         .arg("schema")
-        .stdout(std::process::Stdio::piped())
+        .stdout(writer)
         .stderr(std::process::Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(child.stdout.take());
-    let o = child.wait_with_output().unwrap();
     let e = stderr(&o);
-    assert!(!e.contains("panicked"), "{e}");
-    assert!(e.is_empty(), "{e}");
-    // 141 = 128 + SIGPIPE when the write failed (0 if it won the race).
-    assert!(
-        matches!(o.status.code(), Some(141) | Some(0)),
-        "{:?}",
-        o.status
-    );
+    assert!(e.is_empty(), "no panic, no message: {e}");
+    assert_eq!(o.status.code(), Some(141), "128 + SIGPIPE");
 }
 
 #[test]

@@ -73,11 +73,13 @@ impl Ctx {
                 let mut rows = Vec::new();
                 for (i, (&l, &v)) in t.lambda_nm.iter().zip(&t.per_mm).enumerate() {
                     self.positive(&format!("{path}.lambda_nm[{i}]"), l)?;
-                    if !(200.0..=3000.0).contains(&l) {
+                    if !WAVELENGTH_NM.contains(&l) {
                         return self.err(
                             format!("{path}.lambda_nm[{i}]"),
                             format!(
-                                "{l} nm lies outside 200..3000 nm, where the materials are defined"
+                                "{l} nm lies outside {}..{} nm, where the materials are defined",
+                                WAVELENGTH_NM.start(),
+                                WAVELENGTH_NM.end()
                             ),
                         );
                     }

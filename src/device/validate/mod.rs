@@ -44,6 +44,9 @@ const MAX_SOURCE_W: f64 = 1e9;
 const MAX_COEFFICIENT: f64 = 1e6;
 /// Largest query radius, mm (10 km).
 const MAX_RADIUS_MM: f64 = 1e7;
+/// Vacuum wavelengths (nm) a spectrum or a tabulated coefficient may use:
+/// where the materials' dispersion formulas and the CIE tables are defined.
+const WAVELENGTH_NM: std::ops::RangeInclusive<f64> = 200.0..=3000.0;
 
 /// Parse JSON into the raw structs; errors carry the JSON path and position.
 /// A UTF-8 byte-order mark is accepted (editors on Windows write one); a

@@ -32,7 +32,7 @@ impl Ctx {
         let summed: Vec<f64> = (0..phot.gamma_deg.len())
             .map(|j| rows.iter().map(|r| r.get(j).copied().unwrap_or(0.0)).sum())
             .collect();
-        self.angular_table(path, &phot.gamma_deg, &summed)?;
+        self.check_angular(path, &phot.gamma_deg, &summed)?;
         if rows.iter().any(|r| r.len() != phot.gamma_deg.len()) {
             return self.err(path, "every C-plane needs one value per γ angle");
         }
@@ -49,12 +49,9 @@ impl Ctx {
         }
     }
 
-    pub(super) fn angular_table(
-        &self,
-        path: &str,
-        theta_deg: &[f64],
-        value: &[f64],
-    ) -> R<AngularTable> {
+    /// The checks of a tabulated angular distribution: angles in [0, 180]
+    /// degrees, strictly increasing, values finite and ≥ 0.
+    fn check_angular(&self, path: &str, theta_deg: &[f64], value: &[f64]) -> R<()> {
         if theta_deg.len() < 2 || theta_deg.len() != value.len() {
             return self.err(path, "angles and values need the same length, at least 2");
         }
@@ -75,6 +72,19 @@ impl Ctx {
                 return self.err(path, format!("value {} must be ≥ 0, got {v}", i + 1));
             }
         }
+        if !value.iter().any(|&v| v > 0.0) {
+            return self.err(path, "the table has no positive values");
+        }
+        Ok(())
+    }
+
+    pub(super) fn angular_table(
+        &self,
+        path: &str,
+        theta_deg: &[f64],
+        value: &[f64],
+    ) -> R<AngularTable> {
+        self.check_angular(path, theta_deg, value)?;
         let th = theta_deg.iter().map(|t| t.to_radians()).collect();
         match AngularTable::new(th, value.to_vec()) {
             Some(t) => Ok(t),
@@ -115,10 +125,14 @@ impl Ctx {
             }
             RawSpectrum::Monochromatic { wavelength_nm } => {
                 let l = self.positive(&format!("{path}.wavelength_nm"), *wavelength_nm)?;
-                if !(200.0..=3000.0).contains(&l) {
+                if !WAVELENGTH_NM.contains(&l) {
                     return self.err(
                         format!("{path}.wavelength_nm"),
-                        format!("must lie in 200..3000 nm, got {l}"),
+                        format!(
+                            "must lie in {}..{} nm, got {l}",
+                            WAVELENGTH_NM.start(),
+                            WAVELENGTH_NM.end()
+                        ),
                     );
                 }
                 Ok(Spectrum::Monochromatic(l))
@@ -128,16 +142,15 @@ impl Ctx {
                 // The materials' dispersion formulas and the CIE tables hold
                 // within this range; outside it (a Sellmeier pole below
                 // ~150 nm, negative or nonsense wavelengths) nothing is defined.
-                if let Some(i) = rows
-                    .iter()
-                    .position(|&(l, _)| !(200.0..=3000.0).contains(&l))
-                {
+                if let Some(i) = rows.iter().position(|&(l, _)| !WAVELENGTH_NM.contains(&l)) {
                     return self.err(
                         format!("{path}.file"),
                         format!(
-                            "{file} line {}: wavelength {} nm outside 200..3000 nm, where the materials are defined",
+                            "{file} line {}: wavelength {} nm outside {}..{} nm, where the materials are defined",
                             i + 2,
-                            rows[i].0
+                            rows[i].0,
+                            WAVELENGTH_NM.start(),
+                            WAVELENGTH_NM.end()
                         ),
                     );
                 }
