@@ -315,7 +315,7 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
 
 /// Write the report and print the run's figures.
 fn finish(out: &Path, d: &Device, scene: &Scene, r: &RunResult) -> Result<(), Error> {
-    let files = crate::report::write_all(out, d, scene, r)?;
+    let written = crate::report::write_all(out, d, scene, r)?;
     let l = &r.layout;
     let em = r.stats.get(l.emitted(Unit::W));
     let em_lm = r.stats.get(l.emitted(Unit::Lm));
@@ -359,8 +359,8 @@ fn finish(out: &Path, d: &Device, scene: &Scene, r: &RunResult) -> Result<(), Er
         "flux balance residual: {:.2e} (relative)",
         l.balance_residual(r.stats.means(), Unit::W) / em.mean
     );
-    println!("wrote {} into {}", files.join(", "), out.display());
-    for w in crate::warnings::all(d, scene, r) {
+    println!("wrote {} into {}", written.files.join(", "), out.display());
+    for w in &written.warnings {
         eprintln!("warning: {w}");
     }
     Ok(())

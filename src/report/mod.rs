@@ -32,16 +32,24 @@ pub fn far_field_stem(base: &str, k: usize, name: &str) -> String {
     }
 }
 
+/// What `write_all` wrote: the file names, and the run's warnings (in
+/// summary.json; the caller prints them).
+pub struct Written {
+    pub files: Vec<String>,
+    pub warnings: Vec<String>,
+}
+
 /// Write every output of a run into `dir` (created if needed).
 pub fn write_all(
     dir: &Path,
     device: &Device,
     scene: &Scene,
     result: &RunResult,
-) -> Result<Vec<String>, Error> {
+) -> Result<Written, Error> {
     // Build everything in memory first: nothing touches the disk if a step fails.
     let mut outputs: Vec<(String, Vec<u8>)> = Vec::new();
-    let summary = summary::summary(device, scene, result);
+    let warnings = crate::warnings::all(device, scene, result);
+    let summary = summary::summary(device, scene, result, &warnings);
     let text = serde_json::to_string_pretty(&summary)
         .map_err(|e| Error::Output(format!("summary.json: {e}")))?;
     outputs.push(("summary.json".into(), (text + "\n").into_bytes()));
@@ -109,5 +117,8 @@ pub fn write_all(
         }
     }
     files::replace_run_outputs(dir, &outputs)?;
-    Ok(outputs.into_iter().map(|(n, _)| n).collect())
+    Ok(Written {
+        files: outputs.into_iter().map(|(n, _)| n).collect(),
+        warnings,
+    })
 }

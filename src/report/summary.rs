@@ -24,7 +24,7 @@ fn colour(r: &RunResult, w_index: usize, xy_index: usize) -> Value {
     })
 }
 
-pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
+pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String]) -> Value {
     let l = &r.layout;
     let s = &r.stats;
     let unit_name = |u: Unit| if u == Unit::W { "w" } else { "lm" };
@@ -129,7 +129,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult) -> Value {
         "threads": r.threads,
         "wall_s": r.wall_s,
         "stop_reason": r.stop_reason,
-        "warnings": crate::warnings::all(device, scene, r),
+        "warnings": warnings,
         // Rates over what this process traced (0 for a merge, the missing
         // batches for a resumed run).
         "rays_traced": r.traced.rays,
