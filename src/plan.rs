@@ -7,6 +7,7 @@ use serde::Serialize;
 use crate::device::{AbsorptionMode, Device, PolarizationMode};
 use crate::scene::Scene;
 use crate::spectral::LAMBDA_REF;
+use crate::tally::estimator::{Cone, EstimatorSet};
 use crate::tally::map::{MapGeom, View};
 
 #[derive(Clone, Debug, Serialize)]
@@ -203,7 +204,7 @@ impl Plan {
                         .map(|k| scene.media[k].at(LAMBDA_REF).sigma_t),
                     None => scene.media.iter().map(|m| m.at(LAMBDA_REF).sigma_t).reduce(f64::max),
                 };
-                let est = match (g.point, g.beam) {
+                let est = match (g.estimators.point, g.estimators.beam) {
                     (true, true) => "point–point and point–beam",
                     (true, false) => "point–point",
                     (false, true) => "point–beam",
@@ -219,7 +220,7 @@ impl Plan {
                     g.queries,
                     g.radius_mm,
                     sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.radius_mm)),
-                    match (g.cone, g.face_def()) {
+                    match (g.estimators.forward, g.face_def()) {
                         (Some(_), Some(d)) => format!(", forward-only within {}°", d.forward_cone_deg),
                         _ => String::new(),
                     }
@@ -347,10 +348,8 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 scene.media[k].at(LAMBDA_REF).sigma_t * def.radius_mm
             });
             let (point, beam) = estimators(def.estimator, medium.is_some(), sigma_t_r);
-            let cone = (def.forward_cone_deg > 0.0).then(|| {
-                let c = def.forward_cone_deg.to_radians().cos();
-                (c, 2.0 * std::f64::consts::PI * (1.0 - c))
-            });
+            let forward = (def.forward_cone_deg > 0.0)
+                .then(|| Cone::from_half_angle_deg(def.forward_cone_deg));
             let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
             MapGeom {
                 view: View::Face(def.clone()),
@@ -362,9 +361,11 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 surface_depth: def.surface_depth,
                 start_region: body.parent,
                 face: body.face_base + def.face.local as u32,
-                point,
-                beam,
-                cone,
+                estimators: EstimatorSet {
+                    point,
+                    beam,
+                    forward,
+                },
                 cell_area,
             }
         })
@@ -387,9 +388,11 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
             surface_depth: cam.surface_depth,
             start_region: scene.region_of_point(cam.position),
             face: u32::MAX,
-            point,
-            beam,
-            cone: None,
+            estimators: EstimatorSet {
+                point,
+                beam,
+                forward: None,
+            },
             cell_area: 0.0,
         });
     }

@@ -267,15 +267,15 @@ pub fn simulate_with(
     let (rays, seed, threads) = (setup.rays, setup.seed, setup.threads);
     let layout = &setup.layout;
     let maps = &setup.maps;
-    let mut fwd = Forward::new(
+    let fwd = Forward::new(
         scene,
         layout,
         &setup.far_fields,
+        maps,
         sim.max_events,
         sim.absorption,
         setup.plan.polarized(),
     );
-    fwd.maps = maps.clone();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -407,7 +407,7 @@ pub fn simulate_with(
                     if stopped() {
                         return None;
                     }
-                    let r = fwd.run_batch(seed, b as u64, rays_of(b));
+                    let r = crate::transport::trace_batch(&fwd, seed, b as u64, rays_of(b));
                     progress.batch_done(rays_of(b));
                     Some(r)
                 })

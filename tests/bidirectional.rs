@@ -6,11 +6,11 @@
 mod common;
 
 use common::*;
+use lightguide::tally::Estimator;
 use lightguide::tally::Unit;
-use lightguide::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT};
 
 /// Mean radiance (W unit) of some cells of map m and its SE (independent cells).
-fn cells_mean(run: &Run, m: usize, est: usize, cells: &[usize]) -> (f64, f64) {
+fn cells_mean(run: &Run, m: usize, est: Estimator, cells: &[usize]) -> (f64, f64) {
     let k = cells.len() as f64;
     let (mut v, mut e) = (0.0, 0.0);
     for &c in cells {
@@ -81,9 +81,9 @@ fn single_scattering_from_a_thin_isotropic_slab_matches_the_closed_form() {
         let exact =
             e_irr / (4.0 * std::f64::consts::PI) * ss * (1.0 - (-2.0 * st * d).exp()) / (2.0 * st);
         let est = if estimator == "point" {
-            EST_POINT
+            Estimator::Point
         } else {
-            EST_BEAM
+            Estimator::Beam
         };
         // The four central cells (10 mm, well inside the 30 mm beam), averaged.
         let (m, se) = cells_mean(&run, 0, est, &[44, 45, 54, 55]);
@@ -142,7 +142,7 @@ fn rayleigh_like_medium_colour_matches_the_forward_only_estimate() {
     // Per-batch chromaticity of each estimator's single cell, from the batch
     // means of X, Y, Z (ratio of means; SE by the delta method from the
     // batch spreads, conservatively ignoring correlations).
-    let xy = |e: usize| {
+    let xy = |e: Estimator| {
         let get = |u: Unit| run.result.stats.get(l.map(0, e, u, 0));
         let (x, y, z) = (get(Unit::X), get(Unit::Lm), get(Unit::Z));
         let s = x.mean + y.mean + z.mean;
@@ -151,8 +151,8 @@ fn rayleigh_like_medium_colour_matches_the_forward_only_estimate() {
             .hypot(cx * (x.std_err.powi(2) + y.std_err.powi(2) + z.std_err.powi(2)).sqrt() / s);
         (cx, y.mean / s, se)
     };
-    let (px, py, pse) = xy(EST_POINT);
-    let (fx, fy, fse) = xy(EST_FORWARD);
+    let (px, py, pse) = xy(Estimator::Point);
+    let (fx, fy, fse) = xy(Estimator::Forward);
     let source =
         lightguide::spectral::colour::chromaticity(run.device.sources[0].spectrum.xyz_per_w())
             .unwrap();
@@ -201,13 +201,13 @@ fn a_distant_camera_sees_the_luminance_the_face_map_measures() {
     let (map, map_se) = cells_mean(
         &run,
         0,
-        EST_POINT,
+        Estimator::Point,
         &[5 * 20 + 9, 5 * 20 + 10, 6 * 20 + 9, 6 * 20 + 10],
     );
     let (cam, cam_se) = cells_mean(
         &run,
         1,
-        EST_POINT,
+        Estimator::Point,
         &[4 * 10 + 4, 4 * 10 + 5, 5 * 10 + 4, 5 * 10 + 5],
     );
     eprintln!("map {map:.4e} ± {map_se:.1e}, camera {cam:.4e} ± {cam_se:.1e}");
@@ -238,7 +238,7 @@ fn a_lambertian_plate_under_a_collimated_beam_has_luminance_rho_e_over_pi() {
         let run = run_json(&json, 0);
         let e_irr = 1.0 / (std::f64::consts::PI * radius * radius);
         let exact = rho * e_irr / std::f64::consts::PI;
-        let (m, se) = cells_mean(&run, 0, EST_POINT, &[44, 45, 54, 55]);
+        let (m, se) = cells_mean(&run, 0, Estimator::Point, &[44, 45, 54, 55]);
         eprintln!("view {view}: {m:.5e} ± {se:.1e} vs ρE/π = {exact:.5e}");
         assert!(
             (m - exact).abs() <= 4.0 * se + 1e-3 * exact,

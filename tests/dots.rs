@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
+use lightguide::tally::Estimator;
 use lightguide::tally::Unit;
-use lightguide::tally::map::{EST_FORWARD, EST_POINT};
 
 fn plate(finish: &str, beam_x: f64, radius: f64, observers: &str) -> String {
     // 10 × 10 × 2 mm slab of n = 1 (no Fresnel reflection): a beam from
@@ -96,8 +96,8 @@ fn the_surface_estimator_sees_the_dots_radiance() {
     let l = &run.result.layout;
     for cell in 0..4 {
         for (name, e) in [
-            ("surface estimator", EST_POINT),
-            ("forward-only", EST_FORWARD),
+            ("surface estimator", Estimator::Point),
+            ("forward-only", Estimator::Forward),
         ] {
             let x = run.result.stats.get(l.map(0, e, Unit::W, cell));
             assert!(

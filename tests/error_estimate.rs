@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
+use lightguide::tally::Estimator;
 use lightguide::tally::Unit;
-use lightguide::tally::map::EST_POINT;
 
 #[test]
 fn predicted_standard_errors_match_the_spread_of_independent_runs() {
@@ -33,7 +33,7 @@ fn predicted_standard_errors_match_the_spread_of_independent_runs() {
         let e = run.result.stats.get(l.efficiency(Unit::W));
         eff.push(e.mean);
         eff_se.push(e.std_err);
-        let c = run.result.stats.get(l.map(0, EST_POINT, Unit::W, 0));
+        let c = run.result.stats.get(l.map(0, Estimator::Point, Unit::W, 0));
         cell.push(c.mean);
         cell_se.push(c.std_err);
     }

@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
+use lightguide::tally::Estimator;
 use lightguide::tally::Unit;
-use lightguide::tally::map::EST_BEAM;
 
 #[test]
 fn transmission_follows_the_column_of_the_profile() {
@@ -62,7 +62,8 @@ fn estimators_agree_on_a_graded_guide() {
     // The graded guide is brighter far from the LED than a uniform one would be:
     // the last column of cells (m = 6) outshines the first (m = 0.3).
     let row = |i: usize| {
-        s.get(l.map(0, EST_BEAM, Unit::W, i)).mean + s.get(l.map(0, EST_BEAM, Unit::W, 4 + i)).mean
+        s.get(l.map(0, Estimator::Beam, Unit::W, i)).mean
+            + s.get(l.map(0, Estimator::Beam, Unit::W, 4 + i)).mean
     };
     assert!(row(3) > row(0), "{} vs {}", row(3), row(0));
 }

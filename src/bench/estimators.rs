@@ -18,13 +18,13 @@ use crate::device::Device;
 use crate::plan::map_geometry;
 use crate::run::RunResult;
 use crate::scene::Scene;
+use crate::tally::Estimator;
 use crate::tally::Unit;
-use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT};
 
-pub const ESTIMATORS: [(&str, usize); 3] = [
-    ("point", EST_POINT),
-    ("beam", EST_BEAM),
-    ("forward", EST_FORWARD),
+pub const ESTIMATORS: [(&str, Estimator); 3] = [
+    ("point", Estimator::Point),
+    ("beam", Estimator::Beam),
+    ("forward", Estimator::Forward),
 ];
 
 pub const SIGMA_A: f64 = 0.001;
@@ -99,7 +99,7 @@ pub fn slab_json(
 }
 
 /// Map mean and SE per cell (W/(mm² sr)) of one estimator.
-pub fn map_of(r: &RunResult, est: usize) -> (Vec<f64>, Vec<f64>) {
+pub fn map_of(r: &RunResult, est: Estimator) -> (Vec<f64>, Vec<f64>) {
     let g = &r.maps[0];
     let n = g.cells[0] * g.cells[1];
     let mut m = Vec::with_capacity(n);
@@ -156,7 +156,7 @@ fn auto_pick(sigma_s: f64, p: &Params) -> Result<&'static str, Error> {
     let device = Device::from_json(&json, "bench device", std::path::Path::new("."))?;
     let scene = Scene::build(&device, "bench device")?;
     let g = &map_geometry(&device, &scene)[0];
-    Ok(match (g.point, g.beam) {
+    Ok(match (g.estimators.point, g.estimators.beam) {
         (true, true) => "both",
         (false, true) => "beam",
         _ => "point",

@@ -115,7 +115,7 @@ pub fn summary(r: &RunResult) -> Vec<Value> {
             let n = img.luminance.len() as f64;
             let mean = img.luminance.iter().sum::<f64>() / n;
             let rel = img.luminance.iter().zip(&img.luminance_se).filter(|(l, _)| **l > 0.0).map(|(l, s)| s / l).sum::<f64>() / n;
-            let estimators: Vec<&str> = [(g.point, "point"), (g.beam, "beam")].iter().filter(|e| e.0).map(|e| e.1).collect();
+            let estimators: Vec<&str> = g.estimators.running().map(|e| e.name()).collect();
             Some(json!({
                 "name": g.name,
                 "image": format!("camera-{}.png", g.name),

@@ -8,24 +8,15 @@ use serde_json::{Value, json};
 use super::plot::{encode_png, ensure_font};
 use crate::Error;
 use crate::run::{RunResult, primary_estimator};
+use crate::tally::Estimator;
 use crate::tally::Unit;
-use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
+use crate::tally::map::MapGeom;
 
 /// W/(mm² sr) → W/(m² sr); lm/(mm² sr) → cd/m².
 const PER_MM2_TO_PER_M2: f64 = 1e6;
 
-fn estimators(g: &MapGeom) -> Vec<(usize, &'static str)> {
-    let mut v = Vec::new();
-    if g.point {
-        v.push((EST_POINT, "point"));
-    }
-    if g.beam {
-        v.push((EST_BEAM, "beam"));
-    }
-    if g.cone.is_some() {
-        v.push((EST_FORWARD, "forward"));
-    }
-    v
+fn estimators(g: &MapGeom) -> Vec<(Estimator, &'static str)> {
+    g.estimators.running().map(|e| (e, e.name())).collect()
 }
 
 /// Cell centre in world mm.
@@ -192,7 +183,7 @@ pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Value {
     };
     let est = |k: usize| json!({ "mean": full[k], "std_err": se(k) });
     json!({
-        "estimator": match primary_estimator(g) { EST_BEAM => "beam", EST_POINT => "point", _ => "forward" },
+        "estimator": primary_estimator(g).name(),
         "mean_luminance_cd_m2": est(4),
         "min_over_max": est(0),
         "min_over_avg": est(1),
@@ -444,7 +435,7 @@ pub fn summary(r: &RunResult) -> Vec<Value> {
         .filter(|(_, g)| g.face_def().is_some())
         .map(|(m, g)| {
             let cells = g.cells[0] * g.cells[1];
-            let mean_of = |est: usize| -> Value {
+            let mean_of = |est: Estimator| -> Value {
                 // The map average and its SE (cells share batches: average per batch first).
                 let means: Vec<f64> = (0..cells).map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean).collect();
                 json!(means.iter().sum::<f64>() / cells as f64 * PER_MM2_TO_PER_M2)

@@ -3,6 +3,8 @@
 //! the CIE 1931 tristimulus X and Z on the same scale (Km·x̄(λ), Km·z̄(λ); Y is
 //! the lm score), so colour comes out of any tally.
 
+use super::estimator::Estimator;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Unit {
     W = 0,
@@ -68,7 +70,7 @@ impl Layout {
         let mut map_base = Vec::new();
         for &c in &maps {
             map_base.push(len);
-            len += 3 * UNITS * c;
+            len += Estimator::ALL.len() * UNITS * c;
         }
         Layout {
             n_faces,
@@ -157,8 +159,8 @@ impl Layout {
     /// 1 point–beam, 2 forward-only), W/(mm² sr) in unit W (lm/(mm² sr) in Lm);
     /// the units of one cell lie `map_cells[m]` apart.
     #[inline]
-    pub fn map(&self, m: usize, estimator: usize, u: Unit, cell: usize) -> usize {
-        self.map_base[m] + (estimator * UNITS + u as usize) * self.map_cells[m] + cell
+    pub fn map(&self, m: usize, estimator: Estimator, u: Unit, cell: usize) -> usize {
+        self.map_base[m] + (estimator.slot() * UNITS + u as usize) * self.map_cells[m] + cell
     }
 
     /// Stokes component k (0: Q, 1: U, 2: V) of a far-field bin, in W.

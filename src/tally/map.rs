@@ -3,6 +3,7 @@
 //! the estimator blocks of its tally (tally/layout.rs `map`).
 
 use crate::device::{CameraDef, LuminanceMapDef};
+use crate::tally::estimator::{Estimator, EstimatorSet};
 
 /// A luminance map or camera as the passes see it, estimators resolved (by
 /// the plan, `plan::map_geometry`).
@@ -23,10 +24,9 @@ pub struct MapGeom {
     pub start_region: u32,
     /// Global id of the map's face (u32::MAX for a camera).
     pub face: u32,
-    pub point: bool,
-    pub beam: bool,
-    /// cos of the forward-only cone half-angle (None: off) and its solid angle.
-    pub cone: Option<(f64, f64)>,
+    /// The estimators it runs (the plan's rule).
+    pub estimators: EstimatorSet,
+    /// Area of one cell, mm² (0 for a camera).
     pub cell_area: f64,
 }
 
@@ -58,19 +58,7 @@ impl MapGeom {
     }
 }
 
-/// Estimator block indices in the layout (tally/layout.rs `map`).
-pub const EST_POINT: usize = 0;
-pub const EST_BEAM: usize = 1;
-pub const EST_FORWARD: usize = 2;
-
-/// The estimator whose map the uniformity figures use: point–beam when it
-/// runs, else point–point, else the forward-only estimate.
-pub fn primary_estimator(g: &MapGeom) -> usize {
-    if g.beam {
-        EST_BEAM
-    } else if g.point {
-        EST_POINT
-    } else {
-        EST_FORWARD
-    }
+/// The estimator whose map the uniformity figures use (`EstimatorSet::primary`).
+pub fn primary_estimator(g: &MapGeom) -> Estimator {
+    g.estimators.primary()
 }

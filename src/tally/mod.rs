@@ -3,13 +3,16 @@
 //! vector of scores laid out by `Layout`, so merging and statistics are one
 //! loop and batches merge in index order (bit-reproducible).
 
+pub mod estimator;
 pub mod far_field;
 pub mod layout;
 pub mod map;
 pub mod ray;
+pub mod scorers;
 pub mod stats;
 pub mod visibility;
 
+pub use estimator::{Estimator, EstimatorSet};
 pub use far_field::FarFieldBins;
 pub use layout::{Layout, Unit};
 pub use stats::{BatchStats, Estimate};

@@ -25,10 +25,12 @@ use crate::device::{CameraDef, LuminanceMapDef};
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
-use crate::scene::{AMBIENT, BodyShape, Hit, Scene, Skip};
+use crate::scene::{AMBIENT, Hit, Scene, Skip};
 use crate::tally::map::{MapGeom, View};
-use crate::tally::visibility::{BETA_NODES, QueryPoint, SurfaceQuery, beta_lambda};
+use crate::tally::visibility::{BETA_NODES, QueryPoint, SurfaceQuery, VisibilityMap, beta_lambda};
+use crate::transport::flight;
 use crate::transport::kernel::{query_volume, surface_kernel_area};
+use crate::transport::surface::Site;
 
 /// The wavelength at which backward branch choices and forced-collision
 /// densities are made (spectral::LAMBDA_REF, the peak of V(λ)).
@@ -79,6 +81,30 @@ fn interface(
     } else {
         (refract(path.d, n_facing, na0 / nb0, cos_i, f0.cos_t), true)
     }
+}
+
+/// This batch's query points of every map and camera, each from its own
+/// stream (seed, 1 + map, batch) with the batch's kernel radius; an observer
+/// without a bidirectional estimator gets an empty map.
+pub fn visibility_maps(
+    scene: &Scene,
+    maps: &[MapGeom],
+    seed: u64,
+    batch: u64,
+) -> Vec<VisibilityMap> {
+    maps.iter()
+        .enumerate()
+        .map(|(m, g)| {
+            if !g.estimators.needs_queries() {
+                return VisibilityMap::new(Vec::new(), Vec::new(), g.radius_mm);
+            }
+            let mut r = Rng::stream(seed, 1 + m as u64, batch);
+            let mut gb = g.clone();
+            gb.radius_mm = g.radius_at(batch);
+            let (volume, surface) = trace_queries(scene, &gb, &mut r);
+            VisibilityMap::new(volume, surface, gb.radius_mm)
+        })
+        .collect()
 }
 
 /// Query points of one luminance map or camera for one batch.
@@ -195,33 +221,18 @@ fn follow(
             let m = &scene.media[k];
             let s = h.t;
             let s0 = m.at(LAMBDA_REF).sigma_t;
-            // A concentration profile: work in the column M = ∫ m dt (the
-            // optical depth is σ_t M); without one, M = t.
-            let column = m
-                .profile
-                .as_ref()
-                .map_or(s, |p| p.column(path.pos, path.d, s));
-            if s0 > 0.0 && column > 0.0 {
-                // Forced collision within [0, s): M from the truncated
-                // exponential at 555 nm, then t from M.
-                let norm = -(-s0 * column).exp_m1();
-                let mc = -(1.0 - rng.uniform() * norm).ln() / s0;
-                let q_t = s0 * (-s0 * mc).exp() / norm;
-                // The distance to the collision: t(M), the segment end at most.
-                let t = match &m.profile {
-                    None => mc,
-                    Some(p) => p
-                        .invert(path.pos, path.d, mc, s)
-                        .unwrap_or(s * (1.0 - 1e-12)),
-                };
-                let pos = path.pos + t * path.d;
+            let profile = m.profile.as_ref();
+            let column = flight::column(profile, path.pos, path.d, s);
+            if let Some(f) = flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
+            {
+                let pos = path.pos + f.t * path.d;
                 // Weights in the column: the profile's m(x) cancels between
                 // σ_s m(x) and the density q(M) m(x) of t.
                 let mut beta = [0.0; BETA_NODES];
                 for (kk, b) in beta.iter_mut().enumerate() {
                     let at = m.at(beta_lambda(kk));
                     let sigma_s = at.sigma_t * at.albedo;
-                    *b = path.beta[kk] * sigma_s * (-at.sigma_t * mc).exp() / q_t;
+                    *b = path.beta[kk] * sigma_s * (-at.sigma_t * f.column).exp() / f.pdf;
                 }
                 let volume = query_volume(scene, path.region, pos, g.radius_mm);
                 out.volume.push(QueryPoint {
@@ -240,24 +251,14 @@ fn follow(
         }
         let Some(h) = hit else { return };
         path.pos += h.t * path.d;
-        let body = &scene.bodies[h.body as usize];
-        let face = body.face_base + h.local_face;
-        let n_facing = if path.d.dot(h.normal) < 0.0 {
-            h.normal
-        } else {
-            -h.normal
-        };
-        let is_mesh = matches!(body.shape, BodyShape::Mesh(_));
-        let mut inside_after = h.exiting;
+        let site = Site::at(scene, h, path.d);
+        let (body, face, n_facing) = (site.body, site.face, site.n_facing);
+        let mut inside_after = site.inside_if_reflected();
         // Printed dots: a dot with the local coverage (then a diffuse surface;
         // the forward pass scores every arrival there), else the bare face.
-        let mut finish = scene.faces[face as usize].finish;
-        if let Finish::Dots {
-            reflectance,
-            pattern,
-        } = finish
-        {
-            let c = scene.patterns[pattern as usize].at(path.pos);
+        let mut finish = site.finish;
+        if let Some(dots) = site.dots(scene, path.pos) {
+            let (c, reflectance) = (dots.coverage, dots.reflectance);
             if surface_bounces >= g.surface_depth {
                 // Split rather than choose: a surface query for the dots with
                 // weight c, and the path on through the bare face with 1 − c
@@ -279,7 +280,7 @@ fn follow(
         }
         match finish {
             Finish::Fresnel => {
-                let other = if h.exiting { body.parent } else { body.region };
+                let other = site.other;
                 let (d, refracted) = interface(path, scene, path.region, other, n_facing, rng);
                 path.d = d;
                 if refracted {
@@ -316,7 +317,7 @@ fn follow(
                 unreachable!("dots are resolved to a dot or the bare face above")
             }
         }
-        path.skip = Skip::after(&h, is_mesh, inside_after);
+        path.skip = site.skip(inside_after);
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {
             return;
         }

@@ -1,5 +1,6 @@
 //! The forward pass: rays from the sources through bodies and media to
-//! escape, absorption or truncation, scored into a batch's flat tally.
+//! escape, absorption or truncation. The balance terms are tallied here; the
+//! observers' deposits are the scorers' (tally/scorers), called with path events.
 //!
 //! Per ray: one wavelength (stratified over the batch jointly with the source
 //! choice), a flux weight in W, a region. Free flight in media (docs/method.md §3),
@@ -11,16 +12,19 @@
 
 use glam::DVec3;
 
+use super::flight::free_path;
 use super::polarization::{PolState, Scalar};
+use super::surface::Site;
 use crate::device::AbsorptionMode;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::polarization::Stokes;
 use crate::sampling::Rng;
-use crate::scene::{AMBIENT, BodyShape, Scene, Skip};
+use crate::scene::{AMBIENT, RegionAt, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
-use crate::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT, MapGeom};
+use crate::tally::map::MapGeom;
 use crate::tally::ray::RayTally as Tally;
+use crate::tally::scorers::{Arrival, Collision, Escape, Scorers, Segment};
 use crate::tally::visibility::VisibilityMap;
 use crate::tally::{FarFieldBins, Layout, Unit};
 
@@ -55,14 +59,36 @@ pub struct Forward<'a> {
     pub scene: &'a Scene,
     pub layout: &'a Layout,
     pub far_fields: &'a [FarFieldBins],
+    /// Luminance maps and cameras (bidirectional estimators, docs/method.md §3).
+    pub maps: &'a [MapGeom],
     pub max_events: u32,
     pub absorption: AbsorptionMode,
     /// Trace Stokes vectors (the plan's decision).
     pub polarized: bool,
     /// Cumulative power fraction of each source (last = 1).
     source_cdf: Vec<f64>,
-    /// Luminance maps (bidirectional estimators, docs/method.md §3).
-    pub maps: Vec<MapGeom>,
+}
+
+/// A forward ray's state between events.
+struct Ray<P> {
+    pos: DVec3,
+    dir: DVec3,
+    pol: P,
+    lambda: f64,
+    /// Flux carried, W.
+    w: f64,
+    region: u32,
+    here: RegionAt,
+    skip: Skip,
+    /// The face of the last surface event (an escape's face).
+    last_face: Option<u32>,
+}
+
+/// Whether a ray goes on after an event.
+#[derive(PartialEq)]
+enum Next {
+    Continue,
+    End,
 }
 
 impl<'a> Forward<'a> {
@@ -70,6 +96,7 @@ impl<'a> Forward<'a> {
         scene: &'a Scene,
         layout: &'a Layout,
         far_fields: &'a [FarFieldBins],
+        maps: &'a [MapGeom],
         max_events: u32,
         absorption: AbsorptionMode,
         polarized: bool,
@@ -93,20 +120,27 @@ impl<'a> Forward<'a> {
             scene,
             layout,
             far_fields,
+            maps,
             max_events,
             absorption,
             polarized,
             source_cdf,
-            maps: Vec::new(),
         }
     }
 
-    /// Trace one batch of `n_rays` from its own stream (seed, batch).
-    pub fn run_batch(&self, seed: u64, batch: u64, n_rays: u64) -> (Vec<f64>, Counters) {
+    /// Trace one batch of `n_rays` from its own stream (seed, 0, batch),
+    /// scoring the maps' deposits against this batch's query points `vis`.
+    pub fn run_batch(
+        &self,
+        seed: u64,
+        batch: u64,
+        n_rays: u64,
+        vis: &[VisibilityMap],
+    ) -> (Vec<f64>, Counters) {
         if self.polarized {
-            self.run_batch_with::<Stokes>(seed, batch, n_rays)
+            self.run_batch_with::<Stokes>(seed, batch, n_rays, vis)
         } else {
-            self.run_batch_with::<Scalar>(seed, batch, n_rays)
+            self.run_batch_with::<Scalar>(seed, batch, n_rays, vis)
         }
     }
 
@@ -115,27 +149,11 @@ impl<'a> Forward<'a> {
         seed: u64,
         batch: u64,
         n_rays: u64,
+        vis: &[VisibilityMap],
     ) -> (Vec<f64>, Counters) {
         let mut v = vec![0.0; self.layout.len()];
         let mut c = Counters::default();
-        let t_backward = std::time::Instant::now();
-        // Backward pass first: each batch its own query points (stream 1 + map).
-        let vis: Vec<VisibilityMap> = self
-            .maps
-            .iter()
-            .enumerate()
-            .map(|(m, g)| {
-                if !g.point && !g.beam {
-                    return VisibilityMap::new(Vec::new(), Vec::new(), g.radius_mm);
-                }
-                let mut r = Rng::stream(seed, 1 + m as u64, batch);
-                let mut gb = g.clone();
-                gb.radius_mm = g.radius_at(batch);
-                let (volume, surface) = super::backward::trace_queries(self.scene, &gb, &mut r);
-                VisibilityMap::new(volume, surface, gb.radius_mm)
-            })
-            .collect();
-        c.backward_ns = t_backward.elapsed().as_nanos() as u64;
+        let scorers = Scorers::new(self.layout, self.maps, vis, self.far_fields);
         let mut rng = Rng::stream(seed, 0, batch);
         let w0 = self.scene.total_power_w / n_rays as f64;
         for i in 0..n_rays {
@@ -153,329 +171,259 @@ impl<'a> Forward<'a> {
             let lambda = src.source.spectrum.sample(u_lambda);
             let e = src.source.sample(u_s, &mut rng);
             let region = src.regions[e.copy];
-            let pol = P::new(e.dir, src.source.stokes, src.source.reference_axis());
-            self.trace(
-                e.origin, e.dir, pol, lambda, w0, region, &mut rng, &mut v, &mut c, &vis,
-            );
+            let ray = Ray {
+                pos: e.origin,
+                dir: e.dir,
+                pol: P::new(e.dir, src.source.stokes, src.source.reference_axis()),
+                lambda,
+                w: w0,
+                region,
+                here: self.scene.region_at(region, lambda),
+                skip: Skip::NONE,
+                last_face: None,
+            };
+            self.trace(ray, &mut rng, &mut v, &mut c, &scorers);
         }
         c.rays = n_rays;
         (v, c)
     }
 
-    #[allow(clippy::too_many_arguments)]
     #[inline]
     fn trace<P: PolState>(
         &self,
-        mut pos: DVec3,
-        mut dir: DVec3,
-        mut pol: P,
-        lambda: f64,
-        w0: f64,
-        mut region: u32,
+        mut ray: Ray<P>,
         rng: &mut Rng,
         v: &mut [f64],
         c: &mut Counters,
-        vis: &[VisibilityMap],
+        sc: &Scorers,
     ) {
         let l = self.layout;
         let scene = self.scene;
-        let c3 = xyz_bar(lambda);
+        let c3 = xyz_bar(ray.lambda);
         let mut t = Tally {
             v,
             k: [
                 1.0,
-                KM_LM_PER_W * photopic_v(lambda),
+                KM_LM_PER_W * photopic_v(ray.lambda),
                 KM_LM_PER_W * c3[0],
                 KM_LM_PER_W * c3[2],
             ],
         };
         let st = l.stride();
-        let mut w = w0;
-        t.add(l.emitted(Unit::W), st, w);
-        let mut here = scene.region_at(region, lambda);
-        let mut skip = Skip::NONE;
-        let mut last_face: Option<u32> = None;
+        t.add(l.emitted(Unit::W), st, ray.w);
+        let roulette_weight = ray.w * ROULETTE_FRACTION;
         let mut events = 0u32;
-        let roulette_weight = w0 * ROULETTE_FRACTION;
         loop {
             if events >= self.max_events {
-                t.add(l.truncated(Unit::W), st, w);
+                t.add(l.truncated(Unit::W), st, ray.w);
                 c.truncated_rays += 1;
                 return;
             }
-            let hit = scene.intersect(region, pos, dir, skip);
+            let hit = scene.intersect(ray.region, ray.pos, ray.dir, ray.skip);
             c.segments += 1;
             // Free flight in a medium (docs/method.md §3).
-            if let Some((mk, m)) = here.medium {
-                let profile = scene.media[mk].profile.as_ref();
-                let t_free = match profile {
-                    None => m.sample_free_path(rng),
-                    // A concentration profile: the sampled path is a column
-                    // M = ∫ m dt (optical depth σ_t M), inverted to a distance.
-                    Some(p) => {
-                        let mc = m.sample_free_path(rng);
-                        let t_max = hit.map_or(f64::INFINITY, |h| h.t);
-                        if mc.is_finite() {
-                            p.invert(pos, dir, mc, t_max).unwrap_or(f64::INFINITY)
-                        } else {
-                            f64::INFINITY
-                        }
-                    }
-                };
-                let collides = hit.is_none_or(|h| t_free < h.t);
-                // Point–beam deposits along the travelled part of the segment (eq. 4).
-                if !self.maps.is_empty() {
+            if let Some((mk, m)) = ray.here.medium {
+                let medium = &scene.media[mk];
+                let t_hit = hit.map_or(f64::INFINITY, |h| h.t);
+                let t_free = free_path(&m, medium.profile.as_ref(), ray.pos, ray.dir, t_hit, rng);
+                let collides = t_free < t_hit;
+                let phase = |wo| ray.pol.phase_weight(&medium.phase, ray.lambda, ray.dir, wo);
+                if sc.scores_segments() {
                     let len = if collides {
                         t_free
                     } else {
                         hit.map_or(0.0, |h| h.t)
                     };
-                    let phase = &scene.media[mk].phase;
-                    for (mi, g) in self.maps.iter().enumerate() {
-                        if g.beam {
-                            let cells = l.map_cells[mi];
-                            vis[mi].for_segment(pos, dir, len, region, |q, geo| {
-                                let c = q.beta_at(lambda)
-                                    * pol.phase_weight(phase, lambda, dir, q.wo)
-                                    * w
-                                    * geo;
-                                t.add(l.map(mi, EST_BEAM, Unit::W, q.cell as usize), cells, c);
-                            });
-                        }
-                    }
+                    let seg = Segment {
+                        pos: ray.pos,
+                        dir: ray.dir,
+                        len,
+                        region: ray.region,
+                        lambda: ray.lambda,
+                        w: ray.w,
+                    };
+                    sc.segment(&mut t, &seg, phase);
                 }
                 if collides {
-                    pos += t_free * dir;
+                    ray.pos += t_free * ray.dir;
                     events += 1;
-                    // Point–point deposits at the collision, before absorb/scatter (eq. 3),
-                    // with σ_t where the collision is.
-                    let sigma_t_here = m.sigma_t * profile.map_or(1.0, |p| p.mult(pos));
-                    if !self.maps.is_empty() {
-                        let phase = &scene.media[mk].phase;
-                        for (mi, g) in self.maps.iter().enumerate() {
-                            if g.point {
-                                let cells = l.map_cells[mi];
-                                vis[mi].for_point(pos, region, |q, geo| {
-                                    let c = q.beta_at(lambda)
-                                        * pol.phase_weight(phase, lambda, dir, q.wo)
-                                        * w
-                                        * geo
-                                        / sigma_t_here;
-                                    t.add(l.map(mi, EST_POINT, Unit::W, q.cell as usize), cells, c);
-                                });
-                            }
-                        }
+                    if sc.scores_collisions() {
+                        // Deposits before absorb/scatter, σ_t where the collision is.
+                        let col = Collision {
+                            pos: ray.pos,
+                            dir: ray.dir,
+                            region: ray.region,
+                            lambda: ray.lambda,
+                            w: ray.w,
+                            sigma_t: m.sigma_t
+                                * medium.profile.as_ref().map_or(1.0, |p| p.mult(ray.pos)),
+                        };
+                        sc.collision(&mut t, &col, phase);
                     }
-                    let body = (region - 1) as usize;
-                    match self.absorption {
-                        AbsorptionMode::Survival => {
-                            if rng.uniform() >= m.albedo {
-                                t.add(l.absorbed_volume(Unit::W, body), st, w);
-                                return;
-                            }
-                        }
-                        AbsorptionMode::Weight => {
-                            let absorbed = w * (1.0 - m.albedo);
-                            t.add(l.absorbed_volume(Unit::W, body), st, absorbed);
-                            w -= absorbed;
-                            if w < roulette_weight {
-                                let after = if rng.uniform() * roulette_weight < w {
-                                    roulette_weight
-                                } else {
-                                    0.0
-                                };
-                                t.add(l.roulette(Unit::W), st, w - after);
-                                w = after;
-                                if w == 0.0 {
-                                    return;
-                                }
-                            }
-                        }
+                    let absorbed = l.absorbed_volume(Unit::W, (ray.region - 1) as usize);
+                    if !self.absorb(m.albedo, absorbed, &mut ray.w, rng, &mut t, roulette_weight) {
+                        return;
                     }
-                    dir = pol.scatter(&scene.media[mk].phase, lambda, dir, rng);
-                    skip = Skip::NONE;
+                    ray.dir = ray.pol.scatter(&medium.phase, ray.lambda, ray.dir, rng);
+                    ray.skip = Skip::NONE;
                     continue;
                 }
             }
             let Some(h) = hit else {
-                if region == AMBIENT {
-                    let iw = match last_face {
-                        Some(f) => l.escaped(Unit::W, f as usize),
-                        None => l.lost(Unit::W),
-                    };
-                    t.add(iw, st, w);
-                    // Forward-only luminance: escapes through a map's face within its cone.
-                    for (mi, g) in self.maps.iter().enumerate() {
-                        if let (Some((cos_cone, omega)), Some(f), Some(def)) =
-                            (g.cone, last_face, g.face_def())
-                        {
-                            if f == g.face && dir.dot(def.view) >= cos_cone {
-                                let rel = pos - def.origin;
-                                let a = rel.dot(def.u) / def.u.length_squared();
-                                let b = rel.dot(def.v) / def.v.length_squared();
-                                let [nu, nv] = g.cells;
-                                let (i, j) = ((a * nu as f64).floor(), (b * nv as f64).floor());
-                                if i >= 0.0 && j >= 0.0 && (i as usize) < nu && (j as usize) < nv {
-                                    let cell = j as usize * nu + i as usize;
-                                    // L = dΦ / (dA cosθ dω).
-                                    let c = w / (dir.dot(def.normal) * g.cell_area * omega);
-                                    t.add(
-                                        l.map(mi, EST_FORWARD, Unit::W, cell),
-                                        l.map_cells[mi],
-                                        c,
-                                    );
-                                }
-                            }
-                        }
-                    }
-                    for (o, ff) in self.far_fields.iter().enumerate() {
-                        ff.score(o, l, &mut t, dir, w, pol.stokes());
-                    }
-                } else {
-                    c.leaks += 1;
-                    t.add(l.truncated(Unit::W), st, w);
-                }
+                self.escape(&ray, &mut t, c, sc);
                 return;
             };
-            // Surface interaction.
             events += 1;
-            pos += h.t * dir;
-            let body = &scene.bodies[h.body as usize];
-            let face = body.face_base + h.local_face;
-            last_face = Some(face);
-            let cos_d = dir.dot(h.normal);
-            let n_facing = if cos_d < 0.0 { h.normal } else { -h.normal };
-            let cos_i = cos_d.abs();
-            let is_mesh = matches!(body.shape, BodyShape::Mesh(_));
-            // After the interaction the ray is inside the body or outside it.
-            let mut inside_after = h.exiting;
-            let bi = h.body as usize;
-            let mut finish = scene.faces[face as usize].finish;
-            let mut scored = false;
-            if let Finish::Dots {
-                reflectance,
-                pattern,
-            } = finish
-            {
-                // Printed dots: surface queries exist where backward rays met a
-                // dot and estimate its radiance (ρ/π)E, so every arrival scores
-                // (eq. 2); then a dot with the local coverage, else the bare face.
-                self.surface_deposit(vis, pos, face, dir, lambda, w, &mut t);
-                scored = true;
-                let c = scene.patterns[pattern as usize].at(pos);
-                finish = Finish::dot_or_bare(reflectance, c, rng.uniform());
+            ray.pos += h.t * ray.dir;
+            if self.surface(&mut ray, h, rng, &mut t, sc, roulette_weight) == Next::End {
+                return;
             }
-            match finish {
-                Finish::Fresnel => {
-                    let other = if h.exiting { body.parent } else { body.region };
-                    let there = scene.region_at(other, lambda);
-                    let f = fresnel(cos_i, here.n, there.n);
-                    let (r, plane) =
-                        pol.fresnel_reflectance(dir, n_facing, &f, cos_i, here.n, there.n);
-                    let reflected = rng.uniform() < r;
-                    let d_new = if reflected {
-                        reflect(dir, n_facing)
-                    } else {
-                        refract(dir, n_facing, here.n / there.n, cos_i, f.cos_t)
-                    };
-                    pol.fresnel_apply(plane, d_new, reflected, &f, cos_i, here.n, there.n);
-                    dir = d_new;
-                    if !reflected {
-                        region = other;
-                        here = there;
-                        inside_after = !h.exiting;
-                    }
-                }
-                Finish::Mirror { reflectance } | Finish::Lambertian { reflectance } => {
-                    // Surface estimator (eq. 2) at diffuse surfaces, before reflect/absorb.
-                    if !scored && matches!(finish, Finish::Lambertian { .. }) {
-                        self.surface_deposit(vis, pos, face, dir, lambda, w, &mut t);
-                    }
-                    if !self.reflect_or_absorb(
-                        reflectance,
-                        &mut w,
-                        rng,
-                        &mut t,
-                        bi,
-                        roulette_weight,
-                    ) {
-                        return;
-                    }
-                    if let Finish::Mirror { .. } = finish {
-                        let d_new = reflect(dir, n_facing);
-                        pol.mirror(dir, n_facing, d_new);
-                        dir = d_new;
-                    } else {
-                        dir = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
-                        pol.depolarize(dir);
-                    }
-                }
-                Finish::Absorber => {
-                    t.add(l.absorbed_surface(Unit::W, bi), st, w);
-                    return;
-                }
-                Finish::Dots { .. } => {
-                    unreachable!("dots are resolved to a dot or the bare face above")
-                }
-            }
-            skip = Skip::after(&h, is_mesh, inside_after);
         }
     }
 
-    /// Surface estimator (eq. 2): every surface query of this face within R on
-    /// the arrival side takes the ray's flux.
-    #[allow(clippy::too_many_arguments)]
-    #[inline]
-    fn surface_deposit(
-        &self,
-        vis: &[VisibilityMap],
-        pos: DVec3,
-        face: u32,
-        dir: DVec3,
-        lambda: f64,
-        w: f64,
-        t: &mut Tally,
-    ) {
+    /// No surface ahead: out of the device into the ambient (scored by the
+    /// face it left through), or a leak from a closed body.
+    #[inline(always)]
+    fn escape<P: PolState>(&self, ray: &Ray<P>, t: &mut Tally, c: &mut Counters, sc: &Scorers) {
         let l = self.layout;
-        for (mi, g) in self.maps.iter().enumerate() {
-            let cells = l.map_cells[mi];
-            vis[mi].for_surface(pos, face, dir, |q| {
-                let c = q.beta_at(lambda) * w;
-                for (on, e) in [(g.point, EST_POINT), (g.beam, EST_BEAM)] {
-                    if on {
-                        t.add(l.map(mi, e, Unit::W, q.cell as usize), cells, c);
-                    }
-                }
-            });
+        let st = l.stride();
+        if ray.region != AMBIENT {
+            c.leaks += 1;
+            t.add(l.truncated(Unit::W), st, ray.w);
+            return;
         }
+        let iw = match ray.last_face {
+            Some(f) => l.escaped(Unit::W, f as usize),
+            None => l.lost(Unit::W),
+        };
+        t.add(iw, st, ray.w);
+        let e = Escape {
+            pos: ray.pos,
+            dir: ray.dir,
+            face: ray.last_face,
+            w: ray.w,
+            stokes: ray.pol.stokes(),
+        };
+        sc.escape(t, &e);
     }
 
-    /// Opaque reflection with reflectance ρ: analog (survive with ρ) or by
-    /// weight (w × ρ, roulette below the threshold). Returns false if the ray ended.
-    #[inline]
-    fn reflect_or_absorb(
+    /// A surface event at `ray.pos`: Fresnel, opaque finishes, printed dots.
+    #[inline(always)]
+    fn surface<P: PolState>(
         &self,
-        rho: f64,
+        ray: &mut Ray<P>,
+        h: crate::scene::Hit,
+        rng: &mut Rng,
+        t: &mut Tally,
+        sc: &Scorers,
+        roulette_weight: f64,
+    ) -> Next {
+        let l = self.layout;
+        let site = Site::at(self.scene, h, ray.dir);
+        ray.last_face = Some(site.face);
+        let cos_i = ray.dir.dot(h.normal).abs();
+        let n_facing = site.n_facing;
+        let mut inside_after = site.inside_if_reflected();
+        let bi = h.body as usize;
+        let arrival = |ray: &Ray<P>| Arrival {
+            pos: ray.pos,
+            face: site.face,
+            dir: ray.dir,
+            lambda: ray.lambda,
+            w: ray.w,
+        };
+        let mut finish = site.finish;
+        let mut scored = false;
+        if let Some(d) = site.dots(self.scene, ray.pos) {
+            // Printed dots: surface queries exist where backward rays met a
+            // dot and estimate its radiance (ρ/π)E, so every arrival scores
+            // (eq. 2); then a dot with the local coverage, else the bare face.
+            sc.arrival(t, &arrival(ray));
+            scored = true;
+            finish = Finish::dot_or_bare(d.reflectance, d.coverage, rng.uniform());
+        }
+        match finish {
+            Finish::Fresnel => {
+                let there = self.scene.region_at(site.other, ray.lambda);
+                let (n1, n2) = (ray.here.n, there.n);
+                let f = fresnel(cos_i, n1, n2);
+                let (r, plane) = ray
+                    .pol
+                    .fresnel_reflectance(ray.dir, n_facing, &f, cos_i, n1, n2);
+                let reflected = rng.uniform() < r;
+                let d_new = if reflected {
+                    reflect(ray.dir, n_facing)
+                } else {
+                    refract(ray.dir, n_facing, n1 / n2, cos_i, f.cos_t)
+                };
+                ray.pol
+                    .fresnel_apply(plane, d_new, reflected, &f, cos_i, n1, n2);
+                ray.dir = d_new;
+                if !reflected {
+                    ray.region = site.other;
+                    ray.here = there;
+                    inside_after = !h.exiting;
+                }
+            }
+            Finish::Mirror { reflectance } | Finish::Lambertian { reflectance } => {
+                let lambertian = matches!(finish, Finish::Lambertian { .. });
+                // Surface estimator (eq. 2) at diffuse surfaces, before reflect/absorb.
+                if !scored && lambertian {
+                    sc.arrival(t, &arrival(ray));
+                }
+                let absorbed = l.absorbed_surface(Unit::W, bi);
+                if !self.absorb(reflectance, absorbed, &mut ray.w, rng, t, roulette_weight) {
+                    return Next::End;
+                }
+                if lambertian {
+                    ray.dir = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
+                    ray.pol.depolarize(ray.dir);
+                } else {
+                    let d_new = reflect(ray.dir, n_facing);
+                    ray.pol.mirror(ray.dir, n_facing, d_new);
+                    ray.dir = d_new;
+                }
+            }
+            Finish::Absorber => {
+                t.add(l.absorbed_surface(Unit::W, bi), l.stride(), ray.w);
+                return Next::End;
+            }
+            Finish::Dots { .. } => {
+                unreachable!("dots are resolved to a dot or the bare face above")
+            }
+        }
+        ray.skip = site.skip(inside_after);
+        Next::Continue
+    }
+
+    /// Keep a fraction `keep` (albedo or reflectance) of the ray, the rest
+    /// tallied at `absorbed`: analog (survive with probability `keep`) or by
+    /// weight (w × keep, then Russian roulette below the threshold, its net
+    /// gain or loss tallied). Returns false if the ray ended.
+    #[inline(always)]
+    fn absorb(
+        &self,
+        keep: f64,
+        absorbed: usize,
         w: &mut f64,
         rng: &mut Rng,
         t: &mut Tally,
-        body: usize,
         roulette_weight: f64,
     ) -> bool {
         let l = self.layout;
         let st = l.stride();
         match self.absorption {
             AbsorptionMode::Survival => {
-                if rng.uniform() >= rho {
-                    t.add(l.absorbed_surface(Unit::W, body), st, *w);
+                if rng.uniform() >= keep {
+                    t.add(absorbed, st, *w);
                     return false;
                 }
                 true
             }
             AbsorptionMode::Weight => {
-                let absorbed = *w * (1.0 - rho);
-                t.add(l.absorbed_surface(Unit::W, body), st, absorbed);
-                *w -= absorbed;
+                let lost = *w * (1.0 - keep);
+                t.add(absorbed, st, lost);
+                *w -= lost;
                 if *w < roulette_weight {
                     let after = if rng.uniform() * roulette_weight < *w {
                         roulette_weight

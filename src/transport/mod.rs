@@ -1,9 +1,24 @@
-//! Transport: the forward pass from the sources and the backward pass from
-//! the observers (docs/method.md §3). Batches are the unit of parallel work.
+//! Transport: the backward pass from the observers and the forward pass from
+//! the sources (docs/method.md §3), with the free-flight and surface-event
+//! code they share. A batch is the unit of parallel work: `trace_batch`.
 
 pub mod backward;
+pub mod flight;
 pub mod forward;
 pub mod kernel;
 pub mod polarization;
+pub mod surface;
 
 pub use forward::{Counters, Forward};
+
+/// One batch: the backward pass leaves this batch's query points, then the
+/// forward pass traces `n_rays` and scores against them. Returns the batch's
+/// tally vector and counters (with the backward pass's thread time).
+pub fn trace_batch(fwd: &Forward, seed: u64, batch: u64, n_rays: u64) -> (Vec<f64>, Counters) {
+    let t_backward = std::time::Instant::now();
+    let vis = backward::visibility_maps(fwd.scene, fwd.maps, seed, batch);
+    let backward_ns = t_backward.elapsed().as_nanos() as u64;
+    let (v, mut c) = fwd.run_batch(seed, batch, n_rays, &vis);
+    c.backward_ns = backward_ns;
+    (v, c)
+}

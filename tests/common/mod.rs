@@ -126,13 +126,17 @@ pub const TIMING_KEYS: [&str; 5] = [
 /// Point–point, point–beam and forward-only estimates of map 0 agree cell by
 /// cell within 4 joint SE; returns (point, beam, forward) per cell.
 pub fn assert_estimators_agree(run: &Run, cells: usize, what: &str) -> Vec<[Estimate; 3]> {
-    use lightguide::tally::map::{EST_BEAM, EST_FORWARD, EST_POINT};
+    use lightguide::tally::Estimator;
     let l = &run.result.layout;
     let s = &run.result.stats;
     (0..cells)
         .map(|c| {
-            let get = |e: usize| s.get(l.map(0, e, Unit::W, c));
-            let (p, b, f) = (get(EST_POINT), get(EST_BEAM), get(EST_FORWARD));
+            let get = |e: Estimator| s.get(l.map(0, e, Unit::W, c));
+            let (p, b, f) = (
+                get(Estimator::Point),
+                get(Estimator::Beam),
+                get(Estimator::Forward),
+            );
             for (name, x, y) in [
                 ("point vs beam", p, b),
                 ("beam vs forward", b, f),

@@ -1,0 +1,119 @@
+//! The luminance estimators a map or camera can run (docs/method.md §3), each
+//! with its block in the map's tally (tally/layout.rs `map`) and its name in
+//! the outputs. Which ones run is the plan's rule (`plan::map_geometry`).
+
+/// One luminance estimator. The discriminant is its block in the layout.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Estimator {
+    /// Point–point: deposits at forward collisions (eq. 3).
+    Point = 0,
+    /// Point–beam: deposits along forward segments (eq. 4).
+    Beam = 1,
+    /// Forward-only: escapes through the map's face within a cone.
+    Forward = 2,
+}
+
+impl Estimator {
+    /// Every estimator, in layout order.
+    pub const ALL: [Estimator; 3] = [Estimator::Point, Estimator::Beam, Estimator::Forward];
+
+    /// Its block among a map's estimator blocks.
+    #[inline]
+    pub fn slot(self) -> usize {
+        self as usize
+    }
+
+    /// Its name in file names, CSV columns and summary.json.
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::Point => "point",
+            Estimator::Beam => "beam",
+            Estimator::Forward => "forward",
+        }
+    }
+}
+
+/// The forward-only estimator's acceptance cone about a map's view direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cone {
+    /// cos of the half-angle.
+    pub cos_half: f64,
+    /// Its solid angle 2π(1 − cos), sr.
+    pub omega_sr: f64,
+}
+
+impl Cone {
+    pub fn from_half_angle_deg(deg: f64) -> Cone {
+        let cos_half = deg.to_radians().cos();
+        Cone {
+            cos_half,
+            omega_sr: 2.0 * std::f64::consts::PI * (1.0 - cos_half),
+        }
+    }
+}
+
+/// The estimators one map or camera runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimatorSet {
+    pub point: bool,
+    pub beam: bool,
+    /// The forward-only estimate and its cone (face maps only).
+    pub forward: Option<Cone>,
+}
+
+impl EstimatorSet {
+    pub fn runs(&self, e: Estimator) -> bool {
+        match e {
+            Estimator::Point => self.point,
+            Estimator::Beam => self.beam,
+            Estimator::Forward => self.forward.is_some(),
+        }
+    }
+
+    /// Those that run, in layout order.
+    pub fn running(&self) -> impl Iterator<Item = Estimator> + '_ {
+        Estimator::ALL.into_iter().filter(|e| self.runs(*e))
+    }
+
+    /// Whether the backward pass must leave query points for this observer.
+    pub fn needs_queries(&self) -> bool {
+        self.point || self.beam
+    }
+
+    /// The estimator whose map the uniformity figures use: point–beam when it
+    /// runs, else point–point, else the forward-only estimate.
+    pub fn primary(&self) -> Estimator {
+        if self.beam {
+            Estimator::Beam
+        } else if self.point {
+            Estimator::Point
+        } else {
+            Estimator::Forward
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slots_are_the_layout_order_and_the_cone_is_a_cap() {
+        for (i, e) in Estimator::ALL.iter().enumerate() {
+            assert_eq!(e.slot(), i);
+        }
+        // A 90° half-angle is the hemisphere, 2π sr.
+        let c = Cone::from_half_angle_deg(90.0);
+        assert!((c.omega_sr - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+        let set = EstimatorSet {
+            point: true,
+            beam: false,
+            forward: Some(c),
+        };
+        assert_eq!(set.primary(), Estimator::Point);
+        assert_eq!(
+            set.running().collect::<Vec<_>>(),
+            vec![Estimator::Point, Estimator::Forward]
+        );
+    }
+}

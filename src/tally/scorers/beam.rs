@@ -1,0 +1,29 @@
+//! Point–beam estimator (docs/method.md §3, eq. 4): a forward segment deposits
+//! β p(wi→wo) Φ ℓ / V into every volume query whose sphere it crosses, ℓ the chord.
+
+use glam::DVec3;
+
+use super::Segment;
+use crate::tally::ray::RayTally;
+use crate::tally::visibility::VisibilityMap;
+use crate::tally::{Estimator, Layout, Unit};
+
+#[inline]
+pub(super) fn score(
+    l: &Layout,
+    m: usize,
+    vis: &VisibilityMap,
+    t: &mut RayTally,
+    e: &Segment,
+    phase: &impl Fn(DVec3) -> f64,
+) {
+    let cells = l.map_cells[m];
+    vis.for_segment(e.pos, e.dir, e.len, e.region, |q, chord_over_v| {
+        let c = q.beta_at(e.lambda) * phase(q.wo) * e.w * chord_over_v;
+        t.add(
+            l.map(m, Estimator::Beam, Unit::W, q.cell as usize),
+            cells,
+            c,
+        );
+    });
+}

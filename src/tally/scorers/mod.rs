@@ -1,0 +1,144 @@
+//! The seam between transport and tallies: the forward pass reports path
+//! events (a segment through a medium, a collision, an arrival at a diffuse
+//! surface, an escape) and the scorers turn them into deposits, one file each.
+
+mod beam;
+mod forward_cone;
+mod point;
+mod surface;
+
+use glam::DVec3;
+
+use super::map::MapGeom;
+use super::ray::RayTally;
+use super::visibility::VisibilityMap;
+use super::{FarFieldBins, Layout};
+use crate::polarization::Stokes;
+
+/// A straight piece of a forward path inside a medium, from `pos` along
+/// `dir` for `len` mm (to a collision, a surface or infinity).
+pub struct Segment {
+    pub pos: DVec3,
+    pub dir: DVec3,
+    pub len: f64,
+    pub region: u32,
+    pub lambda: f64,
+    /// Flux carried, W.
+    pub w: f64,
+}
+
+/// A forward collision, before absorption and scattering, arriving along `dir`.
+pub struct Collision {
+    pub pos: DVec3,
+    pub dir: DVec3,
+    pub region: u32,
+    pub lambda: f64,
+    pub w: f64,
+    /// σ_t where the collision is, /mm.
+    pub sigma_t: f64,
+}
+
+/// A forward ray arriving at a diffuse point of a face (printed dots or a
+/// Lambertian finish), before it is reflected or absorbed.
+pub struct Arrival {
+    pub pos: DVec3,
+    pub face: u32,
+    pub dir: DVec3,
+    pub lambda: f64,
+    pub w: f64,
+}
+
+/// A forward ray leaving the device into the ambient, last through `face`.
+pub struct Escape<'s> {
+    pub pos: DVec3,
+    pub dir: DVec3,
+    pub face: Option<u32>,
+    pub w: f64,
+    /// Its Stokes vector when the plan traces them.
+    pub stokes: Option<&'s Stokes>,
+}
+
+/// Everything one batch scores into besides the balance terms: the maps and
+/// cameras with this batch's query points, and the far fields.
+pub struct Scorers<'a> {
+    layout: &'a Layout,
+    maps: &'a [MapGeom],
+    /// Query points of each map (the backward pass of this batch).
+    vis: &'a [VisibilityMap],
+    far_fields: &'a [FarFieldBins],
+    /// Whether any map scores segments (point–beam) or collisions (point–point).
+    beam: bool,
+    point: bool,
+}
+
+impl<'a> Scorers<'a> {
+    pub fn new(
+        layout: &'a Layout,
+        maps: &'a [MapGeom],
+        vis: &'a [VisibilityMap],
+        far_fields: &'a [FarFieldBins],
+    ) -> Scorers<'a> {
+        Scorers {
+            layout,
+            maps,
+            vis,
+            far_fields,
+            beam: maps.iter().any(|g| g.estimators.beam),
+            point: maps.iter().any(|g| g.estimators.point),
+        }
+    }
+
+    /// Whether segments are scored: the caller may skip building them.
+    #[inline]
+    pub fn scores_segments(&self) -> bool {
+        self.beam
+    }
+
+    /// Whether collisions are scored.
+    #[inline]
+    pub fn scores_collisions(&self) -> bool {
+        self.point
+    }
+
+    /// Point–beam deposits along a segment; `phase(wo)` is the path's phase
+    /// weight from `dir` toward `wo` (polarized or not).
+    #[inline]
+    pub fn segment(&self, t: &mut RayTally, e: &Segment, phase: impl Fn(DVec3) -> f64) {
+        for (m, g) in self.maps.iter().enumerate() {
+            if g.estimators.beam {
+                beam::score(self.layout, m, &self.vis[m], t, e, &phase);
+            }
+        }
+    }
+
+    /// Point–point deposits at a collision.
+    #[inline]
+    pub fn collision(&self, t: &mut RayTally, e: &Collision, phase: impl Fn(DVec3) -> f64) {
+        for (m, g) in self.maps.iter().enumerate() {
+            if g.estimators.point {
+                point::score(self.layout, m, &self.vis[m], t, e, &phase);
+            }
+        }
+    }
+
+    /// Surface-query deposits at a diffuse arrival.
+    #[inline]
+    pub fn arrival(&self, t: &mut RayTally, e: &Arrival) {
+        for (m, g) in self.maps.iter().enumerate() {
+            surface::score(self.layout, m, g, &self.vis[m], t, e);
+        }
+    }
+
+    /// The forward-only map estimate and the far fields at an escape.
+    #[inline]
+    pub fn escape(&self, t: &mut RayTally, e: &Escape) {
+        for (m, g) in self.maps.iter().enumerate() {
+            if let Some(cone) = g.estimators.forward {
+                forward_cone::score(self.layout, m, g, cone, t, e);
+            }
+        }
+        for (o, ff) in self.far_fields.iter().enumerate() {
+            ff.score(o, self.layout, t, e.dir, e.w, e.stokes);
+        }
+    }
+}
