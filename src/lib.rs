@@ -19,6 +19,7 @@ pub mod plan;
 pub mod polarization;
 pub mod progress;
 pub mod report;
+pub mod results;
 pub mod run;
 pub mod sampling;
 pub mod scene;

@@ -20,9 +20,10 @@ use serde_json::{Value, json};
 
 use crate::Error;
 use crate::device::Device;
+use crate::results::Uniformity;
 use crate::run::{RunOptions, RunResult, primary_estimator, simulate};
 use crate::scene::Scene;
-use crate::tally::Unit;
+use crate::tally::{Estimate, Unit};
 
 /// What the optimizer changes.
 #[derive(Clone, Debug)]
@@ -80,7 +81,7 @@ pub struct Iteration {
     pub k: u32,
     /// The design's values: dot coverage, or concentration multipliers.
     pub values: Vec<f64>,
-    pub uniformity: Value,
+    pub uniformity: Uniformity,
     /// CV of the map averaged over the design cells (the selection figure:
     /// far less noisy than the 9 single-cell readings).
     pub design_cv: f64,
@@ -92,7 +93,7 @@ pub struct Evaluation {
     pub device: Device,
     pub scene: Scene,
     pub result: RunResult,
-    pub uniformity: Value,
+    pub uniformity: Uniformity,
 }
 
 pub struct Outcome {
@@ -112,10 +113,6 @@ pub struct Outcome {
     pub profile_axis: Option<(usize, f64, f64)>,
     /// The map's index in the device.
     pub map: usize,
-}
-
-fn figure(u: &Value, k: &str) -> f64 {
-    u[k]["mean"].as_f64().unwrap_or(f64::NAN)
 }
 
 fn dots_json(reflectance: f64, cells: [usize; 2], c: &[f64]) -> Value {
@@ -144,7 +141,7 @@ fn run_doc(
             ..Default::default()
         },
     )?;
-    let uniformity = crate::report::luminance::uniformity(&result.maps[map], &result, map);
+    let uniformity = crate::results::uniformity(&result.maps[map], &result, map);
     Ok(Evaluation {
         device,
         scene,
@@ -276,11 +273,11 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         if o.progress {
             eprintln!(
                 "  iteration {k}: 9-point {:.3} ± {:.3}, 13-point {:.3}, Lmin/Lavg {:.3}, CV {:.3} (design cells {design_cv:.3}), mean value {:.3}  ({:.0} s)",
-                figure(&u, "vesa_9_point"),
-                u["vesa_9_point"]["std_err"].as_f64().unwrap_or(f64::NAN),
-                figure(&u, "vesa_13_point"),
-                figure(&u, "min_over_avg"),
-                figure(&u, "cv"),
+                u.vesa_9_point.mean,
+                u.vesa_9_point.std_err,
+                u.vesa_13_point.mean,
+                u.min_over_avg.mean,
+                u.cv.mean,
                 c.iter().sum::<f64>() / n as f64,
                 t0.elapsed().as_secs_f64()
             );
@@ -532,7 +529,7 @@ impl Outcome {
             let g = &ev.result.maps[self.map];
             series.push(crate::report::xy_plot::XySeries {
                 name: name.into(),
-                points: crate::report::luminance::axis_profile(g, &ev.result, self.map, along_u),
+                points: crate::results::axis_profile(g, &ev.result, self.map, along_u),
             });
         };
         add("as given", &self.before);
@@ -595,21 +592,15 @@ impl Outcome {
         );
         for h in &self.history {
             let u = &h.uniformity;
-            let f = |k: &str| {
-                format!(
-                    "{:.5},{:.5}",
-                    figure(u, k),
-                    u[k]["std_err"].as_f64().unwrap_or(f64::NAN)
-                )
-            };
+            let f = |e: Estimate| format!("{:.5},{:.5}", e.mean, e.std_err);
             s.push_str(&format!(
                 "{},{},{},{},{},{:.3},{:.5},{:.5},{:.2},{:.1}\n",
                 h.k,
-                f("vesa_9_point"),
-                f("vesa_13_point"),
-                f("min_over_avg"),
-                f("cv"),
-                figure(u, "mean_luminance_cd_m2"),
+                f(u.vesa_9_point),
+                f(u.vesa_13_point),
+                f(u.min_over_avg),
+                f(u.cv),
+                u.mean_luminance_cd_m2.mean,
                 h.design_cv,
                 h.values.iter().sum::<f64>() / h.values.len() as f64,
                 h.wall_s,

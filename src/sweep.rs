@@ -283,23 +283,9 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
             if g.face_def().is_none() {
                 continue;
             }
-            let u = crate::report::luminance::uniformity(g, &r, m);
-            for key in [
-                "mean_luminance_cd_m2",
-                "min_over_max",
-                "min_over_avg",
-                "cv",
-                "vesa_9_point",
-                "vesa_13_point",
-            ] {
-                let x = &u[key];
-                row.push((
-                    format!("{}_{key}", g.name),
-                    (
-                        x["mean"].as_f64().unwrap_or(f64::NAN),
-                        x["std_err"].as_f64().unwrap_or(f64::NAN),
-                    ),
-                ));
+            let u = crate::results::uniformity(g, &r, m);
+            for (key, x) in u.named() {
+                row.push((format!("{}_{key}", g.name), (x.mean, x.std_err)));
             }
         }
         if k == 0 {

@@ -26,6 +26,7 @@ const ORDER: &[&str] = &[
     "checkpoint",
     "run",
     "warnings",
+    "results",
     "report",
     "sweep",
     "optimize",

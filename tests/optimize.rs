@@ -83,8 +83,7 @@ fn optimizer_flattens_a_single_edge_lit_slab() {
     // they average to one exactly; and the pictures are PNGs.
     for along_u in [true, false] {
         let ev = r.start.as_ref().expect("dots evaluate their uniform start");
-        let p =
-            lightguide::report::luminance::axis_profile(&ev.result.maps[0], &ev.result, 0, along_u);
+        let p = lightguide::results::axis_profile(&ev.result.maps[0], &ev.result, 0, along_u);
         assert_eq!(p.len(), if along_u { 8 } else { 2 });
         let avg = p.iter().map(|x| x.1).sum::<f64>() / p.len() as f64;
         assert!((avg - 1.0).abs() < 1e-9, "{p:?}");

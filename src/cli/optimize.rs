@@ -4,11 +4,13 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use serde_json::json;
 
 use crate::Error;
 use crate::optimize::{Design, OptimizeOptions, optimize};
 use crate::report::xy_plot::{XySeries, xy_png};
+use crate::results::Uniformity;
+use crate::results::design::{DesignRecord, OptimizeSummary};
+use crate::tally::Estimate;
 
 #[derive(Args, Debug)]
 pub struct OptimizeArgs {
@@ -141,12 +143,6 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
     };
     let t0 = std::time::Instant::now();
     let r = optimize(&a.device, &o)?;
-    let fig = |u: &serde_json::Value, k: &str| {
-        (
-            u[k]["mean"].as_f64().unwrap_or(f64::NAN),
-            u[k]["std_err"].as_f64().unwrap_or(f64::NAN),
-        )
-    };
     // Reports of the device as given, the starting design and the best one, each complete.
     let mut evals = vec![("before", &r.before)];
     if let Some(st) = &r.start {
@@ -158,12 +154,18 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         crate::report::write_all(&dir, &ev.device, &ev.scene, &ev.result)?;
         crate::report::html::write_report(&dir)?;
     }
-    let series = |k: &str, label: &str| XySeries {
+    let series = |fig: fn(&Uniformity) -> Estimate, label: &str| XySeries {
         name: label.into(),
         points: r
             .history
             .iter()
-            .map(|h| (h.k as f64, fig(&h.uniformity, k).0, fig(&h.uniformity, k).1))
+            .map(|h| {
+                (
+                    h.k as f64,
+                    fig(&h.uniformity).mean,
+                    fig(&h.uniformity).std_err,
+                )
+            })
             .collect(),
     };
     let plot = xy_png(
@@ -172,16 +174,22 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         "ratio",
         false,
         &[
-            series("vesa_9_point", "9-point"),
-            series("vesa_13_point", "13-point"),
-            series("min_over_avg", "Lmin/Lavg"),
-            series("cv", "CV"),
+            series(|u| u.vesa_9_point, "9-point"),
+            series(|u| u.vesa_13_point, "13-point"),
+            series(|u| u.min_over_avg, "Lmin/Lavg"),
+            series(|u| u.cv, "CV"),
         ],
     )?;
     // "Raised measurably": by more than 2 joint standard errors.
     let raised = |from: &crate::optimize::Evaluation| {
-        let (b, bs) = fig(&from.uniformity, "vesa_9_point");
-        let (x, xs) = fig(&r.after.uniformity, "vesa_9_point");
+        let (b, bs) = (
+            from.uniformity.vesa_9_point.mean,
+            from.uniformity.vesa_9_point.std_err,
+        );
+        let (x, xs) = (
+            r.after.uniformity.vesa_9_point.mean,
+            r.after.uniformity.vesa_9_point.std_err,
+        );
         x - b > 2.0 * (bs * bs + xs * xs).sqrt()
     };
     let efficiency = |ev: &crate::optimize::Evaluation| {
@@ -189,46 +197,54 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             .stats
             .get(ev.result.layout.efficiency(crate::tally::Unit::W))
     };
-    let design_json = match &design {
+    let design_record = match &design {
         Design::Dots {
             face,
             reflectance,
             start,
             ..
-        } => {
-            json!({ "kind": "dots", "face": face, "reflectance": reflectance, "start_coverage": start })
-        }
-        Design::Concentration { medium, axis, .. } => {
-            json!({ "kind": "concentration_profile", "medium": medium, "axis": (["x", "y", "z"][*axis]) })
-        }
+        } => DesignRecord::Dots {
+            face: face.clone(),
+            reflectance: *reflectance,
+            start_coverage: *start,
+        },
+        Design::Concentration { medium, axis, .. } => DesignRecord::ConcentrationProfile {
+            medium: medium.clone(),
+            axis: ["x", "y", "z"][*axis].into(),
+        },
     };
     let csv_name = match &design {
         Design::Dots { .. } => "pattern.csv",
         Design::Concentration { .. } => "profile.csv",
     };
-    let summary = json!({
-        "device": d.name,
-        "design": design_json,
-        "set": a.sets.iter().map(|s| format!("{}={}", s.name(), s.spec)).collect::<Vec<_>>(),
-        "design_cells": r.pattern_cells,
-        "iterations": r.history.len(),
-        "best_iteration": r.best,
-        "selection": "the iteration whose map, averaged over the design cells, has the lowest CV",
-        "gain": a.gain,
-        "queries_per_cell": a.queries,
-        "rays_per_iteration": rays,
-        "final_rays": o.final_rays,
-        "threads": r.after.result.threads,
-        "wall_s": t0.elapsed().as_secs_f64(),
-        "before": r.before.uniformity,
-        "start": r.start.as_ref().map(|e| e.uniformity.clone()),
-        "after": r.after.uniformity,
-        "efficiency_before": efficiency(&r.before),
-        "efficiency_start": r.start.as_ref().map(efficiency),
-        "efficiency_after": efficiency(&r.after),
-        "raised_9_point_over_given": raised(&r.before),
-        "raised_9_point_over_start": r.start.as_ref().map(raised),
-    });
+    let summary = OptimizeSummary {
+        device: d.name.clone(),
+        design: design_record,
+        set: a
+            .sets
+            .iter()
+            .map(|s| format!("{}={}", s.name(), s.spec))
+            .collect(),
+        design_cells: r.pattern_cells,
+        iterations: r.history.len(),
+        best_iteration: r.best,
+        selection: "the iteration whose map, averaged over the design cells, has the lowest CV"
+            .into(),
+        gain: a.gain,
+        queries_per_cell: a.queries,
+        rays_per_iteration: rays,
+        final_rays: o.final_rays,
+        threads: r.after.result.threads,
+        wall_s: t0.elapsed().as_secs_f64(),
+        before: r.before.uniformity.clone(),
+        start: r.start.as_ref().map(|e| e.uniformity.clone()),
+        after: r.after.uniformity.clone(),
+        efficiency_before: efficiency(&r.before),
+        efficiency_start: r.start.as_ref().map(efficiency),
+        efficiency_after: efficiency(&r.after),
+        raised_9_point_over_given: raised(&r.before),
+        raised_9_point_over_start: r.start.as_ref().map(raised),
+    };
     let files = vec![
         (csv_name.to_string(), r.pattern_csv()),
         ("history.csv".to_string(), r.history_csv()),
@@ -254,7 +270,10 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         ),
         (
             "optimize.json".to_string(),
-            serde_json::to_vec_pretty(&summary).unwrap_or_default(),
+            summary
+                .to_json()
+                .map(String::into_bytes)
+                .unwrap_or_default(),
         ),
     ];
     // A rerun into the same folder replaces the other design's table.
@@ -268,7 +287,10 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
     crate::report::files::write_files_atomically(&out, &files)?;
     crate::report::design::write_design_report(&out)?;
     let f9 = |ev: &crate::optimize::Evaluation| {
-        let (m, e) = fig(&ev.uniformity, "vesa_9_point");
+        let (m, e) = (
+            ev.uniformity.vesa_9_point.mean,
+            ev.uniformity.vesa_9_point.std_err,
+        );
         format!("{m:.3} ± {e:.3}")
     };
     let mut line = format!(

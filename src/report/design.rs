@@ -7,36 +7,39 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use serde_json::Value;
-
 use super::html::{CSS, est, img, read};
 use super::svg::esc;
 use crate::Error;
+use crate::results::Uniformity;
+use crate::results::design::{DesignRecord, OptimizeSummary};
+use crate::tally::Estimate;
+
+/// A number as JSON writes it (1.0 stays "1.0"), as the page always showed it.
+fn json_number(x: f64) -> String {
+    serde_json::Value::from(x).to_string()
+}
 
 pub fn design_html(dir: &Path) -> Result<String, Error> {
-    let o: Value = serde_json::from_slice(&read(dir, "optimize.json")?)
+    let o: OptimizeSummary = serde_json::from_slice(&read(dir, "optimize.json")?)
         .map_err(|e| Error::Output(format!("{}: {e}", dir.join("optimize.json").display())))?;
-    let device = o["device"].as_str().unwrap_or("device");
-    let kind = o["design"]["kind"].as_str().unwrap_or("");
-    let (what, csv) = if kind == "dots" {
-        (
+    let device = &o.device;
+    let (what, csv) = match &o.design {
+        DesignRecord::Dots {
+            face,
+            reflectance,
+            start_coverage,
+        } => (
             format!(
-                "printed dots on {} (reflectance {}, from a uniform {} % print)",
-                o["design"]["face"].as_str().unwrap_or("?"),
-                o["design"]["reflectance"],
-                o["design"]["start_coverage"].as_f64().unwrap_or(f64::NAN) * 100.0
+                "printed dots on {face} (reflectance {}, from a uniform {} % print)",
+                json_number(*reflectance),
+                start_coverage * 100.0
             ),
             "pattern",
-        )
-    } else {
-        (
-            format!(
-                "the concentration profile of medium {} along {}",
-                o["design"]["medium"].as_str().unwrap_or("?"),
-                o["design"]["axis"].as_str().unwrap_or("?")
-            ),
+        ),
+        DesignRecord::ConcentrationProfile { medium, axis } => (
+            format!("the concentration profile of medium {medium} along {axis}"),
             "profile",
-        )
+        ),
     };
     let mut h = String::new();
     let _ = write!(
@@ -44,27 +47,19 @@ pub fn design_html(dir: &Path) -> Result<String, Error> {
         "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{t}</title><style>{CSS}</style></head><body><h1>{t}</h1>",
         t = esc(&format!("{device}: design of {what}"))
     );
-    let sets: Vec<String> = o["set"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_str())
-                .map(String::from)
-                .collect()
-        })
-        .unwrap_or_default();
+    let sets = &o.set;
     let _ = write!(
         h,
         "<p>{} iterations of {} rays (gain {}, {} queries per map cell), best #{} ({}); final runs of {} rays on another seed; {:.0} s on {} threads.{}</p>",
-        o["iterations"],
-        o["rays_per_iteration"],
-        o["gain"],
-        o["queries_per_cell"],
-        o["best_iteration"],
-        esc(o["selection"].as_str().unwrap_or("")),
-        o["final_rays"],
-        o["wall_s"].as_f64().unwrap_or(f64::NAN),
-        o["threads"],
+        o.iterations,
+        o.rays_per_iteration,
+        json_number(o.gain),
+        o.queries_per_cell,
+        o.best_iteration,
+        esc(&o.selection),
+        o.final_rays,
+        o.wall_s,
+        o.threads,
         if sets.is_empty() {
             String::new()
         } else {
@@ -72,37 +67,38 @@ pub fn design_html(dir: &Path) -> Result<String, Error> {
         }
     );
     // Figures side by side.
-    let has_start = o["start"].is_object();
-    let mut cols = vec![("as given", "before")];
-    if has_start {
-        cols.push(("start", "start"));
+    // (label, folder, uniformity, efficiency) of each run compared.
+    let mut cols = vec![("as given", "before", &o.before, o.efficiency_before)];
+    if let (Some(u), Some(e)) = (&o.start, o.efficiency_start) {
+        cols.push(("start", "start", u, e));
     }
-    cols.push(("optimized", "after"));
+    cols.push(("optimized", "after", &o.after, o.efficiency_after));
     h.push_str("<h2>Uniformity (± SE, jackknife over batches)</h2><table><tr><th></th>");
-    for (label, folder) in &cols {
+    for (label, folder, ..) in &cols {
         let _ = write!(h, "<th><a href=\"{folder}/report.html\">{label}</a></th>");
     }
     h.push_str("</tr>");
-    for (label, key) in [
-        ("VESA 9-point", "vesa_9_point"),
-        ("13-point", "vesa_13_point"),
-        ("L<sub>min</sub>/L<sub>avg</sub>", "min_over_avg"),
-        ("L<sub>min</sub>/L<sub>max</sub>", "min_over_max"),
-        ("CV", "cv"),
-        ("mean luminance (cd/m²)", "mean_luminance_cd_m2"),
-    ] {
+    let rows: [(&str, fn(&Uniformity) -> Estimate); 6] = [
+        ("VESA 9-point", |u| u.vesa_9_point),
+        ("13-point", |u| u.vesa_13_point),
+        ("L<sub>min</sub>/L<sub>avg</sub>", |u| u.min_over_avg),
+        ("L<sub>min</sub>/L<sub>max</sub>", |u| u.min_over_max),
+        ("CV", |u| u.cv),
+        ("mean luminance (cd/m²)", |u| u.mean_luminance_cd_m2),
+    ];
+    for (label, figure) in rows {
         let _ = write!(h, "<tr><th>{label}</th>");
-        for (_, folder) in &cols {
-            let _ = write!(h, "<td>{}</td>", est(&o[*folder][key]));
+        for (_, _, u, _) in &cols {
+            let _ = write!(h, "<td>{}</td>", est(figure(u)));
         }
         h.push_str("</tr>");
     }
     h.push_str("<tr><th>efficiency</th>");
-    for (_, folder) in &cols {
-        let _ = write!(h, "<td>{}</td>", est(&o[format!("efficiency_{folder}")]));
+    for (.., e) in &cols {
+        let _ = write!(h, "<td>{}</td>", est(*e));
     }
     h.push_str("</tr></table>");
-    let verdict = |k: &str, what: &str| match o[k].as_bool() {
+    let verdict = |v: Option<bool>, what: &str| match v {
         Some(true) => {
             format!("<p>The 9-point figure rose by more than 2 joint SE over {what}.</p>")
         }
@@ -111,8 +107,11 @@ pub fn design_html(dir: &Path) -> Result<String, Error> {
         ),
         None => String::new(),
     };
-    h.push_str(&verdict("raised_9_point_over_start", "the start"));
-    h.push_str(&verdict("raised_9_point_over_given", "the device as given"));
+    h.push_str(&verdict(o.raised_9_point_over_start, "the start"));
+    h.push_str(&verdict(
+        Some(o.raised_9_point_over_given),
+        "the device as given",
+    ));
     h.push_str("<h2>Design</h2>");
     h.push_str(&img(
         dir,
@@ -152,7 +151,7 @@ pub fn design_html(dir: &Path) -> Result<String, Error> {
         h,
         "<p class=\"small\">Files: {csv}.csv, history.csv, device-optimized.json (the device with the design, ready to run), optimize.json; full reports: {}.</p></body></html>\n",
         cols.iter()
-            .map(|(l, f)| format!("<a href=\"{f}/report.html\">{l}</a>"))
+            .map(|(l, f, ..)| format!("<a href=\"{f}/report.html\">{l}</a>"))
             .collect::<Vec<_>>()
             .join(", ")
     );

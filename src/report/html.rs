@@ -11,6 +11,10 @@ use serde_json::Value;
 
 use super::svg::{Series, esc, heatmap, line_chart, sketch};
 use crate::Error;
+use crate::results::Summary;
+use crate::results::maps::MapSummary;
+use crate::results::summary::FarFieldSummary;
+use crate::tally::Estimate;
 
 pub(crate) fn read(dir: &Path, name: &str) -> Result<Vec<u8>, Error> {
     let p = dir.join(name);
@@ -27,10 +31,6 @@ pub(crate) fn img(dir: &Path, name: &str, alt: &str) -> Result<String, Error> {
     ))
 }
 
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
-}
-
 /// "m ± s" with digits that suit the error.
 pub fn pm(m: f64, s: f64) -> String {
     if !m.is_finite() {
@@ -43,8 +43,8 @@ pub fn pm(m: f64, s: f64) -> String {
     format!("{m:.d$} ± {s:.d$}")
 }
 
-pub(crate) fn est(v: &Value) -> String {
-    pm(f(&v["mean"]), f(&v["std_err"]))
+pub(crate) fn est(e: Estimate) -> String {
+    pm(e.mean, e.std_err)
 }
 
 /// Rows of a CSV whose comment lines start with '#', as header → column.
@@ -84,81 +84,83 @@ th{background:#f3f3f3}figure{display:inline-block;margin:0.5em}img{max-width:100
 h2{border-bottom:2px solid #ddd;padding-bottom:3px;margin-top:1.6em}pre{background:#f6f6f6;padding:0.6em;white-space:pre-wrap}\
 .small{color:#666;font-size:90%}";
 
+/// The report of the run in `dir`, from its summary.json and the files it names.
 pub fn report_html(dir: &Path) -> Result<String, Error> {
-    let s: Value = serde_json::from_slice(&read(dir, "summary.json")?)
-        .map_err(|e| Error::Output(format!("{}: {e}", dir.join("summary.json").display())))?;
-    // Ours carries the program's version, the device's name and the run's counts.
-    let ours = s["lightguide_version"].is_string()
-        && s["device"].is_string()
-        && s["rays"].is_u64()
-        && s["batches"].is_u64()
-        && s["plan"].is_object();
-    if !ours {
-        return Err(Error::Output(format!(
-            "{}: not a lightguide run's summary (no lightguide_version, device, rays, batches and plan)",
-            dir.join("summary.json").display()
-        )));
-    }
-    let name = s["device"].as_str().unwrap_or("device");
+    let s = read_summary(dir)?;
     let mut h = String::new();
     let _ = write!(
         h,
         "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{} — lightguide report</title><style>{CSS}</style></head><body>",
-        esc(name)
+        esc(&s.device)
     );
-    let _ = write!(h, "<h1>{}</h1>", esc(name));
-    if let Some(d) = s["description"].as_str() {
+    let _ = write!(h, "<h1>{}</h1>", esc(&s.device));
+    if let Some(d) = &s.description {
         let _ = write!(h, "<p>{}</p>", esc(d));
     }
     let _ = write!(
         h,
         "<p class=\"small\">lightguide {} · {} rays in {} batches (seed {}) · {} threads · {:.1} s · stopped on: {}</p>",
-        esc(s["lightguide_version"].as_str().unwrap_or("")),
-        s["rays"],
-        s["batches"],
-        s["seed"],
-        s["threads"],
-        f(&s["wall_s"]),
-        esc(s["stop_reason"].as_str().unwrap_or(""))
+        esc(&s.lightguide_version),
+        s.rays,
+        s.batches,
+        s.seed,
+        s.threads,
+        s.wall_s,
+        esc(&s.stop_reason)
     );
-    // Device.
+    device_section(&mut h, &s);
+    plan_section(&mut h, &s.plan);
+    flux_section(&mut h, &s);
+    for m in &s.luminance_maps {
+        map_section(&mut h, dir, m)?;
+    }
+    for ff in &s.far_field {
+        far_field_section(&mut h, dir, ff)?;
+    }
+    for c in &s.cameras {
+        let _ = write!(h, "<h2>Camera “{}”</h2>", esc(&c.name));
+        h.push_str(&img(
+            dir,
+            &c.image,
+            &format!(
+                "mean {:.0} cd/m², mean relative SE {:.1} % per pixel; tone map: {}",
+                c.mean_luminance_cd_m2,
+                100.0 * c.mean_relative_std_err,
+                c.tone_map
+            ),
+        )?);
+    }
+    // A check a headless browser can read back: every image decoded, every chart laid out.
+    h.push_str("<p id=\"render-check\" class=\"small\">render check: not run (scripts off)</p><script>window.addEventListener('load',function(){var i=document.images,ok=0;for(var k=0;k<i.length;k++){if(i[k].complete&&i[k].naturalWidth>0)ok++;}var s=document.querySelectorAll('svg.chart'),sv=0;for(var k=0;k<s.length;k++){var b=s[k].getBoundingClientRect();if(b.width>0&&b.height>0)sv++;}document.getElementById('render-check').textContent='render check: '+ok+'/'+i.length+' images, '+sv+'/'+s.length+' charts';});</script>");
+    h.push_str("</body></html>\n");
+    Ok(h)
+}
+
+/// summary.json of `dir` through the type it was written from.
+fn read_summary(dir: &Path) -> Result<Summary, Error> {
+    let path = dir.join("summary.json");
+    Summary::from_json(&read(dir, "summary.json")?).map_err(|e| {
+        Error::Output(format!(
+            "{}: not a lightguide run's summary ({e})",
+            path.display()
+        ))
+    })
+}
+
+/// Sketches of the bodies and emitters, and the tables of bodies and sources.
+fn device_section(h: &mut String, s: &Summary) {
     h.push_str("<h2>Device</h2>");
-    let g = &s["geometry"];
-    let boxes: Vec<(String, [f64; 3], [f64; 3])> = g["bodies"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .map(|b| {
-                    let v = |k: &str| [f(&b[k][0]), f(&b[k][1]), f(&b[k][2])];
-                    (
-                        b["name"].as_str().unwrap_or("").to_string(),
-                        v("min_mm"),
-                        v("max_mm"),
-                    )
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    let srcs: Vec<([f64; 3], [f64; 3])> = g["sources"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .flat_map(|x| {
-                    let d = [
-                        f(&x["direction"][0]),
-                        f(&x["direction"][1]),
-                        f(&x["direction"][2]),
-                    ];
-                    x["centers_mm"]
-                        .as_array()
-                        .cloned()
-                        .unwrap_or_default()
-                        .into_iter()
-                        .map(move |c| ([f(&c[0]), f(&c[1]), f(&c[2])], d))
-                })
-                .collect()
-        })
-        .unwrap_or_default();
+    let g = &s.geometry;
+    let boxes: Vec<(String, [f64; 3], [f64; 3])> = g
+        .bodies
+        .iter()
+        .map(|b| (b.name.clone(), b.min_mm, b.max_mm))
+        .collect();
+    let srcs: Vec<([f64; 3], [f64; 3])> = g
+        .sources
+        .iter()
+        .flat_map(|x| x.centers_mm.iter().map(|c| (*c, x.direction)))
+        .collect();
     h.push_str(&sketch("top view (x–y)", (0, 1), ("x", "y"), &boxes, &srcs));
     h.push_str(&sketch(
         "side view (x–z)",
@@ -168,10 +170,10 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
         &srcs,
     ));
     h.push_str("<table><tr><th>body</th><th>shape</th><th>size (mm)</th><th>material</th><th>medium</th></tr>");
-    for b in g["bodies"].as_array().into_iter().flatten() {
+    for b in &g.bodies {
         let size: Vec<String> = (0..3)
             .map(|k| {
-                format!("{:.4}", f(&b["max_mm"][k]) - f(&b["min_mm"][k]))
+                format!("{:.4}", b.max_mm[k] - b.min_mm[k])
                     .trim_end_matches('0')
                     .trim_end_matches('.')
                     .to_string()
@@ -180,29 +182,32 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
         let _ = write!(
             h,
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            esc(b["name"].as_str().unwrap_or("")),
-            esc(b["shape"].as_str().unwrap_or("")),
+            esc(&b.name),
+            esc(&b.shape),
             size.join(" × "),
-            esc(b["material"].as_str().unwrap_or("opaque")),
-            esc(b["medium"].as_str().unwrap_or("–"))
+            esc(b.material.as_deref().unwrap_or("opaque")),
+            esc(b.medium.as_deref().unwrap_or("–"))
         );
     }
     h.push_str("</table><table><tr><th>source</th><th>copies</th><th>flux (lm)</th><th>flux (W)</th><th>efficacy (lm/W)</th></tr>");
-    for x in s["sources"].as_array().into_iter().flatten() {
+    for x in &s.sources {
         let _ = write!(
             h,
             "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.4}</td><td>{:.1}</td></tr>",
-            esc(x["name"].as_str().unwrap_or("")),
-            x["copies"],
-            f(&x["flux_lm"]),
-            f(&x["flux_w"]),
-            f(&x["luminous_efficacy_lm_per_w"])
+            esc(&x.name),
+            x.copies,
+            x.flux_lm,
+            x.flux_w,
+            x.luminous_efficacy_lm_per_w
         );
     }
     h.push_str("</table>");
-    // Plan.
+}
+
+/// The run plan, key by key as it was printed.
+fn plan_section(h: &mut String, plan: &Value) {
     h.push_str("<h2>Run plan</h2><pre>");
-    if let Some(p) = s["plan"].as_object() {
+    if let Some(p) = plan.as_object() {
         for (k, v) in p {
             let text = match v {
                 Value::String(t) => t.clone(),
@@ -218,35 +223,38 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
         }
     }
     h.push_str("</pre>");
-    // Efficiency and flux balance.
+}
+
+/// Efficiency, where the flux went, and the colour of the light.
+fn flux_section(h: &mut String, s: &Summary) {
     h.push_str("<h2>Efficiency and flux balance</h2><table>");
-    if !s["efficiency"].is_null() {
+    if let (Some(eff), Some(eff_lm)) = (s.efficiency, s.efficiency_lm) {
         let _ = write!(
             h,
             "<tr><th>efficiency ({} / emitted), W</th><td>{}</td></tr><tr><th>efficiency, lm</th><td>{}</td></tr>",
-            esc(s["emitting_face"].as_str().unwrap_or("")),
-            est(&s["efficiency"]),
-            est(&s["efficiency_lm"])
+            esc(s.emitting_face.as_deref().unwrap_or("")),
+            est(eff),
+            est(eff_lm)
         );
     }
-    let fl = &s["flux"];
+    let fl = &s.flux;
     let _ = write!(
         h,
         "<tr><th>emitted</th><td>{} W · {} lm</td></tr>",
-        est(&fl["emitted_w"]),
-        est(&fl["emitted_lm"])
+        est(fl.emitted_w),
+        est(fl.emitted_lm)
     );
-    for (k, label) in [
-        ("escaped_lm", "escaped through"),
-        ("absorbed_lm", "absorbed in"),
+    for (terms, label) in [
+        (&fl.escaped_lm, "escaped through"),
+        (&fl.absorbed_lm, "absorbed in"),
     ] {
-        for (face, v) in fl[k].as_object().into_iter().flatten() {
-            if f(&v["mean"]) > 0.0 {
+        for (face, v) in terms {
+            if v.mean > 0.0 {
                 let _ = write!(
                     h,
                     "<tr><th>{label} {}</th><td>{} lm</td></tr>",
                     esc(face),
-                    est(v)
+                    est(*v)
                 );
             }
         }
@@ -254,218 +262,183 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
     let _ = write!(
         h,
         "<tr><th>truncated · roulette</th><td>{} · {} lm</td></tr><tr><th>balance residual (relative)</th><td>{:.2e} (W) · {:.2e} (lm)</td></tr></table>",
-        est(&fl["truncated_lm"]),
-        est(&fl["roulette_lm"]),
-        f(&fl["balance_relative_residual_w"]),
-        f(&fl["balance_relative_residual_lm"])
+        est(fl.truncated_lm),
+        est(fl.roulette_lm),
+        fl.balance_relative_residual_w,
+        fl.balance_relative_residual_lm
     );
-    for (k, label) in [
-        ("emitted", "emitted light"),
-        ("emitting_face", "light leaving the emitting face"),
+    for (c, label) in [
+        (Some(&s.colour.emitted), "emitted light"),
+        (
+            s.colour.emitting_face.as_ref(),
+            "light leaving the emitting face",
+        ),
     ] {
-        let c = &s["colour"][k];
-        if !c.is_null() {
+        if let Some(c) = c {
             let _ = write!(
                 h,
                 "<p>Colour of the {label}: x = {}, y = {}, CCT {:.0} K, Duv {:.4}</p>",
-                est(&c["x"]),
-                est(&c["y"]),
-                f(&c["cct_k"]),
-                f(&c["duv"])
+                est(c.x),
+                est(c.y),
+                c.cct_k.unwrap_or(f64::NAN),
+                c.duv.unwrap_or(f64::NAN)
             );
         }
     }
-    // Luminance maps.
-    for m in s["luminance_maps"].as_array().into_iter().flatten() {
-        let mname = m["name"].as_str().unwrap_or("");
-        let _ = write!(h, "<h2>Luminance map “{}”</h2>", esc(mname));
-        let u = &m["uniformity"];
-        let e = u["estimator"].as_str().unwrap_or("point");
-        let (head, rows) = table(&read(dir, m["file"].as_str().unwrap_or(""))?)?;
-        let (nu, nv) = (
-            m["cells"][0].as_u64().unwrap_or(1) as usize,
-            m["cells"][1].as_u64().unwrap_or(1) as usize,
-        );
-        let (li, si) = (
-            col(&head, &format!("{e}_luminance_cd_m2")),
-            col(&head, &format!("{e}_luminance_cd_m2_std_err")),
-        );
-        let (Some(li), Some(si), Some(xi)) = (li, si, col(&head, "x_mm")) else {
-            return Err(Error::Output(format!(
-                "report: {} lacks the {e} luminance columns",
-                m["file"]
-            )));
-        };
-        if rows.len() != nu * nv {
-            return Err(Error::Output(format!(
-                "report: {} has {} rows, expected {}",
-                m["file"],
-                rows.len(),
-                nu * nv
-            )));
-        }
-        let pos = |k: usize| [rows[k][xi], rows[k][xi + 1], rows[k][xi + 2]];
-        let dist = |a: [f64; 3], b: [f64; 3]| {
-            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-        };
-        let pu = if nu > 1 { dist(pos(0), pos(1)) } else { 1.0 };
-        let pv = if nv > 1 { dist(pos(0), pos(nu)) } else { pu };
-        let lum: Vec<f64> = rows.iter().map(|r| r[li]).collect();
-        let se: Vec<f64> = rows.iter().map(|r| r[si]).collect();
-        let pts = |n: &str| -> Vec<[f64; 2]> {
-            u["sample_points_uv"][n]
-                .as_array()
-                .into_iter()
-                .flatten()
-                .map(|p| [f(&p[0]), f(&p[1])])
-                .collect()
-        };
-        let (p9, p13) = (pts("9"), pts("13"));
-        h.push_str(&heatmap(
-            &lum,
-            nu,
-            nv,
-            pu * nu as f64,
-            pv * nv as f64,
-            "cd/m²",
-            &p9,
-            p13.get(9..).unwrap_or(&[]),
-        ));
-        let _ = write!(
-            h,
-            "<p class=\"small\">{e} estimator; circles: the 9 points, squares: the 4 more of the 13 (each reads its cell). {} queries per cell per batch, radius {:.3} → {:.3} mm.</p>",
-            m["queries_per_cell_per_batch"],
-            f(&m["radius_schedule"]["first_batch_mm"]),
-            f(&m["radius_schedule"]["last_batch_mm"])
-        );
-        h.push_str("<table><tr><th>figure</th><th>value ± SE (jackknife over batches)</th></tr>");
-        for (k, label) in [
-            ("mean_luminance_cd_m2", "mean luminance (cd/m²)"),
-            ("min_over_max", "L_min / L_max"),
-            ("min_over_avg", "L_min / L_avg"),
-            ("cv", "coefficient of variation"),
-            ("vesa_9_point", "9-point uniformity (min/max)"),
-            ("vesa_13_point", "13-point uniformity (min/max)"),
-        ] {
-            if !u[k].is_null() {
-                let _ = write!(h, "<tr><td>{label}</td><td>{}</td></tr>", est(&u[k]));
-            }
-        }
-        h.push_str("</table>");
-        let prof_u: Vec<(f64, f64, f64)> = (0..nu)
-            .map(|i| {
-                (
-                    (i as f64 + 0.5) * pu,
-                    lum[(nv / 2) * nu + i],
-                    se[(nv / 2) * nu + i],
-                )
-            })
-            .collect();
-        let prof_v: Vec<(f64, f64, f64)> = (0..nv)
-            .map(|j| {
-                (
-                    (j as f64 + 0.5) * pv,
-                    lum[j * nu + nu / 2],
-                    se[j * nu + nu / 2],
-                )
-            })
-            .collect();
-        h.push_str(&line_chart(
-            &format!("profile along u (row {} of {nv})", nv / 2),
+}
+
+/// A luminance map: heat map with the measuring points, figures, profiles.
+fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> {
+    let _ = write!(h, "<h2>Luminance map “{}”</h2>", esc(&m.name));
+    let u = &m.uniformity;
+    let e = u.estimator.name();
+    let (head, rows) = table(&read(dir, &m.file)?)?;
+    let [nu, nv] = m.cells;
+    let (li, si) = (
+        col(&head, &format!("{e}_luminance_cd_m2")),
+        col(&head, &format!("{e}_luminance_cd_m2_std_err")),
+    );
+    let (Some(li), Some(si), Some(xi)) = (li, si, col(&head, "x_mm")) else {
+        return Err(Error::Output(format!(
+            "report: {:?} lacks the {e} luminance columns",
+            m.file
+        )));
+    };
+    if rows.len() != nu * nv {
+        return Err(Error::Output(format!(
+            "report: {:?} has {} rows, expected {}",
+            m.file,
+            rows.len(),
+            nu * nv
+        )));
+    }
+    let pos = |k: usize| [rows[k][xi], rows[k][xi + 1], rows[k][xi + 2]];
+    let dist = |a: [f64; 3], b: [f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let pu = if nu > 1 { dist(pos(0), pos(1)) } else { 1.0 };
+    let pv = if nv > 1 { dist(pos(0), pos(nu)) } else { pu };
+    let lum: Vec<f64> = rows.iter().map(|r| r[li]).collect();
+    let se: Vec<f64> = rows.iter().map(|r| r[si]).collect();
+    let (p9, p13) = (&u.sample_points_uv.nine, &u.sample_points_uv.thirteen);
+    h.push_str(&heatmap(
+        &lum,
+        nu,
+        nv,
+        pu * nu as f64,
+        pv * nv as f64,
+        "cd/m²",
+        p9,
+        p13.get(9..).unwrap_or(&[]),
+    ));
+    let _ = write!(
+        h,
+        "<p class=\"small\">{e} estimator; circles: the 9 points, squares: the 4 more of the 13 (each reads its cell). {} queries per cell per batch, radius {:.3} → {:.3} mm.</p>",
+        m.queries_per_cell_per_batch,
+        m.radius_schedule.first_batch_mm,
+        m.radius_schedule.last_batch_mm
+    );
+    h.push_str("<table><tr><th>figure</th><th>value ± SE (jackknife over batches)</th></tr>");
+    for ((_, v), label) in u.named().into_iter().zip([
+        "mean luminance (cd/m²)",
+        "L_min / L_max",
+        "L_min / L_avg",
+        "coefficient of variation",
+        "9-point uniformity (min/max)",
+        "13-point uniformity (min/max)",
+    ]) {
+        let _ = write!(h, "<tr><td>{label}</td><td>{}</td></tr>", est(v));
+    }
+    h.push_str("</table>");
+    let row = nv / 2;
+    let column = nu / 2;
+    let prof_u: Vec<(f64, f64, f64)> = (0..nu)
+        .map(|i| ((i as f64 + 0.5) * pu, lum[row * nu + i], se[row * nu + i]))
+        .collect();
+    let prof_v: Vec<(f64, f64, f64)> = (0..nv)
+        .map(|j| {
+            (
+                (j as f64 + 0.5) * pv,
+                lum[j * nu + column],
+                se[j * nu + column],
+            )
+        })
+        .collect();
+    for (title, axis, colour, points) in [
+        (
+            format!("profile along u (row {row} of {nv})"),
             "u (mm)",
-            "luminance (cd/m²)",
-            &[Series {
-                name: "luminance ± SE",
-                colour: "#1f77b4",
-                points: prof_u,
-            }],
-            true,
-        ));
-        h.push_str(&line_chart(
-            &format!("profile along v (column {} of {nu})", nu / 2),
+            "#1f77b4",
+            prof_u,
+        ),
+        (
+            format!("profile along v (column {column} of {nu})"),
             "v (mm)",
+            "#d62728",
+            prof_v,
+        ),
+    ] {
+        h.push_str(&line_chart(
+            &title,
+            axis,
             "luminance (cd/m²)",
             &[Series {
                 name: "luminance ± SE",
-                colour: "#d62728",
-                points: prof_v,
+                colour,
+                points,
             }],
             true,
         ));
     }
-    // Far fields.
-    for ff in s["far_field"].as_array().into_iter().flatten() {
-        let file = ff["file"].as_str().unwrap_or("");
-        let _ = write!(
-            h,
-            "<h2>Far field “{}”</h2><p>{} lm ({} W) reach the far field; data: {}, IES and LDT beside it.</p>",
-            esc(ff["name"].as_str().unwrap_or("")),
-            format!("{:.3}", f(&ff["flux_lm"])),
-            format!("{:.4}", f(&ff["flux_w"])),
-            esc(file)
-        );
-        let stem = file.trim_end_matches(".csv");
-        if dir.join(format!("{stem}.png")).exists() {
-            h.push_str(&img(
-                dir,
-                &format!("{stem}.png"),
-                "polar intensity, C-planes (cd)",
-            )?);
-        }
-        let pol = stem.replacen("goniometric", "polarization", 1);
-        if dir.join(format!("{pol}.png")).exists() {
-            h.push_str(&img(
-                dir,
-                &format!("{pol}.png"),
-                "degree of linear polarization",
-            )?);
-        }
-        if let Some(cf) = ff["colour_file"].as_str() {
-            let (head, rows) = table(&read(dir, cf)?)?;
-            if let (Some(t), Some(x), Some(y)) = (
-                col(&head, "theta_deg"),
-                col(&head, "cie_x"),
-                col(&head, "cie_y"),
-            ) {
-                let series = |k: usize, name: &'static str, colour: &'static str| Series {
-                    name,
-                    colour,
-                    points: rows.iter().map(|r| (r[t], r[k], r[k + 1])).collect(),
-                };
-                h.push_str(&line_chart(
-                    "colour over angle (per θ ring)",
-                    "θ (deg)",
-                    "CIE 1931 chromaticity",
-                    &[series(x, "x", "#d62728"), series(y, "y", "#2ca02c")],
-                    false,
-                ));
-            }
-        }
+    Ok(())
+}
+
+/// A far field: flux, polar plot, polarization and colour over angle.
+fn far_field_section(h: &mut String, dir: &Path, ff: &FarFieldSummary) -> Result<(), Error> {
+    let _ = write!(
+        h,
+        "<h2>Far field “{}”</h2><p>{} lm ({} W) reach the far field; data: {}, IES and LDT beside it.</p>",
+        esc(&ff.name),
+        format!("{:.3}", ff.flux_lm),
+        format!("{:.4}", ff.flux_w),
+        esc(&ff.file)
+    );
+    let stem = ff.file.trim_end_matches(".csv");
+    if dir.join(format!("{stem}.png")).exists() {
+        h.push_str(&img(
+            dir,
+            &format!("{stem}.png"),
+            "polar intensity, C-planes (cd)",
+        )?);
     }
-    // Cameras.
-    for c in s["cameras"].as_array().into_iter().flatten() {
-        let _ = write!(
-            h,
-            "<h2>Camera “{}”</h2>",
-            esc(c["name"].as_str().unwrap_or(""))
-        );
-        if let Some(file) = c["image"].as_str() {
-            h.push_str(&img(
-                dir,
-                file,
-                &format!(
-                    "mean {:.0} cd/m², mean relative SE {:.1} % per pixel; tone map: {}",
-                    f(&c["mean_luminance_cd_m2"]),
-                    100.0 * f(&c["mean_relative_std_err"]),
-                    c["tone_map"].as_str().unwrap_or("")
-                ),
-            )?);
-        }
+    let pol = stem.replacen("goniometric", "polarization", 1);
+    if dir.join(format!("{pol}.png")).exists() {
+        h.push_str(&img(
+            dir,
+            &format!("{pol}.png"),
+            "degree of linear polarization",
+        )?);
     }
-    // A check a headless browser can read back: every image decoded, every chart laid out.
-    h.push_str("<p id=\"render-check\" class=\"small\">render check: not run (scripts off)</p><script>window.addEventListener('load',function(){var i=document.images,ok=0;for(var k=0;k<i.length;k++){if(i[k].complete&&i[k].naturalWidth>0)ok++;}var s=document.querySelectorAll('svg.chart'),sv=0;for(var k=0;k<s.length;k++){var b=s[k].getBoundingClientRect();if(b.width>0&&b.height>0)sv++;}document.getElementById('render-check').textContent='render check: '+ok+'/'+i.length+' images, '+sv+'/'+s.length+' charts';});</script>");
-    h.push_str("</body></html>\n");
-    Ok(h)
+    let (head, rows) = table(&read(dir, &ff.colour_file)?)?;
+    if let (Some(t), Some(x), Some(y)) = (
+        col(&head, "theta_deg"),
+        col(&head, "cie_x"),
+        col(&head, "cie_y"),
+    ) {
+        let series = |k: usize, name: &'static str, colour: &'static str| Series {
+            name,
+            colour,
+            points: rows.iter().map(|r| (r[t], r[k], r[k + 1])).collect(),
+        };
+        h.push_str(&line_chart(
+            "colour over angle (per θ ring)",
+            "θ (deg)",
+            "CIE 1931 chromaticity",
+            &[series(x, "x", "#d62728"), series(y, "y", "#2ca02c")],
+            false,
+        ));
+    }
+    Ok(())
 }
 
 /// Write DIR/report.html atomically.

@@ -1,19 +1,16 @@
-//! Luminance maps: per-cell CSV (every estimator that ran, mean ± SE),
-//! the uniformity figures a backlight engineer quotes (jackknife errors over
-//! batches), and a false-colour PNG with a colour bar.
+//! Luminance maps: per-cell CSV (every estimator that ran, mean ± SE) and a
+//! false-colour PNG with a colour bar and the measuring points (the
+//! uniformity figures themselves are results/uniformity.rs).
 
 use plotters::prelude::*;
-use serde_json::{Value, json};
 
 use super::plot::{encode_png, ensure_font};
 use crate::Error;
+use crate::results::uniformity::{PER_MM2_TO_PER_M2, sample_points};
 use crate::run::{RunResult, primary_estimator};
 use crate::tally::Estimator;
 use crate::tally::Unit;
 use crate::tally::map::MapGeom;
-
-/// W/(mm² sr) → W/(m² sr); lm/(mm² sr) → cd/m².
-const PER_MM2_TO_PER_M2: f64 = 1e6;
 
 fn estimators(g: &MapGeom) -> Vec<(Estimator, &'static str)> {
     g.estimators.running().map(|e| (e, e.name())).collect()
@@ -91,154 +88,6 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
             .map_err(|x| Error::Output(format!("luminance CSV: {x}")))?;
     }
     Ok(out)
-}
-
-/// Sampled-uniformity points as fractions (u, v) of the face's width and height.
-///
-/// 9 points: the centres of a 3 × 3 grid of equal rectangles, at 1/6, 1/2 and
-/// 5/6 of each side (VESA FPDM 2.0, 306-1). 13 points: those nine plus the four
-/// points midway between the centre and the corners, at 1/4 and 3/4 of each
-/// side — the 13-point layout of LCD-module data sheets. The FPDM text itself
-/// was not available to check the 13-point positions against; they are written
-/// here, in summary.json and in the README so a user can see what was measured.
-/// Each point reads the map cell that contains it (the measuring spot is one
-/// cell; choose cells about the size of the meter's spot).
-pub fn sample_points(n: usize) -> Vec<[f64; 2]> {
-    let g = [1.0 / 6.0, 0.5, 5.0 / 6.0];
-    let mut pts: Vec<[f64; 2]> = g
-        .iter()
-        .flat_map(|&v| g.iter().map(move |&u| [u, v]))
-        .collect();
-    if n == 13 {
-        for v in [0.25, 0.75] {
-            for u in [0.25, 0.75] {
-                pts.push([u, v]);
-            }
-        }
-    }
-    pts
-}
-
-/// min/max over the sample points of a map.
-fn sampled_min_over_max(map: &[f64], nu: usize, nv: usize, n: usize) -> f64 {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for [fu, fv] in sample_points(n) {
-        let i = ((fu * nu as f64) as usize).min(nu - 1);
-        let j = ((fv * nv as f64) as usize).min(nv - 1);
-        lo = lo.min(map[j * nu + i]);
-        hi = hi.max(map[j * nu + i]);
-    }
-    lo / hi
-}
-
-/// Uniformity figures of one map (cd/m²):
-/// (L_min/L_max, L_min/L_avg, CV, 9-point, mean, 13-point).
-fn figures(map: &[f64], nu: usize, nv: usize) -> [f64; 6] {
-    let n = map.len() as f64;
-    let (mut lo, mut hi, mut sum) = (f64::INFINITY, f64::NEG_INFINITY, 0.0);
-    for &v in map {
-        lo = lo.min(v);
-        hi = hi.max(v);
-        sum += v;
-    }
-    let mean = sum / n;
-    let var = map.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    [
-        lo / hi,
-        lo / mean,
-        var.sqrt() / mean,
-        sampled_min_over_max(map, nu, nv, 9),
-        mean,
-        sampled_min_over_max(map, nu, nv, 13),
-    ]
-}
-
-/// Uniformity figures with jackknife standard errors over the batches.
-pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Value {
-    let batches = &r.map_batches[m];
-    let (nu, nv) = (g.cells[0], g.cells[1]);
-    let b = batches.len();
-    let cells = nu * nv;
-    let mut total = vec![0.0; cells];
-    for v in batches {
-        for c in 0..cells {
-            total[c] += v[c] * PER_MM2_TO_PER_M2;
-        }
-    }
-    let full = figures(
-        &total.iter().map(|t| t / b as f64).collect::<Vec<_>>(),
-        nu,
-        nv,
-    );
-    let mut loo = Vec::new();
-    for v in batches {
-        let mean: Vec<f64> = (0..cells)
-            .map(|c| (total[c] - v[c] * PER_MM2_TO_PER_M2) / (b - 1) as f64)
-            .collect();
-        loo.push(figures(&mean, nu, nv));
-    }
-    let se = |k: usize| {
-        let avg = loo.iter().map(|f| f[k]).sum::<f64>() / b as f64;
-        ((b - 1) as f64 / b as f64 * loo.iter().map(|f| (f[k] - avg).powi(2)).sum::<f64>()).sqrt()
-    };
-    let est = |k: usize| json!({ "mean": full[k], "std_err": se(k) });
-    json!({
-        "estimator": primary_estimator(g).name(),
-        "mean_luminance_cd_m2": est(4),
-        "min_over_max": est(0),
-        "min_over_avg": est(1),
-        "cv": est(2),
-        "vesa_9_point": est(3),
-        "vesa_13_point": est(5),
-        "sample_points_uv": { "9": sample_points(9), "13": sample_points(13) },
-        "error_method": "jackknife over batches",
-    })
-}
-
-/// The map averaged across one axis, relative to the map's mean: per cell
-/// along u (`along_u`) or v, (centre in face mm from the face's minimum
-/// corner, mean ratio, SE). The ratio is formed per batch and its SE taken
-/// over batches, so the cells' correlation within a batch is accounted for.
-pub fn axis_profile(g: &MapGeom, r: &RunResult, m: usize, along_u: bool) -> Vec<(f64, f64, f64)> {
-    let batches = &r.map_batches[m];
-    let [nu, nv] = g.cells;
-    let (n, across) = if along_u { (nu, nv) } else { (nv, nu) };
-    let len = g.face_def().map_or(
-        n as f64,
-        |d| {
-            if along_u { d.u.length() } else { d.v.length() }
-        },
-    );
-    let b = batches.len().max(1) as f64;
-    let mut sum = vec![0.0; n];
-    let mut sum2 = vec![0.0; n];
-    for v in batches {
-        let mean = v.iter().sum::<f64>() / (nu * nv) as f64;
-        if !(mean > 0.0) {
-            continue;
-        }
-        for k in 0..n {
-            let line: f64 = (0..across)
-                .map(|t| {
-                    if along_u {
-                        v[t * nu + k]
-                    } else {
-                        v[k * nu + t]
-                    }
-                })
-                .sum();
-            let x = line / across as f64 / mean;
-            sum[k] += x;
-            sum2[k] += x * x;
-        }
-    }
-    (0..n)
-        .map(|k| {
-            let mean = sum[k] / b;
-            let var = ((sum2[k] / b - mean * mean) * b / (b - 1.0).max(1.0)).max(0.0);
-            ((k as f64 + 0.5) * len / n as f64, mean, (var / b).sqrt())
-        })
-        .collect()
 }
 
 /// Viridis-like colour ramp (5 anchors, linear in between).
@@ -415,72 +264,4 @@ pub fn grid_png(
         root.present().map_err(|x| e(x.to_string()))?;
     }
     encode_png(&buf, w, h)
-}
-
-/// The progressive radius schedule a map or camera ran with (summary.json).
-pub fn radius_schedule(g: &MapGeom, r: &RunResult) -> Value {
-    json!({
-        "rule": "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b",
-        "alpha": g.progressive_alpha,
-        "first_batch_mm": g.radius_mm,
-        "last_batch_mm": g.radius_at(r.batches.saturating_sub(1) as u64),
-    })
-}
-
-/// The summary.json entry of each map.
-pub fn summary(r: &RunResult) -> Vec<Value> {
-    r.maps
-        .iter()
-        .enumerate()
-        .filter(|(_, g)| g.face_def().is_some())
-        .map(|(m, g)| {
-            let cells = g.cells[0] * g.cells[1];
-            let mean_of = |est: Estimator| -> Value {
-                // The map average and its SE (cells share batches: average per batch first).
-                let means: Vec<f64> = (0..cells).map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean).collect();
-                json!(means.iter().sum::<f64>() / cells as f64 * PER_MM2_TO_PER_M2)
-            };
-            json!({
-                "name": g.name,
-                "file": format!("luminance-{}.csv", g.name),
-                "image": format!("luminance-{}.png", g.name),
-                "cells": g.cells,
-                "radius_mm": g.radius_mm,
-                "radius_schedule": radius_schedule(g, r),
-                "query_state_bytes": crate::tally::visibility::VisibilityMap::BYTES_PER_QUERY,
-                "queries_per_cell_per_batch": g.queries,
-                "estimators": estimators(g).iter().map(|e| e.1).collect::<Vec<_>>(),
-                "map_mean_cd_m2": estimators(g).iter().map(|&(est, name)| (name.to_string(), mean_of(est))).collect::<serde_json::Map<_, _>>(),
-                "uniformity": uniformity(g, r, m),
-            })
-        })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sampled_uniformity_reads_the_stated_points() {
-        // L = 1 + u on a 12 × 6 grid (u, v the cell-centre fractions): the 9
-        // points span u = 1/6…5/6, the 13 points too (1/4, 3/4 lie inside).
-        let (nu, nv) = (12, 6);
-        let map: Vec<f64> = (0..nu * nv)
-            .map(|k| 1.0 + ((k % nu) as f64 + 0.5) / nu as f64)
-            .collect();
-        assert_eq!(sample_points(9).len(), 9);
-        assert_eq!(sample_points(13).len(), 13);
-        let f = figures(&map, nu, nv);
-        // The cells holding u = 1/6 and 5/6 are cells 2 and 10: centres 2.5/12, 10.5/12.
-        let want = (1.0 + 2.5 / 12.0) / (1.0 + 10.5 / 12.0);
-        assert!((f[3] - want).abs() < 1e-12, "{}", f[3]);
-        assert!((f[5] - want).abs() < 1e-12, "{}", f[5]);
-        // A dip seen only by a 13-point spot (u = v = 1/4: cell (3, 1)).
-        let mut dip = map.clone();
-        dip[nu + 3] = 0.5;
-        let f = figures(&dip, nu, nv);
-        assert!((f[3] - want).abs() < 1e-12);
-        assert!((f[5] - 0.5 / (1.0 + 10.5 / 12.0)).abs() < 1e-12);
-    }
 }

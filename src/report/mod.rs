@@ -11,7 +11,6 @@ pub mod luminance;
 pub mod media;
 pub mod photometric;
 pub mod plot;
-pub mod summary;
 pub mod svg;
 pub mod xy_plot;
 
@@ -22,15 +21,7 @@ use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::Scene;
 
-/// File stem of far-field observer k's outputs: "goniometric" for the first,
-/// "goniometric-<name>" for the others (likewise for the other kinds).
-pub fn far_field_stem(base: &str, k: usize, name: &str) -> String {
-    if k == 0 {
-        base.to_string()
-    } else {
-        format!("{base}-{name}")
-    }
-}
+pub use crate::results::far_field_stem;
 
 /// What `write_all` wrote: the file names, and the run's warnings (in
 /// summary.json; the caller prints them).
@@ -49,10 +40,10 @@ pub fn write_all(
     // Build everything in memory first: nothing touches the disk if a step fails.
     let mut outputs: Vec<(String, Vec<u8>)> = Vec::new();
     let warnings = crate::warnings::all(device, scene, result);
-    let summary = summary::summary(device, scene, result, &warnings);
-    let text = serde_json::to_string_pretty(&summary)
+    let text = crate::results::summary(device, scene, result, &warnings)
+        .to_json()
         .map_err(|e| Error::Output(format!("summary.json: {e}")))?;
-    outputs.push(("summary.json".into(), (text + "\n").into_bytes()));
+    outputs.push(("summary.json".into(), text.into_bytes()));
     for (k, ff) in device.far_fields.iter().enumerate() {
         let stem = far_field_stem("goniometric", k, &ff.name);
         outputs.push((

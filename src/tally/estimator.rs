@@ -2,8 +2,12 @@
 //! with its block in the map's tally (tally/layout.rs `map`) and its name in
 //! the outputs. Which ones run is the plan's rule (`plan::map_geometry`).
 
-/// One luminance estimator. The discriminant is its block in the layout.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// One luminance estimator. The discriminant is its block in the layout;
+/// outputs name it in lower case (`name`).
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum Estimator {
     /// Point–point: deposits at forward collisions (eq. 3).
     Point = 0,

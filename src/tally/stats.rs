@@ -3,12 +3,21 @@
 //! SE = s/√B with s² the sample variance over B batches (Welford's update,
 //! merged in batch order so the result does not depend on thread count).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// A mean and its standard error. JSON writes a non-finite value as null;
+/// reading turns null back into NaN.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean: f64,
+    #[serde(deserialize_with = "nan_if_null")]
     pub std_err: f64,
+}
+
+/// A number, or NaN where JSON holds null (serde_json writes NaN and ±inf as null).
+pub fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 impl Estimate {

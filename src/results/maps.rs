@@ -1,0 +1,132 @@
+//! What summary.json says of each luminance map and camera: files, grid,
+//! kernel schedule, estimators, map means and the uniformity figures.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::image::Image;
+use super::uniformity::{PER_MM2_TO_PER_M2, Uniformity, uniformity};
+use crate::run::RunResult;
+use crate::tally::map::{MapGeom, View};
+use crate::tally::visibility::VisibilityMap;
+use crate::tally::{Estimator, Unit};
+
+/// The progressive radius schedule a map or camera ran with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RadiusSchedule {
+    pub rule: String,
+    pub alpha: f64,
+    pub first_batch_mm: f64,
+    pub last_batch_mm: f64,
+}
+
+impl RadiusSchedule {
+    pub fn of(g: &MapGeom, r: &RunResult) -> RadiusSchedule {
+        RadiusSchedule {
+            rule: "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b".into(),
+            alpha: g.progressive_alpha,
+            first_batch_mm: g.radius_mm,
+            last_batch_mm: g.radius_at(r.batches.saturating_sub(1) as u64),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapSummary {
+    pub name: String,
+    /// Its per-cell CSV and its PNG.
+    pub file: String,
+    pub image: String,
+    pub cells: [usize; 2],
+    pub radius_mm: f64,
+    pub radius_schedule: RadiusSchedule,
+    pub query_state_bytes: usize,
+    pub queries_per_cell_per_batch: u32,
+    pub estimators: Vec<Estimator>,
+    /// Map average per estimator that ran, cd/m².
+    pub map_mean_cd_m2: BTreeMap<Estimator, f64>,
+    pub uniformity: Uniformity,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CameraSummary {
+    pub name: String,
+    pub image: String,
+    pub hdr: String,
+    pub resolution: [usize; 2],
+    pub position: [f64; 3],
+    pub radius_mm: f64,
+    pub radius_schedule: RadiusSchedule,
+    pub estimators: Vec<Estimator>,
+    pub mean_luminance_cd_m2: f64,
+    #[serde(deserialize_with = "crate::tally::stats::nan_if_null")]
+    pub mean_relative_std_err: f64,
+    pub tone_map: String,
+}
+
+/// The file names of a face map's outputs.
+pub fn map_files(g: &MapGeom) -> (String, String) {
+    (
+        format!("luminance-{}.csv", g.name),
+        format!("luminance-{}.png", g.name),
+    )
+}
+
+/// The entry of each face map.
+pub fn map_summaries(r: &RunResult) -> Vec<MapSummary> {
+    r.maps
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.face_def().is_some())
+        .map(|(m, g)| {
+            let cells = g.cells[0] * g.cells[1];
+            // The map average of one estimator.
+            let mean_of = |est: Estimator| -> f64 {
+                let means: Vec<f64> = (0..cells)
+                    .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean)
+                    .collect();
+                means.iter().sum::<f64>() / cells as f64 * PER_MM2_TO_PER_M2
+            };
+            let (file, image) = map_files(g);
+            MapSummary {
+                name: g.name.clone(),
+                file,
+                image,
+                cells: g.cells,
+                radius_mm: g.radius_mm,
+                radius_schedule: RadiusSchedule::of(g, r),
+                query_state_bytes: VisibilityMap::BYTES_PER_QUERY,
+                queries_per_cell_per_batch: g.queries,
+                estimators: g.estimators.running().collect(),
+                map_mean_cd_m2: g.estimators.running().map(|e| (e, mean_of(e))).collect(),
+                uniformity: uniformity(g, r, m),
+            }
+        })
+        .collect()
+}
+
+/// The entry of each camera.
+pub fn camera_summaries(r: &RunResult) -> Vec<CameraSummary> {
+    r.maps
+        .iter()
+        .enumerate()
+        .filter_map(|(m, g)| {
+            let View::Camera(cam) = &g.view else { return None };
+            let img = Image::from_run(g, r, m);
+            Some(CameraSummary {
+                name: g.name.clone(),
+                image: format!("camera-{}.png", g.name),
+                hdr: format!("camera-{}.exr", g.name),
+                resolution: cam.resolution,
+                position: cam.position.to_array(),
+                radius_mm: g.radius_mm,
+                radius_schedule: RadiusSchedule::of(g, r),
+                estimators: g.estimators.running().collect(),
+                mean_luminance_cd_m2: img.mean_luminance(),
+                mean_relative_std_err: img.mean_relative_std_err(),
+                tone_map: "linear exposure: 99.5th-percentile luminance to 1, clipped, sRGB transfer function".into(),
+            })
+        })
+        .collect()
+}
