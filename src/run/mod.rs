@@ -5,6 +5,12 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+mod schedule;
+mod stop;
+
+use schedule::Schedule;
+use stop::StopRules;
+
 use crate::checkpoint::{BatchRecord, Checkpoint};
 use crate::device::Device;
 use crate::plan::Plan;
@@ -54,11 +60,6 @@ pub enum TargetOutput {
     /// A luminance map or camera by name: the mean relative SE over its cells.
     Map(String),
 }
-
-/// Batches before a target error is trusted (a 10-batch SE is ±24 %).
-const MIN_BATCHES_FOR_TARGET: u32 = 10;
-/// Most batches an open-ended (time or error controlled) run may take.
-const MAX_OPEN_BATCHES: u32 = 100_000;
 
 pub struct RunResult {
     pub plan: Plan,
@@ -264,14 +265,12 @@ pub fn simulate_with(
     setup: Setup,
 ) -> Result<RunResult, crate::Error> {
     let sim = &device.simulation;
-    let (rays, seed, threads) = (setup.rays, setup.seed, setup.threads);
-    let layout = &setup.layout;
-    let maps = &setup.maps;
+    let threads = setup.threads;
     let fwd = Forward::new(
         scene,
-        layout,
+        &setup.layout,
         &setup.far_fields,
-        maps,
+        &setup.maps,
         sim.max_events,
         sim.absorption,
         setup.plan.polarized(),
@@ -282,95 +281,21 @@ pub fn simulate_with(
         .map_err(|e| crate::Error::Output(format!("cannot start {threads} threads: {e}")))?;
     let start = Instant::now();
     let mut acc = Accumulator::new(&setup);
-    // Fixed runs split `rays` into the device's batches; time- or
-    // error-controlled runs keep the device's batch size and add batches
-    // until the first stopping rule is met (the ray budget is `--rays`, if given).
-    let open_ended = opts.time_limit_s.is_some() || opts.target.is_some();
-    if open_ended && (opts.batch_range.is_some() || opts.checkpoint.is_some()) {
-        return Err(crate::Error::Output(
-            "batch ranges, checkpoints and resume work with fixed-size runs, not with --time or --target-error".into(),
-        ));
-    }
-    let batch_size = (sim.rays / sim.batches as u64).max(1);
-    let max_batches: u32 = if !open_ended {
-        sim.batches
-    } else if let Some(r) = opts.rays {
-        (r / batch_size).clamp(2, MAX_OPEN_BATCHES as u64) as u32
-    } else {
-        MAX_OPEN_BATCHES
-    };
-    let (b_first, b_last) = match opts.batch_range {
-        Some((a, b)) if a < b && b <= sim.batches => (a, b),
-        Some((a, b)) => {
-            return Err(crate::Error::Output(format!(
-                "--batches {a}..{b}: must be a non-empty range within 0..{} (the device's simulation.batches)",
-                sim.batches
-            )));
-        }
-        None => (0, max_batches),
-    };
-    let rays_of = |b: u32| {
-        if open_ended {
-            batch_size
-        } else {
-            batch_rays(rays, sim.batches, b)
-        }
-    };
-    let target_index = match &opts.target {
-        Some(Target {
-            output: TargetOutput::Map(name),
-            ..
-        }) => Some(maps.iter().position(|g| &g.name == name).ok_or_else(|| {
-            crate::Error::Output(format!(
-                "--target map:{name}: no luminance map or camera named {name:?}"
-            ))
-        })?),
-        Some(Target {
-            output: TargetOutput::Efficiency,
-            ..
-        }) if setup.emitting_face.is_none() => {
-            return Err(crate::Error::Output(
-                "--target efficiency: the device names no emitting_face".into(),
-            ));
-        }
-        _ => None,
-    };
-    let achieved = |stats: &BatchStats| -> f64 {
-        match (&opts.target, target_index) {
-            (Some(_), Some(m)) => {
-                let g = &maps[m];
-                let e = primary_estimator(g);
-                let cells = g.cells[0] * g.cells[1];
-                let rel: Vec<f64> = (0..cells)
-                    .map(|c| stats.get(layout.map(m, e, crate::tally::Unit::Lm, c)))
-                    .filter(|x| x.mean > 0.0)
-                    .map(|x| x.std_err / x.mean)
-                    .collect();
-                if rel.is_empty() {
-                    f64::NAN // every cell dark: no relative error exists
-                } else {
-                    rel.iter().sum::<f64>() / rel.len() as f64
-                }
-            }
-            (Some(_), None) => {
-                let x = stats.get(layout.efficiency(crate::tally::Unit::W));
-                if x.mean > 0.0 {
-                    x.std_err / x.mean
-                } else {
-                    f64::NAN // zero efficiency: no relative error exists
-                }
-            }
-            _ => f64::INFINITY,
-        }
-    };
+    let schedule = Schedule::new(sim, setup.rays, opts)?;
+    let rules = StopRules::new(
+        opts,
+        &setup.maps,
+        &setup.layout,
+        setup.emitting_face.is_some(),
+    )?;
     // Chunks bound memory to a few hundred batch tallies; order is kept.
     // Checkpointed runs write after every chunk, so theirs are short.
-    let chunk = if open_ended || opts.checkpoint.is_some() {
+    let chunk = if schedule.open_ended || opts.checkpoint.is_some() {
         (2 * threads as u32).max(2)
     } else {
         256
     };
-    let to_run = b_last - b_first;
+    let (b_first, b_last) = (schedule.first, schedule.last);
     // Batches a checkpoint already holds are not traced, nor counted in rates.
     let held = match &opts.checkpoint {
         Some(ck) => (b_first..b_last).filter(|&b| ck.holds(b)).count() as u32,
@@ -378,7 +303,7 @@ pub fn simulate_with(
     };
     let progress = crate::progress::Progress::new(
         opts.progress,
-        (!open_ended).then_some(u64::from(to_run - held)),
+        (!schedule.open_ended).then_some(u64::from(b_last - b_first - held)),
     );
     let mut first = b_first;
     let mut stop_reason = "rays".to_string();
@@ -386,55 +311,24 @@ pub fn simulate_with(
     let mut traced = Counters::default();
     while first < b_last {
         let last = (first + chunk).min(b_last);
-        // Batches a checkpoint already holds are read, the rest computed.
-        let mut records: Vec<Option<BatchRecord>> = (first..last)
-            .map(|b| match &opts.checkpoint {
-                Some(ck) => ck.read(b, layout.len()),
-                None => Ok(None),
-            })
-            .collect::<Result<_, _>>()?;
-        let todo: Vec<u32> = (first..last)
-            .filter(|&b| records[(b - first) as usize].is_none())
-            .collect();
-        let stopped = || {
-            opts.stop
-                .as_ref()
-                .is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed))
+        let run = |b: u32| {
+            let r = crate::transport::trace_batch(&fwd, setup.seed, b as u64, schedule.rays_of(b));
+            progress.batch_done(schedule.rays_of(b));
+            r
         };
-        let results: Vec<Option<(Vec<f64>, Counters)>> = pool.install(|| {
-            todo.par_iter()
-                .map(|&b| {
-                    if stopped() {
-                        return None;
-                    }
-                    let r = crate::transport::trace_batch(&fwd, seed, b as u64, rays_of(b));
-                    progress.batch_done(rays_of(b));
-                    Some(r)
-                })
-                .collect()
-        });
-        let interrupted = results.iter().any(Option::is_none) || stopped();
-        for (&b, (tally, counters)) in todo
-            .iter()
-            .zip(results)
-            .filter_map(|(b, r)| r.map(|r| (b, r)))
-        {
-            traced.add(&counters);
-            let rec = BatchRecord {
-                batch: b,
-                counters,
-                tally,
-            };
-            if let Some(ck) = &opts.checkpoint {
-                ck.write(&rec)?;
-            }
-            records[(b - first) as usize] = Some(rec);
-        }
-        if interrupted {
+        let Some(records) = run_chunk(
+            &pool,
+            opts,
+            first..last,
+            setup.layout.len(),
+            &mut traced,
+            run,
+        )?
+        else {
             progress.finish();
             return Err(interrupted_error(opts, b_first, b_last));
-        }
-        for rec in records.into_iter().flatten() {
+        };
+        for rec in records {
             if opts.records_only {
                 kept.push(rec);
             } else {
@@ -442,31 +336,9 @@ pub fn simulate_with(
             }
         }
         first = last;
-        if let Some(t) = &opts.target {
-            if first >= MIN_BATCHES_FOR_TARGET && achieved(&acc.stats).is_nan() {
-                stop_reason = format!(
-                    "target error undefined: {} is zero after {first} batches, so it has no relative error",
-                    match &t.output {
-                        TargetOutput::Map(name) => format!("every cell of map {name:?}"),
-                        TargetOutput::Efficiency => "the efficiency".to_string(),
-                    }
-                );
-                break;
-            }
-            if first >= MIN_BATCHES_FOR_TARGET && achieved(&acc.stats) <= t.rel_error {
-                stop_reason = format!(
-                    "target error: {:.4} ≤ {}",
-                    achieved(&acc.stats),
-                    t.rel_error
-                );
-                break;
-            }
-        }
-        if let Some(limit) = opts.time_limit_s {
-            if start.elapsed().as_secs_f64() >= limit && first >= 2 {
-                stop_reason = format!("time: {:.1} s ≥ {limit} s", start.elapsed().as_secs_f64());
-                break;
-            }
+        if let Some(why) = rules.check(&acc.stats, first, &start) {
+            stop_reason = why;
+            break;
         }
     }
     progress.finish();
@@ -478,6 +350,61 @@ pub fn simulate_with(
     r.records = kept;
     r.traced = traced;
     Ok(r)
+}
+
+/// One chunk of batches in order: those a checkpoint holds are read, the
+/// rest traced in parallel (and checkpointed). None if the run was stopped
+/// (Ctrl-C) before every batch of the chunk finished.
+fn run_chunk(
+    pool: &rayon::ThreadPool,
+    opts: &RunOptions,
+    batches: std::ops::Range<u32>,
+    tally_len: usize,
+    traced: &mut Counters,
+    run: impl Fn(u32) -> (Vec<f64>, Counters) + Sync,
+) -> Result<Option<Vec<BatchRecord>>, crate::Error> {
+    let first = batches.start;
+    let mut records: Vec<Option<BatchRecord>> = batches
+        .clone()
+        .map(|b| match &opts.checkpoint {
+            Some(ck) => ck.read(b, tally_len),
+            None => Ok(None),
+        })
+        .collect::<Result<_, _>>()?;
+    let todo: Vec<u32> = batches
+        .filter(|&b| records[(b - first) as usize].is_none())
+        .collect();
+    let stopped = || {
+        opts.stop
+            .as_ref()
+            .is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed))
+    };
+    let results: Vec<Option<(Vec<f64>, Counters)>> = pool.install(|| {
+        todo.par_iter()
+            .map(|&b| if stopped() { None } else { Some(run(b)) })
+            .collect()
+    });
+    let interrupted = results.iter().any(Option::is_none) || stopped();
+    for (&b, (tally, counters)) in todo
+        .iter()
+        .zip(results)
+        .filter_map(|(b, r)| r.map(|r| (b, r)))
+    {
+        traced.add(&counters);
+        let rec = BatchRecord {
+            batch: b,
+            counters,
+            tally,
+        };
+        if let Some(ck) = &opts.checkpoint {
+            ck.write(&rec)?;
+        }
+        records[(b - first) as usize] = Some(rec);
+    }
+    if interrupted {
+        return Ok(None);
+    }
+    Ok(Some(records.into_iter().flatten().collect()))
 }
 
 /// What an interrupted run kept: the checkpointed batches on disk, or none.

@@ -1,0 +1,65 @@
+//! Which batches a run traces and how many rays each holds. A fixed run
+//! splits its rays over the device's batches (or a range of them); a time-
+//! or error-controlled run keeps the device's batch size and adds batches.
+
+use super::RunOptions;
+use crate::device::Simulation;
+
+/// Most batches an open-ended (time or error controlled) run may take.
+pub const MAX_OPEN_BATCHES: u32 = 100_000;
+
+pub struct Schedule {
+    /// Batches [first, last) to run (an open-ended run may stop earlier).
+    pub first: u32,
+    pub last: u32,
+    pub open_ended: bool,
+    rays: u64,
+    batches: u32,
+    batch_size: u64,
+}
+
+impl Schedule {
+    pub fn new(sim: &Simulation, rays: u64, opts: &RunOptions) -> Result<Schedule, crate::Error> {
+        let open_ended = opts.time_limit_s.is_some() || opts.target.is_some();
+        if open_ended && (opts.batch_range.is_some() || opts.checkpoint.is_some()) {
+            return Err(crate::Error::Output(
+                "batch ranges, checkpoints and resume work with fixed-size runs, not with --time or --target-error".into(),
+            ));
+        }
+        let batch_size = (sim.rays / sim.batches as u64).max(1);
+        let max_batches: u32 = if !open_ended {
+            sim.batches
+        } else if let Some(r) = opts.rays {
+            (r / batch_size).clamp(2, MAX_OPEN_BATCHES as u64) as u32
+        } else {
+            MAX_OPEN_BATCHES
+        };
+        let (first, last) = match opts.batch_range {
+            Some((a, b)) if a < b && b <= sim.batches => (a, b),
+            Some((a, b)) => {
+                return Err(crate::Error::Output(format!(
+                    "--batches {a}..{b}: must be a non-empty range within 0..{} (the device's simulation.batches)",
+                    sim.batches
+                )));
+            }
+            None => (0, max_batches),
+        };
+        Ok(Schedule {
+            first,
+            last,
+            open_ended,
+            rays,
+            batches: sim.batches,
+            batch_size,
+        })
+    }
+
+    /// Rays in batch b.
+    pub fn rays_of(&self, b: u32) -> u64 {
+        if self.open_ended {
+            self.batch_size
+        } else {
+            super::batch_rays(self.rays, self.batches, b)
+        }
+    }
+}

@@ -1,0 +1,120 @@
+//! When an open-ended run stops: a time limit, or a target relative error
+//! on the efficiency or on a map (the mean relative SE over its lit cells),
+//! checked between chunks of batches once enough batches are in.
+
+use std::time::Instant;
+
+use super::{RunOptions, Target, TargetOutput};
+use crate::tally::map::MapGeom;
+use crate::tally::{BatchStats, Layout, Unit};
+
+/// Batches before a target error is trusted (a 10-batch SE is ±24 %).
+pub const MIN_BATCHES_FOR_TARGET: u32 = 10;
+
+/// A run's stop rules, resolved against its maps.
+pub struct StopRules<'a> {
+    target: Option<(&'a Target, Option<usize>)>,
+    time_limit_s: Option<f64>,
+    maps: &'a [MapGeom],
+    layout: &'a Layout,
+}
+
+impl<'a> StopRules<'a> {
+    /// The rules of `opts`; an error if the target names no map or camera of
+    /// the run, or the efficiency of a device without an emitting face.
+    pub fn new(
+        opts: &'a RunOptions,
+        maps: &'a [MapGeom],
+        layout: &'a Layout,
+        has_emitting_face: bool,
+    ) -> Result<StopRules<'a>, crate::Error> {
+        let target = match &opts.target {
+            None => None,
+            Some(t) => Some((
+                t,
+                match &t.output {
+                    TargetOutput::Map(name) => {
+                        Some(maps.iter().position(|g| &g.name == name).ok_or_else(|| {
+                            crate::Error::Output(format!(
+                                "--target map:{name}: no luminance map or camera named {name:?}"
+                            ))
+                        })?)
+                    }
+                    TargetOutput::Efficiency if !has_emitting_face => {
+                        return Err(crate::Error::Output(
+                            "--target efficiency: the device names no emitting_face".into(),
+                        ));
+                    }
+                    TargetOutput::Efficiency => None,
+                },
+            )),
+        };
+        Ok(StopRules {
+            target,
+            time_limit_s: opts.time_limit_s,
+            maps,
+            layout,
+        })
+    }
+
+    /// The relative standard error the target is on (NaN: it has none, the
+    /// output being zero).
+    fn achieved(&self, stats: &BatchStats, map: Option<usize>) -> f64 {
+        let layout = self.layout;
+        match map {
+            Some(m) => {
+                let g = &self.maps[m];
+                let e = g.estimators.primary();
+                let cells = g.cells[0] * g.cells[1];
+                let rel: Vec<f64> = (0..cells)
+                    .map(|c| stats.get(layout.map(m, e, Unit::Lm, c)))
+                    .filter(|x| x.mean > 0.0)
+                    .map(|x| x.std_err / x.mean)
+                    .collect();
+                if rel.is_empty() {
+                    f64::NAN // every cell dark: no relative error exists
+                } else {
+                    rel.iter().sum::<f64>() / rel.len() as f64
+                }
+            }
+            None => {
+                let x = stats.get(layout.efficiency(Unit::W));
+                if x.mean > 0.0 {
+                    x.std_err / x.mean
+                } else {
+                    f64::NAN // zero efficiency: no relative error exists
+                }
+            }
+        }
+    }
+
+    /// Why the run stops after `batches` batches, if it does.
+    pub fn check(&self, stats: &BatchStats, batches: u32, start: &Instant) -> Option<String> {
+        if let Some((t, map)) = self.target {
+            if batches >= MIN_BATCHES_FOR_TARGET {
+                let a = self.achieved(stats, map);
+                if a.is_nan() {
+                    return Some(format!(
+                        "target error undefined: {} is zero after {batches} batches, so it has no relative error",
+                        match &t.output {
+                            TargetOutput::Map(name) => format!("every cell of map {name:?}"),
+                            TargetOutput::Efficiency => "the efficiency".to_string(),
+                        }
+                    ));
+                }
+                if a <= t.rel_error {
+                    return Some(format!("target error: {a:.4} ≤ {}", t.rel_error));
+                }
+            }
+        }
+        if let Some(limit) = self.time_limit_s {
+            if start.elapsed().as_secs_f64() >= limit && batches >= 2 {
+                return Some(format!(
+                    "time: {:.1} s ≥ {limit} s",
+                    start.elapsed().as_secs_f64()
+                ));
+            }
+        }
+        None
+    }
+}
