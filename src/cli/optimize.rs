@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::Error;
-use crate::optimize::{Design, OptimizeOptions, optimize};
+use crate::optimize::{Design, Evaluation, OptimizeOptions, Outcome, optimize};
 use crate::report::xy_plot::{XySeries, xy_png};
 use crate::results::Uniformity;
 use crate::results::design::{DesignRecord, OptimizeSummary};
@@ -78,7 +78,8 @@ fn parse_cells(s: &str) -> Result<[usize; 2], String> {
     Ok([p(a)?, p(b)?])
 }
 
-pub fn run(a: OptimizeArgs) -> Result<(), Error> {
+/// The design the arguments ask for, the numbers checked.
+fn design(a: &OptimizeArgs) -> Result<Design, Error> {
     if !(a.reflectance > 0.0 && a.reflectance <= 1.0) {
         return Err(Error::Output(format!(
             "--reflectance {}: must lie in (0, 1]",
@@ -120,6 +121,11 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             ));
         }
     };
+    Ok(design)
+}
+
+pub fn run(a: OptimizeArgs) -> Result<(), Error> {
+    let design = design(&a)?;
     let d = crate::device::Device::load(&a.device)?;
     let rays = a.run.rays.unwrap_or(d.simulation.rays);
     let out = a
@@ -154,101 +160,15 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         crate::report::write_all(&dir, &ev.device, &ev.scene, &ev.result)?;
         crate::report::html::write_report(&dir)?;
     }
-    let series = |fig: fn(&Uniformity) -> Estimate, label: &str| XySeries {
-        name: label.into(),
-        points: r
-            .history
-            .iter()
-            .map(|h| {
-                (
-                    h.k as f64,
-                    fig(&h.uniformity).mean,
-                    fig(&h.uniformity).std_err,
-                )
-            })
-            .collect(),
-    };
-    let plot = xy_png(
-        "uniformity per iteration (each its own run and seed) ± SE",
-        "iteration",
-        "ratio",
-        false,
-        &[
-            series(|u| u.vesa_9_point, "9-point"),
-            series(|u| u.vesa_13_point, "13-point"),
-            series(|u| u.min_over_avg, "Lmin/Lavg"),
-            series(|u| u.cv, "CV"),
-        ],
-    )?;
-    // "Raised measurably": by more than 2 joint standard errors.
-    let raised = |from: &crate::optimize::Evaluation| {
-        let (b, bs) = (
-            from.uniformity.vesa_9_point.mean,
-            from.uniformity.vesa_9_point.std_err,
-        );
-        let (x, xs) = (
-            r.after.uniformity.vesa_9_point.mean,
-            r.after.uniformity.vesa_9_point.std_err,
-        );
-        x - b > 2.0 * (bs * bs + xs * xs).sqrt()
-    };
-    let efficiency = |ev: &crate::optimize::Evaluation| {
-        ev.result
-            .stats
-            .get(ev.result.layout.efficiency(crate::tally::Unit::W))
-    };
-    let design_record = match &design {
-        Design::Dots {
-            face,
-            reflectance,
-            start,
-            ..
-        } => DesignRecord::Dots {
-            face: face.clone(),
-            reflectance: *reflectance,
-            start_coverage: *start,
-        },
-        Design::Concentration { medium, axis, .. } => DesignRecord::ConcentrationProfile {
-            medium: medium.clone(),
-            axis: ["x", "y", "z"][*axis].into(),
-        },
-    };
     let csv_name = match &design {
         Design::Dots { .. } => "pattern.csv",
         Design::Concentration { .. } => "profile.csv",
     };
-    let summary = OptimizeSummary {
-        device: d.name.clone(),
-        design: design_record,
-        set: a
-            .sets
-            .iter()
-            .map(|s| format!("{}={}", s.name(), s.spec))
-            .collect(),
-        design_cells: r.pattern_cells,
-        iterations: r.history.len(),
-        best_iteration: r.best,
-        selection: "the iteration whose map, averaged over the design cells, has the lowest CV"
-            .into(),
-        gain: a.gain,
-        queries_per_cell: a.queries,
-        rays_per_iteration: rays,
-        final_rays: o.final_rays,
-        threads: r.after.result.threads,
-        wall_s: t0.elapsed().as_secs_f64(),
-        before: r.before.uniformity.clone(),
-        start: r.start.as_ref().map(|e| e.uniformity.clone()),
-        after: r.after.uniformity.clone(),
-        efficiency_before: efficiency(&r.before),
-        efficiency_start: r.start.as_ref().map(efficiency),
-        efficiency_after: efficiency(&r.after),
-        raised_9_point_over_given: raised(&r.before),
-        raised_9_point_over_start: r.start.as_ref().map(raised),
-    };
+    let summary = record(&a, &d.name, &design, &r, &o, t0.elapsed().as_secs_f64());
     let files = vec![
         (csv_name.to_string(), r.pattern_csv()),
         ("history.csv".to_string(), r.history_csv()),
-        ("uniformity-history.png".to_string(), plot),
+        ("uniformity-history.png".to_string(), history_png(&r)?),
         (csv_name.replace(".csv", ".png"), r.design_png()?),
         ("luminance-along-u.png".to_string(), r.profiles_png(true)?),
         ("luminance-along-v.png".to_string(), r.profiles_png(false)?),
@@ -286,7 +206,128 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
     let _ = std::fs::remove_file(out.join(other.replace(".csv", ".png")));
     crate::report::files::write_files_atomically(&out, &files)?;
     crate::report::design::write_design_report(&out)?;
-    let f9 = |ev: &crate::optimize::Evaluation| {
+    let folders: Vec<&str> = evals.iter().map(|e| e.0).collect();
+    print_outcome(
+        &r,
+        &design,
+        &folders,
+        csv_name,
+        t0.elapsed().as_secs_f64(),
+        &out,
+    );
+    Ok(())
+}
+
+/// The uniformity figures of every iteration, ± SE.
+fn history_png(r: &Outcome) -> Result<Vec<u8>, Error> {
+    let series = |fig: fn(&Uniformity) -> Estimate, label: &str| XySeries {
+        name: label.into(),
+        points: r
+            .history
+            .iter()
+            .map(|h| {
+                (
+                    h.k as f64,
+                    fig(&h.uniformity).mean,
+                    fig(&h.uniformity).std_err,
+                )
+            })
+            .collect(),
+    };
+    xy_png(
+        "uniformity per iteration (each its own run and seed) ± SE",
+        "iteration",
+        "ratio",
+        false,
+        &[
+            series(|u| u.vesa_9_point, "9-point"),
+            series(|u| u.vesa_13_point, "13-point"),
+            series(|u| u.min_over_avg, "Lmin/Lavg"),
+            series(|u| u.cv, "CV"),
+        ],
+    )
+}
+
+/// Whether the result's 9-point figure rose measurably over `from`: by
+/// more than 2 joint standard errors.
+fn raised(r: &Outcome, from: &Evaluation) -> bool {
+    let (b, x) = (
+        from.uniformity.vesa_9_point,
+        r.after.uniformity.vesa_9_point,
+    );
+    x.mean - b.mean > 2.0 * (b.std_err * b.std_err + x.std_err * x.std_err).sqrt()
+}
+
+/// optimize.json.
+fn record(
+    a: &OptimizeArgs,
+    device: &str,
+    design: &Design,
+    r: &Outcome,
+    o: &OptimizeOptions,
+    wall_s: f64,
+) -> OptimizeSummary {
+    let efficiency = |ev: &Evaluation| {
+        ev.result
+            .stats
+            .get(ev.result.layout.efficiency(crate::tally::Unit::W))
+    };
+    let design_record = match design {
+        Design::Dots {
+            face,
+            reflectance,
+            start,
+            ..
+        } => DesignRecord::Dots {
+            face: face.clone(),
+            reflectance: *reflectance,
+            start_coverage: *start,
+        },
+        Design::Concentration { medium, axis, .. } => DesignRecord::ConcentrationProfile {
+            medium: medium.clone(),
+            axis: ["x", "y", "z"][*axis].into(),
+        },
+    };
+    OptimizeSummary {
+        device: device.to_string(),
+        design: design_record,
+        set: a
+            .sets
+            .iter()
+            .map(|s| format!("{}={}", s.name(), s.spec))
+            .collect(),
+        design_cells: r.pattern_cells,
+        iterations: r.history.len(),
+        best_iteration: r.best,
+        selection: "the iteration whose map, averaged over the design cells, has the lowest CV"
+            .into(),
+        gain: a.gain,
+        queries_per_cell: a.queries,
+        rays_per_iteration: o.rays,
+        final_rays: o.final_rays,
+        threads: r.after.result.threads,
+        wall_s,
+        before: r.before.uniformity.clone(),
+        start: r.start.as_ref().map(|e| e.uniformity.clone()),
+        after: r.after.uniformity.clone(),
+        efficiency_before: efficiency(&r.before),
+        efficiency_start: r.start.as_ref().map(efficiency),
+        efficiency_after: efficiency(&r.after),
+        raised_9_point_over_given: raised(r, &r.before),
+        raised_9_point_over_start: r.start.as_ref().map(|s| raised(r, s)),
+    }
+}
+
+/// The closing lines: the 9-point figures before and after, what was written.
+fn print_outcome(
+    r: &Outcome,
+    design: &Design,
+    folders: &[&str],
+    csv_name: &str,
+    wall_s: f64,
+    out: &std::path::Path,
+) {
+    let f9 = |ev: &Evaluation| {
         let (m, e) = (
             ev.uniformity.vesa_9_point.mean,
             ev.uniformity.vesa_9_point.std_err,
@@ -305,10 +346,10 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         f9(&r.after),
         r.history.len(),
         r.best,
-        t0.elapsed().as_secs_f64(),
-        evals
+        wall_s,
+        folders
             .iter()
-            .map(|e| format!("{}/", e.0))
+            .map(|e| format!("{e}/"))
             .chain(
                 [
                     csv_name,
@@ -323,7 +364,7 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
             .join(", "),
         out.display()
     );
-    if !raised(&r.before) {
+    if !raised(r, &r.before) {
         let hint = match &design {
             Design::Dots { .. } => {
                 "; keep the device as it is, or free the extraction for the dots (e.g. --set a lower diffuser concentration)"
@@ -335,5 +376,4 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
         );
     }
     println!("{line}");
-    Ok(())
 }

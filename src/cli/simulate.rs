@@ -86,12 +86,19 @@ fn read_device_bytes(path: &Path) -> Result<Vec<u8>, Error> {
     )
 }
 
-pub fn run(a: SimulateArgs) -> Result<(), Error> {
-    if a.mpi {
-        return run_mpi(a);
-    }
-    // Resume: everything comes from the folder's manifest.
-    let (device_path, out, rays, seed, range, checkpointing) = match &a.resume {
+/// What the run is, from the arguments or, on --resume, from the folder's
+/// manifest: (device, out, rays, seed, batch range, checkpointing).
+type Request = (
+    PathBuf,
+    PathBuf,
+    Option<u64>,
+    Option<u64>,
+    Option<(u32, u32)>,
+    bool,
+);
+
+fn request(a: &SimulateArgs) -> Result<Request, Error> {
+    Ok(match &a.resume {
         Some(dir) => {
             let m = Manifest::read(&checkpoint_dir(dir))?;
             let bytes = read_device_bytes(&m.device)?;
@@ -125,7 +132,85 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
                 a.checkpoint || a.batches.is_some(),
             )
         }
+    })
+}
+
+/// `--target-error E [--target efficiency|map:NAME]`.
+fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
+    Ok(match (a.target_error, a.target.as_deref()) {
+        (None, None) => None,
+        (None, Some(_)) => return Err(Error::Output("--target needs --target-error".into())),
+        (Some(e), t) => Some(crate::run::Target {
+            rel_error: e,
+            output: match t {
+                None | Some("efficiency") => crate::run::TargetOutput::Efficiency,
+                Some(x) => match x.strip_prefix("map:") {
+                    Some(name) => crate::run::TargetOutput::Map(name.to_string()),
+                    None => {
+                        return Err(Error::Output(format!(
+                            "--target {x:?}: use efficiency or map:NAME"
+                        )));
+                    }
+                },
+            },
+        }),
+    })
+}
+
+/// The checkpoint of a fixed-size run in `out`: its manifest written (or
+/// checked against the one there, which must be this run's unless resuming).
+fn checkpoint(
+    a: &SimulateArgs,
+    device_path: &std::path::Path,
+    d: &crate::device::Device,
+    out: &std::path::Path,
+    rays: Option<u64>,
+    seed: Option<u64>,
+    range: Option<(u32, u32)>,
+) -> Result<Checkpoint, Error> {
+    if a.time.is_some() || a.target_error.is_some() {
+        return Err(Error::Output(
+            "--batches, --checkpoint and --resume work with fixed-size runs, not with --time or --target-error".into(),
+        ));
+    }
+    let sim = &d.simulation;
+    let eff_rays = rays.unwrap_or(sim.rays).max(sim.batches as u64);
+    let eff_seed = seed.unwrap_or(sim.seed);
+    let bytes = read_device_bytes(device_path)?;
+    let fp = run_fingerprint(&bytes, eff_seed, eff_rays, sim.batches);
+    let dir = checkpoint_dir(out);
+    let abs = std::fs::canonicalize(device_path).map_err(|e| Error::io(device_path, e))?;
+    let r = range.unwrap_or((0, sim.batches));
+    let manifest = Manifest {
+        device: abs,
+        device_hash: hash_hex(&bytes),
+        seed: eff_seed,
+        rays: eff_rays,
+        batches: sim.batches,
+        range: [r.0, r.1],
+        fingerprint: format!("{fp:016x}"),
     };
+    if let Ok(old) = Manifest::read(&dir) {
+        if old != manifest && a.resume.is_none() {
+            return Err(Error::Output(format!(
+                "{}: holds the checkpoint of another run; resume it (--resume {}) or choose another --out",
+                dir.display(),
+                out.display()
+            )));
+        }
+    }
+    manifest.write(&dir)?;
+    Ok(Checkpoint {
+        dir,
+        fingerprint: fp,
+    })
+}
+
+pub fn run(a: SimulateArgs) -> Result<(), Error> {
+    if a.mpi {
+        return run_mpi(a);
+    }
+    let (device_path, out, rays, seed, range, checkpointing) = request(&a)?;
     let (d, scene) = load(&device_path)?;
     let open_ended = a.time.is_some() || a.target_error.is_some();
     // Open-ended runs add batches of the device's batch size; --rays is their budget.
@@ -151,24 +236,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     };
     // Checked and held before tracing: a long run is not traced for nothing.
     let _lock = super::outdir::claim(&out)?;
-    let target = match (a.target_error, a.target.as_deref()) {
-        (None, None) => None,
-        (None, Some(_)) => return Err(Error::Output("--target needs --target-error".into())),
-        (Some(e), t) => Some(crate::run::Target {
-            rel_error: e,
-            output: match t {
-                None | Some("efficiency") => crate::run::TargetOutput::Efficiency,
-                Some(x) => match x.strip_prefix("map:") {
-                    Some(name) => crate::run::TargetOutput::Map(name.to_string()),
-                    None => {
-                        return Err(Error::Output(format!(
-                            "--target {x:?}: use efficiency or map:NAME"
-                        )));
-                    }
-                },
-            },
-        }),
-    };
+    let target = target(&a)?;
     let mut opts = RunOptions {
         time_limit_s: a.time,
         target,
@@ -181,43 +249,8 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         records_only: false,
         stop: None,
     };
-    let sim = &d.simulation;
-    let eff_rays = rays.unwrap_or(sim.rays).max(sim.batches as u64);
-    let eff_seed = seed.unwrap_or(sim.seed);
     if checkpointing {
-        if a.time.is_some() || a.target_error.is_some() {
-            return Err(Error::Output(
-                "--batches, --checkpoint and --resume work with fixed-size runs, not with --time or --target-error".into(),
-            ));
-        }
-        let bytes = read_device_bytes(&device_path)?;
-        let fp = run_fingerprint(&bytes, eff_seed, eff_rays, sim.batches);
-        let dir = checkpoint_dir(&out);
-        let abs = std::fs::canonicalize(&device_path).map_err(|e| Error::io(&device_path, e))?;
-        let r = range.unwrap_or((0, sim.batches));
-        let manifest = Manifest {
-            device: abs,
-            device_hash: hash_hex(&bytes),
-            seed: eff_seed,
-            rays: eff_rays,
-            batches: sim.batches,
-            range: [r.0, r.1],
-            fingerprint: format!("{fp:016x}"),
-        };
-        if let Ok(old) = Manifest::read(&dir) {
-            if old != manifest && a.resume.is_none() {
-                return Err(Error::Output(format!(
-                    "{}: holds the checkpoint of another run; resume it (--resume {}) or choose another --out",
-                    dir.display(),
-                    out.display()
-                )));
-            }
-        }
-        manifest.write(&dir)?;
-        opts.checkpoint = Some(Checkpoint {
-            dir,
-            fingerprint: fp,
-        });
+        opts.checkpoint = Some(checkpoint(&a, &device_path, &d, &out, rays, seed, range)?);
     }
     let setup = crate::run::setup(&d, &scene, &opts);
     if !a.run.quiet {
