@@ -129,153 +129,171 @@ impl Ctx {
         for (i, o) in raw.iter().enumerate() {
             let path = format!("observers[{i}]");
             match o {
-                RawObserver::Camera {
-                    name,
-                    position,
-                    look_at,
-                    up,
-                    fov_deg,
-                    resolution,
-                    radius_mm,
-                    queries_per_pixel,
-                    estimator,
-                    surface_depth,
-                    progressive_alpha,
-                } => {
-                    let progressive_alpha =
-                        self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
-                    self.unique_observer(&mut seen, &path, name)?;
-                    let (position, dist, [forward, right, up]) =
-                        self.camera_frame(&path, *position, *look_at, *up)?;
-                    let (tan_half_fov, res) = self.camera_grid(&path, *fov_deg, *resolution)?;
-                    // Default radius: two pixel footprints at the look-at distance.
-                    let radius_mm = match radius_mm {
-                        Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
-                        None => 2.0 * 2.0 * dist * tan_half_fov / res[1] as f64,
-                    };
-                    let queries_per_pixel =
-                        self.queries(&format!("{path}.queries_per_pixel"), *queries_per_pixel, 1)?;
-                    let estimator = self.estimator_choice(
-                        &format!("{path}.estimator"),
-                        estimator.as_deref(),
-                        false,
-                    )?;
-                    let surface_depth =
-                        self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
-                    cameras.push(CameraDef {
-                        name: name.clone(),
-                        position,
-                        forward,
-                        right,
-                        up,
-                        tan_half_fov,
-                        resolution: res,
-                        radius_mm,
-                        queries_per_pixel,
-                        estimator,
-                        surface_depth,
-                        progressive_alpha,
-                    });
+                RawObserver::Camera { .. } => cameras.push(self.camera(&path, o, &mut seen)?),
+                RawObserver::LuminanceMap { .. } => {
+                    luminance_maps.push(self.luminance_map(&path, o, bodies, &mut seen)?)
                 }
-                RawObserver::LuminanceMap {
-                    name,
-                    face,
-                    view,
-                    cells,
-                    radius_mm,
-                    queries_per_cell,
-                    estimator,
-                    forward_cone_deg,
-                    surface_depth,
-                    progressive_alpha,
-                } => {
-                    let progressive_alpha =
-                        self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
-                    self.unique_observer(&mut seen, &path, name)?;
-                    let (f, [origin, u, v, normal, view]) =
-                        self.map_face(&path, face, *view, bodies)?;
-                    let cells_u = [cells[0] as usize, cells[1] as usize];
-                    if cells_u[0] == 0 || cells_u[1] == 0 || cells_u[0] * cells_u[1] > 4_000_000 {
-                        return self.err(format!("{path}.cells"), "need 1..4e6 cells in all");
-                    }
-                    let pitch =
-                        (u.length() / cells_u[0] as f64).min(v.length() / cells_u[1] as f64);
-                    let radius_mm = match radius_mm {
-                        Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
-                        None => 0.5 * pitch,
-                    };
-                    let queries_per_cell =
-                        self.queries(&format!("{path}.queries_per_cell"), *queries_per_cell, 4)?;
-                    let estimator = self.estimator_choice(
-                        &format!("{path}.estimator"),
-                        estimator.as_deref(),
-                        true,
-                    )?;
-                    let forward_cone_deg =
-                        self.forward_cone(&path, *forward_cone_deg, estimator)?;
-                    let surface_depth =
-                        self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
-                    luminance_maps.push(LuminanceMapDef {
-                        name: name.clone(),
-                        face: f,
-                        origin,
-                        u,
-                        v,
-                        normal,
-                        view,
-                        cells: cells_u,
-                        radius_mm,
-                        queries_per_cell,
-                        estimator,
-                        forward_cone_deg,
-                        surface_depth,
-                        progressive_alpha,
-                    });
-                }
-                RawObserver::FarField {
-                    name,
-                    axis,
-                    phi_zero,
-                    theta_step_deg,
-                    phi_step_deg,
-                    analysers_deg,
-                } => {
-                    self.unique_observer(&mut seen, &path, name)?;
-                    let (axis, phi_zero) =
-                        self.far_field_frame(&path, *axis, *phi_zero, default_axis)?;
-                    let theta_step_deg = self.angle_step(
-                        &format!("{path}.theta_step_deg"),
-                        *theta_step_deg,
-                        5.0,
-                        180.0,
-                    )?;
-                    let phi_step_deg = self.angle_step(
-                        &format!("{path}.phi_step_deg"),
-                        *phi_step_deg,
-                        15.0,
-                        360.0,
-                    )?;
-                    let mut analysers = Vec::new();
-                    for (k, &a) in analysers_deg.iter().enumerate() {
-                        let a = self.finite(&format!("{path}.analysers_deg[{k}]"), a)?;
-                        let r = a.to_radians();
-                        analysers.push((a, r.cos() * phi_zero + r.sin() * axis.cross(phi_zero)));
-                    }
-                    if analysers.len() > 16 {
-                        return self.err(format!("{path}.analysers_deg"), "at most 16 analysers");
-                    }
-                    far_fields.push(FarFieldDef {
-                        name: name.clone(),
-                        axis,
-                        phi_zero,
-                        theta_step_deg,
-                        phi_step_deg,
-                        analysers,
-                    });
+                RawObserver::FarField { .. } => {
+                    far_fields.push(self.far_field(&path, o, default_axis, &mut seen)?)
                 }
             }
         }
         Ok((far_fields, luminance_maps, cameras))
+    }
+
+    fn camera(&self, path: &str, o: &RawObserver, seen: &mut HashSet<String>) -> R<CameraDef> {
+        let RawObserver::Camera {
+            name,
+            position,
+            look_at,
+            up,
+            fov_deg,
+            resolution,
+            radius_mm,
+            queries_per_pixel,
+            estimator,
+            surface_depth,
+            progressive_alpha,
+        } = o
+        else {
+            return self.err(path, "internal: not a camera");
+        };
+        let progressive_alpha =
+            self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
+        self.unique_observer(seen, path, name)?;
+        let (position, dist, [forward, right, up]) =
+            self.camera_frame(path, *position, *look_at, *up)?;
+        let (tan_half_fov, res) = self.camera_grid(path, *fov_deg, *resolution)?;
+        // Default radius: two pixel footprints at the look-at distance.
+        let radius_mm = match radius_mm {
+            Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
+            None => 2.0 * 2.0 * dist * tan_half_fov / res[1] as f64,
+        };
+        let queries_per_pixel =
+            self.queries(&format!("{path}.queries_per_pixel"), *queries_per_pixel, 1)?;
+        let estimator =
+            self.estimator_choice(&format!("{path}.estimator"), estimator.as_deref(), false)?;
+        let surface_depth = self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
+        Ok(CameraDef {
+            name: name.clone(),
+            position,
+            forward,
+            right,
+            up,
+            tan_half_fov,
+            resolution: res,
+            radius_mm,
+            queries_per_pixel,
+            estimator,
+            surface_depth,
+            progressive_alpha,
+        })
+    }
+
+    fn luminance_map(
+        &self,
+        path: &str,
+        o: &RawObserver,
+        bodies: &[BodyDef],
+        seen: &mut HashSet<String>,
+    ) -> R<LuminanceMapDef> {
+        let RawObserver::LuminanceMap {
+            name,
+            face,
+            view,
+            cells,
+            radius_mm,
+            queries_per_cell,
+            estimator,
+            forward_cone_deg,
+            surface_depth,
+            progressive_alpha,
+        } = o
+        else {
+            return self.err(path, "internal: not a luminance map");
+        };
+        let progressive_alpha =
+            self.alpha(&format!("{path}.progressive_alpha"), *progressive_alpha)?;
+        self.unique_observer(seen, path, name)?;
+        let (f, [origin, u, v, normal, view]) = self.map_face(path, face, *view, bodies)?;
+        let cells_u = [cells[0] as usize, cells[1] as usize];
+        if cells_u[0] == 0 || cells_u[1] == 0 || cells_u[0] * cells_u[1] > 4_000_000 {
+            return self.err(format!("{path}.cells"), "need 1..4e6 cells in all");
+        }
+        let pitch = (u.length() / cells_u[0] as f64).min(v.length() / cells_u[1] as f64);
+        let radius_mm = match radius_mm {
+            Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
+            None => 0.5 * pitch,
+        };
+        let queries_per_cell =
+            self.queries(&format!("{path}.queries_per_cell"), *queries_per_cell, 4)?;
+        let estimator =
+            self.estimator_choice(&format!("{path}.estimator"), estimator.as_deref(), true)?;
+        let forward_cone_deg = self.forward_cone(path, *forward_cone_deg, estimator)?;
+        let surface_depth = self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
+        Ok(LuminanceMapDef {
+            name: name.clone(),
+            face: f,
+            origin,
+            u,
+            v,
+            normal,
+            view,
+            cells: cells_u,
+            radius_mm,
+            queries_per_cell,
+            estimator,
+            forward_cone_deg,
+            surface_depth,
+            progressive_alpha,
+        })
+    }
+
+    fn far_field(
+        &self,
+        path: &str,
+        o: &RawObserver,
+        default_axis: DVec3,
+        seen: &mut HashSet<String>,
+    ) -> R<FarFieldDef> {
+        let RawObserver::FarField {
+            name,
+            axis,
+            phi_zero,
+            theta_step_deg,
+            phi_step_deg,
+            analysers_deg,
+        } = o
+        else {
+            return self.err(path, "internal: not a far field");
+        };
+        self.unique_observer(seen, path, name)?;
+        let (axis, phi_zero) = self.far_field_frame(path, *axis, *phi_zero, default_axis)?;
+        let theta_step_deg = self.angle_step(
+            &format!("{path}.theta_step_deg"),
+            *theta_step_deg,
+            5.0,
+            180.0,
+        )?;
+        let phi_step_deg =
+            self.angle_step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
+        let mut analysers = Vec::new();
+        for (k, &a) in analysers_deg.iter().enumerate() {
+            let a = self.finite(&format!("{path}.analysers_deg[{k}]"), a)?;
+            let r = a.to_radians();
+            analysers.push((a, r.cos() * phi_zero + r.sin() * axis.cross(phi_zero)));
+        }
+        if analysers.len() > 16 {
+            return self.err(format!("{path}.analysers_deg"), "at most 16 analysers");
+        }
+        Ok(FarFieldDef {
+            name: name.clone(),
+            axis,
+            phi_zero,
+            theta_step_deg,
+            phi_step_deg,
+            analysers,
+        })
     }
 
     /// A camera's position, look-at distance and (forward, right, up) frame.
