@@ -225,7 +225,6 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         doc
     };
     let [pu, pv] = knobs.cells;
-    let [ku, kv] = knobs.per;
     let seed0 = o.seed.unwrap_or(device.simulation.seed);
     let n = pu * pv;
     let mut c = knobs.start.clone();
@@ -241,23 +240,8 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
             o.threads,
         )?;
         let r = &ev.result;
-        let g = &r.maps[map_index];
         let u = ev.uniformity.clone();
-        let e = primary_estimator(g);
-        // Map cells averaged over each design cell.
-        let mut l = vec![0.0; n];
-        let mut se2 = vec![0.0; n];
-        let w = (ku * kv) as f64;
-        for j in 0..mc[1] {
-            for i in 0..mc[0] {
-                let x = r
-                    .stats
-                    .get(r.layout.map(map_index, e, Unit::Lm, j * mc[0] + i));
-                let p = (j / kv) * pu + i / ku;
-                l[p] += x.mean / w;
-                se2[p] += x.std_err.powi(2) / (w * w);
-            }
-        }
+        let (l, se2) = design_cell_means(r, map_index, mc, &knobs);
         let mean = l.iter().sum::<f64>() / n as f64;
         let design_cv =
             (l.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n as f64 - 1.0).max(1.0)).sqrt()
@@ -287,16 +271,7 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         {
             break;
         }
-        let (lo, hi) = knobs.bounds;
-        for p in 0..n {
-            if !(l[p] > 0.0) {
-                c[p] = (c[p] * 2.0).min(hi);
-                continue;
-            }
-            let rel = se2[p].sqrt() / l[p];
-            let gamma = o.gain / (1.0 + (rel / 0.1).powi(2));
-            c[p] = (c[p] * (mean / l[p]).powf(gamma)).clamp(lo, hi);
-        }
+        update(&mut c, &l, &se2, mean, knobs.bounds, o.gain);
     }
     let best = (0..history.len())
         .min_by(|&a, &b| history[a].design_cv.total_cmp(&history[b].design_cv))
@@ -332,6 +307,50 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
         profile_axis: knobs.profile,
         map: map_index,
     })
+}
+
+/// The map averaged over each design cell (lm/(mm² sr)) and the variance of
+/// that average (cells' SEs combined as independent).
+fn design_cell_means(
+    r: &RunResult,
+    map_index: usize,
+    mc: [usize; 2],
+    knobs: &Knobs,
+) -> (Vec<f64>, Vec<f64>) {
+    let [pu, pv] = knobs.cells;
+    let [ku, kv] = knobs.per;
+    let n = pu * pv;
+    let e = primary_estimator(&r.maps[map_index]);
+    let mut l = vec![0.0; n];
+    let mut se2 = vec![0.0; n];
+    let w = (ku * kv) as f64;
+    for j in 0..mc[1] {
+        for i in 0..mc[0] {
+            let x = r
+                .stats
+                .get(r.layout.map(map_index, e, Unit::Lm, j * mc[0] + i));
+            let p = (j / kv) * pu + i / ku;
+            l[p] += x.mean / w;
+            se2[p] += x.std_err.powi(2) / (w * w);
+        }
+    }
+    (l, se2)
+}
+
+/// One update c ← c (L̄/L)^γ per design cell, γ lowered where the cell's
+/// relative SE is large (a noisy reading moves its cell less); a dark cell
+/// doubles; values stay within `bounds`.
+fn update(c: &mut [f64], l: &[f64], se2: &[f64], mean: f64, bounds: (f64, f64), gain: f64) {
+    let (lo, hi) = bounds;
+    for p in 0..c.len() {
+        if !(l[p] > 0.0) {
+            c[p] = (c[p] * 2.0).min(hi);
+            continue;
+        }
+        let rel = se2[p].sqrt() / l[p];
+        let gamma = gain / (1.0 + (rel / 0.1).powi(2));
+        c[p] = (c[p] * (mean / l[p]).powf(gamma)).clamp(lo, hi);
+    }
 }
 
 /// Resolve a design against the device and its document.

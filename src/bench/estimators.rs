@@ -10,6 +10,7 @@
 //! another seed. Errors are relative over the map:
 //! RMSE = √(Σ (L − L_ref)² / Σ L_ref²), SE = √(Σ SE² / Σ L²).
 
+use serde::Serialize;
 use serde_json::{Value, json};
 
 use super::Size;
@@ -163,91 +164,138 @@ fn auto_pick(sigma_s: f64, p: &Params) -> Result<&'static str, Error> {
     })
 }
 
+/// The estimators compared at one concentration (summary.json `crossover`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Crossover {
+    pub sigma_s: f64,
+    pub sigma_t_r: f64,
+    /// 1/(SE² t) of each estimator at the top of the ladder.
+    pub efficiency_point: f64,
+    pub efficiency_beam: f64,
+    pub efficiency_forward: f64,
+    pub beam_over_point_time_efficiency: f64,
+    pub faster: &'static str,
+    pub auto_picks: &'static str,
+    pub auto_agrees: bool,
+    pub reference: Reference,
+}
+
+/// The long run the ladder's RMSE is measured against.
+#[derive(Clone, Debug, Serialize)]
+pub struct Reference {
+    pub estimator: &'static str,
+    pub batches: u32,
+    pub rays: u64,
+    pub wall_s: f64,
+    pub rel_se: f64,
+}
+
+/// One concentration: every estimator up the batch ladder, then the
+/// reference run of the more efficient of point and beam.
+fn concentration(
+    sigma_s: f64,
+    p: &Params,
+    threads: usize,
+    say: &dyn Fn(&str),
+) -> Result<(Vec<Row>, Crossover), Error> {
+    let radius = 0.5 * (100.0 / p.cells[0] as f64).min(60.0 / p.cells[1] as f64);
+    let sigma_t_r = (sigma_s + SIGMA_A) * radius;
+    let mut ladder: Vec<(usize, u32, f64, Vec<f64>, f64)> = Vec::new();
+    for (k, &(name, est)) in ESTIMATORS.iter().enumerate() {
+        for &b in &p.ladder {
+            let json = slab_json(
+                sigma_s,
+                name,
+                p.cells,
+                p.queries,
+                p.batch_rays * b as u64,
+                b,
+                7,
+                threads,
+            );
+            let (_, _, r) = super::run_json(&json, threads)?;
+            let (m, s) = map_of(&r, est);
+            say(&format!(
+                "  σ_s {sigma_s}: {name} {b} batches {:.2} s, SE {:.4}",
+                r.wall_s,
+                rel_se(&m, &s)
+            ));
+            let se = rel_se(&m, &s);
+            ladder.push((k, b, r.wall_s, m, se));
+        }
+    }
+    // Efficiency 1/(SE² t) at the top of the ladder picks the reference estimator.
+    let top = *p.ladder.last().unwrap_or(&1);
+    let eff = |k: usize| {
+        ladder
+            .iter()
+            .find(|x| x.0 == k && x.1 == top)
+            .map_or(0.0, |x| 1.0 / (x.4 * x.4 * x.2).max(1e-300))
+    };
+    let best = if eff(1) > eff(0) { 1 } else { 0 };
+    let (ref_name, ref_est) = ESTIMATORS[best];
+    let json = slab_json(
+        sigma_s,
+        ref_name,
+        p.cells,
+        p.queries,
+        p.batch_rays * p.ref_batches as u64,
+        p.ref_batches,
+        1_000_003,
+        threads,
+    );
+    let (_, _, r) = super::run_json(&json, threads)?;
+    let (ref_m, ref_s) = map_of(&r, ref_est);
+    let ref_se = rel_se(&ref_m, &ref_s);
+    say(&format!(
+        "  σ_s {sigma_s}: reference {ref_name}, {} batches, {:.1} s, SE {ref_se:.4}",
+        p.ref_batches, r.wall_s
+    ));
+    let rows = ladder
+        .iter()
+        .map(|(k, b, t, m, se)| Row {
+            sigma_s,
+            sigma_t_r,
+            estimator: ESTIMATORS[*k].0,
+            batches: *b,
+            rays: p.batch_rays * *b as u64,
+            wall_s: *t,
+            rmse: rel_rmse(m, &ref_m),
+            se: *se,
+            ref_se,
+        })
+        .collect();
+    let auto = auto_pick(sigma_s, p)?;
+    let e = [eff(0), eff(1), eff(2)];
+    let cross = Crossover {
+        sigma_s,
+        sigma_t_r,
+        efficiency_point: e[0],
+        efficiency_beam: e[1],
+        efficiency_forward: e[2],
+        beam_over_point_time_efficiency: e[1] / e[0],
+        faster: if best == 1 { "beam" } else { "point" },
+        auto_picks: auto,
+        auto_agrees: auto == ESTIMATORS[best].0,
+        reference: Reference {
+            estimator: ref_name,
+            batches: p.ref_batches,
+            rays: p.batch_rays * p.ref_batches as u64,
+            wall_s: r.wall_s,
+            rel_se: ref_se,
+        },
+    };
+    Ok((rows, cross))
+}
+
 pub fn run(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study, Error> {
     let p = params(size);
     let mut rows = Vec::new();
     let mut cross = Vec::new();
     for &sigma_s in &p.sigma_s {
-        let radius = 0.5 * (100.0 / p.cells[0] as f64).min(60.0 / p.cells[1] as f64);
-        let sigma_t_r = (sigma_s + SIGMA_A) * radius;
-        let mut ladder: Vec<(usize, u32, f64, Vec<f64>, f64)> = Vec::new();
-        for (k, &(name, est)) in ESTIMATORS.iter().enumerate() {
-            for &b in &p.ladder {
-                let json = slab_json(
-                    sigma_s,
-                    name,
-                    p.cells,
-                    p.queries,
-                    p.batch_rays * b as u64,
-                    b,
-                    7,
-                    threads,
-                );
-                let (_, _, r) = super::run_json(&json, threads)?;
-                let (m, s) = map_of(&r, est);
-                say(&format!(
-                    "  σ_s {sigma_s}: {name} {b} batches {:.2} s, SE {:.4}",
-                    r.wall_s,
-                    rel_se(&m, &s)
-                ));
-                let se = rel_se(&m, &s);
-                ladder.push((k, b, r.wall_s, m, se));
-            }
-        }
-        // Efficiency 1/(SE² t) at the top of the ladder picks the reference estimator.
-        let top = *p.ladder.last().unwrap_or(&1);
-        let eff = |k: usize| {
-            ladder
-                .iter()
-                .find(|x| x.0 == k && x.1 == top)
-                .map_or(0.0, |x| 1.0 / (x.4 * x.4 * x.2).max(1e-300))
-        };
-        let best = if eff(1) > eff(0) { 1 } else { 0 };
-        let (ref_name, ref_est) = ESTIMATORS[best];
-        let json = slab_json(
-            sigma_s,
-            ref_name,
-            p.cells,
-            p.queries,
-            p.batch_rays * p.ref_batches as u64,
-            p.ref_batches,
-            1_000_003,
-            threads,
-        );
-        let (_, _, r) = super::run_json(&json, threads)?;
-        let (ref_m, ref_s) = map_of(&r, ref_est);
-        let ref_se = rel_se(&ref_m, &ref_s);
-        say(&format!(
-            "  σ_s {sigma_s}: reference {ref_name}, {} batches, {:.1} s, SE {ref_se:.4}",
-            p.ref_batches, r.wall_s
-        ));
-        for (k, b, t, m, se) in &ladder {
-            rows.push(Row {
-                sigma_s,
-                sigma_t_r,
-                estimator: ESTIMATORS[*k].0,
-                batches: *b,
-                rays: p.batch_rays * *b as u64,
-                wall_s: *t,
-                rmse: rel_rmse(m, &ref_m),
-                se: *se,
-                ref_se,
-            });
-        }
-        let auto = auto_pick(sigma_s, &p)?;
-        let e = [eff(0), eff(1), eff(2)];
-        cross.push(json!({
-            "sigma_s": sigma_s,
-            "sigma_t_r": sigma_t_r,
-            "efficiency_point": e[0],
-            "efficiency_beam": e[1],
-            "efficiency_forward": e[2],
-            "beam_over_point_time_efficiency": e[1] / e[0],
-            "faster": if best == 1 { "beam" } else { "point" },
-            "auto_picks": auto,
-            "auto_agrees": auto == ESTIMATORS[best].0,
-            "reference": { "estimator": ref_name, "batches": p.ref_batches, "rays": p.batch_rays * p.ref_batches as u64, "wall_s": r.wall_s, "rel_se": ref_se },
-        }));
+        let (r, c) = concentration(sigma_s, &p, threads, say)?;
+        rows.extend(r);
+        cross.push(c);
     }
     let mut csv = String::from(
         "sigma_s_per_mm,sigma_t_r,estimator,batches,rays,wall_s,rel_rmse,rel_se,ref_rel_se\n",
@@ -266,6 +314,19 @@ pub fn run(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study, Erro
             r.ref_se
         ));
     }
+    let (crossover_csv, markdown) = crossover_tables(&p, &rows, &cross);
+    Ok(Study {
+        rows,
+        csv: csv.into_bytes(),
+        crossover_csv,
+        markdown,
+        summary: json!({ "crossover": cross }),
+    })
+}
+
+/// crossover.csv and the README's table: per concentration, the estimators'
+/// RMSE and time at the top of the ladder, their efficiencies, what `auto` picks.
+fn crossover_tables(p: &Params, rows: &[Row], cross: &[Crossover]) -> (Vec<u8>, String) {
     let mut ccsv = String::from(
         "sigma_s_per_mm,sigma_t_r,efficiency_point,efficiency_beam,efficiency_forward,faster,auto_picks\n",
     );
@@ -281,8 +342,8 @@ pub fn run(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study, Erro
         p.cells[0], p.cells[1], p.queries, p.batch_rays, p.ladder, p.ref_batches
     );
     let top = *p.ladder.last().unwrap_or(&1);
-    for c in &cross {
-        let s = c["sigma_s"].as_f64().unwrap_or(0.0);
+    for c in cross {
+        let s = c.sigma_s;
         let get = |name: &str| {
             rows.iter()
                 .find(|r| r.sigma_s == s && r.estimator == name && r.batches == top)
@@ -299,37 +360,27 @@ pub fn run(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study, Erro
         ccsv.push_str(&format!(
             "{},{:.5},{:.6e},{:.6e},{:.6e},{},{}\n",
             s,
-            c["sigma_t_r"].as_f64().unwrap_or(0.0),
-            c["efficiency_point"].as_f64().unwrap_or(0.0),
-            c["efficiency_beam"].as_f64().unwrap_or(0.0),
-            c["efficiency_forward"].as_f64().unwrap_or(0.0),
-            c["faster"].as_str().unwrap_or(""),
-            c["auto_picks"].as_str().unwrap_or("")
+            c.sigma_t_r,
+            c.efficiency_point,
+            c.efficiency_beam,
+            c.efficiency_forward,
+            c.faster,
+            c.auto_picks
         ));
         md.push_str(&format!(
             "| {s} | {:.4} | {} | {} | {} | {var_ratio} | {:.2} | {} | {}{} | {} {:.2} % |\n",
-            c["sigma_t_r"].as_f64().unwrap_or(0.0),
+            c.sigma_t_r,
             cell("point"),
             cell("beam"),
             cell("forward"),
-            c["beam_over_point_time_efficiency"].as_f64().unwrap_or(0.0),
-            c["faster"].as_str().unwrap_or(""),
-            c["auto_picks"].as_str().unwrap_or(""),
-            if c["auto_agrees"].as_bool().unwrap_or(false) {
-                ""
-            } else {
-                " (disagrees)"
-            },
-            c["reference"]["estimator"].as_str().unwrap_or(""),
-            100.0 * c["reference"]["rel_se"].as_f64().unwrap_or(0.0),
+            c.beam_over_point_time_efficiency,
+            c.faster,
+            c.auto_picks,
+            if c.auto_agrees { "" } else { " (disagrees)" },
+            c.reference.estimator,
+            100.0 * c.reference.rel_se,
         ));
     }
     md.push('\n');
-    Ok(Study {
-        rows,
-        csv: csv.into_bytes(),
-        crossover_csv: ccsv.into_bytes(),
-        markdown: md,
-        summary: json!({ "crossover": cross }),
-    })
+    (ccsv.into_bytes(), md)
 }
