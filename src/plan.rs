@@ -8,7 +8,7 @@ use crate::device::{AbsorptionMode, Device, PolarizationMode};
 use crate::scene::Scene;
 use crate::spectral::LAMBDA_REF;
 use crate::tally::estimator::{Cone, EstimatorSet};
-use crate::tally::map::{MapGeom, View};
+use crate::tally::map::{FaceGrid, MapGeom, Pinhole, View};
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Plan {
@@ -198,8 +198,8 @@ impl Plan {
         let luminance_maps: Vec<String> = map_geometry(device, scene)
             .iter()
             .map(|g| {
-                let sigma = match g.face_def() {
-                    Some(def) => scene.regions[scene.bodies[def.face.body].region as usize]
+                let sigma = match g.face_grid() {
+                    Some(f) => scene.regions[scene.bodies[f.body].region as usize]
                         .medium
                         .map(|k| scene.media[k].at(LAMBDA_REF).sigma_t),
                     None => scene.media.iter().map(|m| m.at(LAMBDA_REF).sigma_t).reduce(f64::max),
@@ -212,16 +212,16 @@ impl Plan {
                 };
                 format!(
                     "{} {} ({}×{} {}, {} queries each per batch, R = {:.4} mm, σ_t·R = {}): {est}{}",
-                    if g.face_def().is_some() { "map" } else { "camera" },
+                    if g.face_grid().is_some() { "map" } else { "camera" },
                     g.name,
                     g.cells[0],
                     g.cells[1],
-                    if g.face_def().is_some() { "cells" } else { "pixels" },
+                    if g.face_grid().is_some() { "cells" } else { "pixels" },
                     g.queries,
                     g.radius_mm,
                     sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.radius_mm)),
-                    match (g.estimators.forward, g.face_def()) {
-                        (Some(_), Some(d)) => format!(", forward-only within {}°", d.forward_cone_deg),
+                    match (g.estimators.forward, g.face_grid()) {
+                        (Some(c), Some(_)) => format!(", forward-only within {}°", c.half_angle_deg),
                         _ => String::new(),
                     }
                 )
@@ -352,7 +352,15 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 .then(|| Cone::from_half_angle_deg(def.forward_cone_deg));
             let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
             MapGeom {
-                view: View::Face(def.clone()),
+                view: View::Face(FaceGrid {
+                    body: def.face.body,
+                    local: def.face.local,
+                    origin: def.origin,
+                    u: def.u,
+                    v: def.v,
+                    normal: def.normal,
+                    view: def.view,
+                }),
                 name: def.name.clone(),
                 cells: def.cells,
                 radius_mm: def.radius_mm,
@@ -379,7 +387,14 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
             .fold(0.0, f64::max);
         let (point, beam) = estimators(cam.estimator, scene.has_media(), sigma * cam.radius_mm);
         out.push(MapGeom {
-            view: View::Camera(cam.clone()),
+            view: View::Camera(Pinhole {
+                position: cam.position,
+                forward: cam.forward,
+                right: cam.right,
+                up: cam.up,
+                tan_half_fov: cam.tan_half_fov,
+                resolution: cam.resolution,
+            }),
             name: cam.name.clone(),
             cells: cam.resolution,
             radius_mm: cam.radius_mm,

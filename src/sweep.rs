@@ -280,7 +280,7 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
             ));
         }
         for (m, g) in r.maps.iter().enumerate() {
-            if g.face_def().is_none() {
+            if g.face_grid().is_none() {
                 continue;
             }
             let u = crate::results::uniformity(g, &r, m);

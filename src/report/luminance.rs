@@ -18,7 +18,7 @@ fn estimators(g: &MapGeom) -> Vec<(Estimator, &'static str)> {
 
 /// Cell centre in world mm.
 fn centre(g: &MapGeom, cell: usize) -> glam::DVec3 {
-    let Some(def) = g.face_def() else {
+    let Some(def) = g.face_grid() else {
         return glam::DVec3::ZERO;
     };
     let [nu, nv] = g.cells;
@@ -27,7 +27,7 @@ fn centre(g: &MapGeom, cell: usize) -> glam::DVec3 {
 }
 
 pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
-    let view = g.face_def().map_or(glam::DVec3::ZERO, |d| d.view);
+    let view = g.face_grid().map_or(glam::DVec3::ZERO, |d| d.view);
     let mut out = format!(
         "# luminance map {:?} of face {} seen along ({}, {}, {}); cells {}x{}; luminance cd/m2, radiance W/(m2 sr), std_err over {} batches; estimators: {}\n",
         g.name,
@@ -109,7 +109,7 @@ pub(crate) fn ramp(t: f64) -> RGBColor {
 }
 
 pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
-    let Some(def) = g.face_def() else {
+    let Some(def) = g.face_grid() else {
         return Err(Error::Output("luminance plot: not a face map".into()));
     };
     let est = primary_estimator(g);

@@ -92,7 +92,7 @@ pub fn write_all(
         ));
     }
     for (m, g) in result.maps.iter().enumerate() {
-        if g.face_def().is_some() {
+        if g.face_grid().is_some() {
             outputs.push((
                 format!("luminance-{}.csv", g.name),
                 luminance::csv(g, result, m)?,

@@ -78,7 +78,7 @@ pub fn map_summaries(r: &RunResult) -> Vec<MapSummary> {
     r.maps
         .iter()
         .enumerate()
-        .filter(|(_, g)| g.face_def().is_some())
+        .filter(|(_, g)| g.face_grid().is_some())
         .map(|(m, g)| {
             let cells = g.cells[0] * g.cells[1];
             // The map average of one estimator.

@@ -176,7 +176,7 @@ pub fn axis_profile(g: &MapGeom, r: &RunResult, m: usize, along_u: bool) -> Vec<
     let batches = &r.map_batches[m];
     let [nu, nv] = g.cells;
     let (n, across) = if along_u { (nu, nv) } else { (nv, nu) };
-    let len = g.face_def().map_or(
+    let len = g.face_grid().map_or(
         n as f64,
         |d| {
             if along_u { d.u.length() } else { d.v.length() }

@@ -44,6 +44,8 @@ pub struct Cone {
     pub cos_half: f64,
     /// Its solid angle 2π(1 − cos), sr.
     pub omega_sr: f64,
+    /// The half-angle as given, degrees.
+    pub half_angle_deg: f64,
 }
 
 impl Cone {
@@ -52,6 +54,7 @@ impl Cone {
         Cone {
             cos_half,
             omega_sr: 2.0 * std::f64::consts::PI * (1.0 - cos_half),
+            half_angle_deg: deg,
         }
     }
 }

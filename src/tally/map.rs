@@ -2,7 +2,8 @@
 //! resolved for the passes: grid, kernel schedule, which estimators run, and
 //! the estimator blocks of its tally (tally/layout.rs `map`).
 
-use crate::device::{CameraDef, LuminanceMapDef};
+use glam::DVec3;
+
 use crate::tally::estimator::{Estimator, EstimatorSet};
 
 /// A luminance map or camera as the passes see it, estimators resolved (by
@@ -33,8 +34,34 @@ pub struct MapGeom {
 /// What a map looks at.
 #[derive(Clone, Debug)]
 pub enum View {
-    Face(LuminanceMapDef),
-    Camera(CameraDef),
+    Face(FaceGrid),
+    Camera(Pinhole),
+}
+
+/// A face map's grid: the face's minimum corner, its axes u and v scaled to
+/// the full extent (mm), the outward normal, and the direction it is seen from.
+#[derive(Clone, Debug)]
+pub struct FaceGrid {
+    pub body: usize,
+    /// The face within its body (box face 0..6, 0 for a mesh).
+    pub local: usize,
+    pub origin: DVec3,
+    pub u: DVec3,
+    pub v: DVec3,
+    pub normal: DVec3,
+    pub view: DVec3,
+}
+
+/// A pinhole camera: pixel (i, j) (j = 0 at the top) looks along forward +
+/// (2(i+½)/w − 1)·tan(fov/2)·aspect·right + (1 − 2(j+½)/h)·tan(fov/2)·up.
+#[derive(Clone, Debug)]
+pub struct Pinhole {
+    pub position: DVec3,
+    pub forward: DVec3,
+    pub right: DVec3,
+    pub up: DVec3,
+    pub tan_half_fov: f64,
+    pub resolution: [usize; 2],
 }
 
 impl MapGeom {
@@ -50,7 +77,8 @@ impl MapGeom {
         r2.sqrt()
     }
 
-    pub fn face_def(&self) -> Option<&LuminanceMapDef> {
+    /// The face grid of a face map (None for a camera).
+    pub fn face_grid(&self) -> Option<&FaceGrid> {
         match &self.view {
             View::Face(d) => Some(d),
             View::Camera(_) => None,

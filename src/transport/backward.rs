@@ -21,12 +21,11 @@
 
 use glam::DVec3;
 
-use crate::device::{CameraDef, LuminanceMapDef};
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, Hit, Scene, Skip};
-use crate::tally::map::{MapGeom, View};
+use crate::tally::map::{FaceGrid, MapGeom, Pinhole, View};
 use crate::tally::visibility::{BETA_NODES, QueryPoint, SurfaceQuery, VisibilityMap, beta_lambda};
 use crate::transport::flight;
 use crate::transport::kernel::{query_volume, surface_kernel_area};
@@ -131,7 +130,7 @@ struct Out {
 
 /// Pinhole rays through each pixel (jittered); a query's weight is radiance
 /// along the pixel ray, so the image is in the same units as a face map.
-fn trace_camera(scene: &Scene, g: &MapGeom, cam: &CameraDef, rng: &mut Rng, out: &mut Out) {
+fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &mut Out) {
     let [w, h] = cam.resolution;
     let aspect = w as f64 / h as f64;
     let w_q = 1.0 / g.queries as f64;
@@ -156,11 +155,11 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &CameraDef, rng: &mut Rng, out:
     }
 }
 
-fn trace_face(scene: &Scene, g: &MapGeom, def: &LuminanceMapDef, rng: &mut Rng, out: &mut Out) {
-    let body_index = def.face.body as u32;
-    let body = &scene.bodies[def.face.body];
+fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &mut Out) {
+    let body_index = def.body as u32;
+    let body = &scene.bodies[def.body];
     let w_q = 1.0 / g.queries as f64;
-    let [nu, nv] = def.cells;
+    let [nu, nv] = g.cells;
     for j in 0..nv {
         for i in 0..nu {
             let cell = (j * nu + i) as u32;
@@ -180,7 +179,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &LuminanceMapDef, rng: &mut Rng, 
                 let first = Hit {
                     t: 0.0,
                     body: body_index,
-                    local_face: def.face.local as u32,
+                    local_face: def.local as u32,
                     prim: u32::MAX,
                     normal: def.normal,
                     exiting: false,

@@ -10,7 +10,7 @@ use crate::tally::{Estimator, Layout, Unit};
 
 #[inline]
 pub(super) fn score(l: &Layout, m: usize, g: &MapGeom, cone: Cone, t: &mut RayTally, e: &Escape) {
-    let (Some(f), Some(def)) = (e.face, g.face_def()) else {
+    let (Some(f), Some(def)) = (e.face, g.face_grid()) else {
         return;
     };
     if f != g.face || e.dir.dot(def.view) < cone.cos_half {
