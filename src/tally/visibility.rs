@@ -7,8 +7,13 @@
 //!
 //! V is the part of the sphere inside the query's body (spherical caps cut
 //! off by a box's face planes are removed), so spheres touching the emitting
-//! face are not biased low. Each query carries its pixel weight at
-//! wavelength nodes (transport/backward.rs), interpolated at the photon's λ.
+//! face are not biased low. A query's pixel weight is evaluated at each
+//! photon's own wavelength (`QueryWeight`): the media along its backward path
+//! enter as columns, exactly; only the Fresnel factors of dispersive
+//! interfaces sit at wavelength nodes (smooth in λ).
+
+/// Marks a query with no scattering medium of its own (a surface query).
+pub const NO_MEDIUM: u32 = u32::MAX;
 
 use std::time::Duration;
 
@@ -37,8 +42,23 @@ pub struct QueryPoint {
     pub region: u32,
     /// Sphere volume inside the query's body (mm³).
     pub volume: f64,
-    /// Pixel weight per unit ∫p L dω (W/(mm² sr) per W/mm²) at the nodes.
+    /// Pixel weight per unit ∫p L dω (W/(mm² sr) per W/mm²) before the
+    /// media: its λ-independent factors times the Fresnel factors (exact at
+    /// the nodes, smooth between them: constant without dispersion).
     pub beta: [f64; BETA_NODES],
+    /// This query's medium columns M_k (mm) in `VisibilityMap::columns`.
+    pub col: u32,
+    /// The medium whose σ_s(λ) scatters toward the observer here.
+    pub medium: u32,
+}
+
+/// The media's coefficients at one forward ray's wavelength (per medium k:
+/// σ_t, σ_s in 1/mm), all a query's weight needs besides its own record.
+#[derive(Clone, Debug, Default)]
+pub struct AtLambda {
+    pub lambda: f64,
+    pub sigma_t: Vec<f64>,
+    pub sigma_s: Vec<f64>,
 }
 
 /// β at λ from its node values, linear between nodes, clamped at the ends.
@@ -48,13 +68,6 @@ pub fn beta_interp(beta: &[f64; BETA_NODES], lambda_nm: f64) -> f64 {
     let i = (x.floor() as usize).min(BETA_NODES - 2);
     let f = x - i as f64;
     beta[i] + (beta[i + 1] - beta[i]) * f
-}
-
-impl QueryPoint {
-    #[inline]
-    pub fn beta_at(&self, lambda_nm: f64) -> f64 {
-        beta_interp(&self.beta, lambda_nm)
-    }
 }
 
 /// Volume of a sphere of radius r inside a box. Away from the box's edges
@@ -140,18 +153,17 @@ pub struct SurfaceQuery {
     /// Unit normal on the observer's side of the surface.
     pub n_facing: DVec3,
     pub beta: [f64; BETA_NODES],
-}
-
-impl SurfaceQuery {
-    #[inline]
-    pub fn beta_at(&self, lambda_nm: f64) -> f64 {
-        beta_interp(&self.beta, lambda_nm)
-    }
+    /// Its medium columns in `VisibilityMap::columns`.
+    pub col: u32,
 }
 
 pub struct VisibilityMap {
     pub queries: Vec<QueryPoint>,
     pub surface: Vec<SurfaceQuery>,
+    /// Per query record, `n_media` columns: the column M_k = ∫ m dt of each
+    /// medium k along the backward path up to the query.
+    pub columns: Vec<f64>,
+    pub n_media: usize,
     pub radius: f64,
     center: DVec3,
     bvh: Bvh2,
@@ -177,7 +189,13 @@ fn sphere_bvh(points: impl Iterator<Item = DVec3>, center: DVec3, pad: f64) -> B
 }
 
 impl VisibilityMap {
-    pub fn new(queries: Vec<QueryPoint>, surface: Vec<SurfaceQuery>, radius: f64) -> VisibilityMap {
+    pub fn new(
+        queries: Vec<QueryPoint>,
+        surface: Vec<SurfaceQuery>,
+        columns: Vec<f64>,
+        n_media: usize,
+        radius: f64,
+    ) -> VisibilityMap {
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for p in queries
@@ -204,6 +222,8 @@ impl VisibilityMap {
         VisibilityMap {
             queries,
             surface,
+            columns,
+            n_media,
             radius,
             center,
             bvh,
@@ -223,7 +243,30 @@ impl VisibilityMap {
         });
     }
 
+    /// A query's weight at the photon's wavelength: β(λ) e^(−Σ_k σ_t,k(λ) M_k),
+    /// times σ_s(λ) of its own medium for a volume query (docs/method.md §3).
+    #[inline]
+    pub fn weight(&self, beta: &[f64; BETA_NODES], col: u32, medium: u32, at: &AtLambda) -> f64 {
+        let mut w = beta_interp(beta, at.lambda);
+        let n = self.n_media;
+        if n > 0 {
+            let c = &self.columns[col as usize * n..(col as usize + 1) * n];
+            let mut depth = 0.0;
+            for (k, m) in c.iter().enumerate() {
+                depth += at.sigma_t[k] * m;
+            }
+            if depth != 0.0 {
+                w *= (-depth).exp();
+            }
+        }
+        if medium != NO_MEDIUM {
+            w *= at.sigma_s[medium as usize];
+        }
+        w
+    }
+
     /// Bytes of state per volume query point (the memory bound: O(queries)).
+    /// Each also holds `n_media` columns (8 bytes each).
     pub const BYTES_PER_QUERY: usize = std::mem::size_of::<QueryPoint>();
 
     /// Calls `f(query, 1/V)` for every query of `region` whose sphere holds x.
@@ -308,7 +351,26 @@ mod tests {
             region: 1,
             volume: 1.0,
             beta: [1.0; BETA_NODES],
+            col: 0,
+            medium: NO_MEDIUM,
         }
+    }
+
+    /// The weight at λ is β e^(−σ_t M) σ_s with the coefficients at that λ
+    /// exactly, however sharply they vary between the nodes.
+    #[test]
+    fn weights_are_exact_at_the_photons_wavelength() {
+        let mut p = q(DVec3::ZERO);
+        p.medium = 1;
+        let m = VisibilityMap::new(vec![p.clone()], vec![], vec![2.0, 0.5], 2, 1.0);
+        let at = AtLambda {
+            lambda: 567.0,
+            sigma_t: vec![0.4, 3.0],
+            sigma_s: vec![0.0, 0.25],
+        };
+        let want = (-(0.4 * 2.0 + 3.0 * 0.5f64)).exp() * 0.25;
+        let got = m.weight(&p.beta, p.col, p.medium, &at);
+        assert!(((got - want) / want).abs() < 1e-15, "{got} {want}");
     }
 
     #[test]
@@ -316,6 +378,8 @@ mod tests {
         let m = VisibilityMap::new(
             vec![q(DVec3::ZERO), q(DVec3::new(10.0, 0.0, 0.0))],
             vec![],
+            vec![],
+            0,
             1.0,
         );
         let mut got = Vec::new();

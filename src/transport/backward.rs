@@ -2,8 +2,10 @@
 //! device (docs/method.md §3), leaving query points.
 //!
 //! A backward ray starts on the face, travelling along −view. Its pixel
-//! weight β is carried at the wavelength nodes of tally/visibility.rs, so a
-//! photon of any λ meets the exact weight of this geometric path:
+//! weight β splits in two: the surface factors, carried at the wavelength
+//! nodes of tally/visibility.rs (constant in λ unless an index disperses),
+//! and the columns M_k of each medium travelled, so that the media's
+//! transmittance and σ_s are evaluated at each photon's own λ, exactly:
 //! - crossing from region a (observer side) into b: L_a = T (n_a/n_b)² L_b,
 //!   so β ×= T (n_a/n_b)²; reflection β ×= R; the branch is chosen with the
 //!   reference-wavelength probabilities and the weights divided by them;
@@ -11,8 +13,9 @@
 //!   "forced collision" of transport codes): t from σ0 e^(−σ0 t)/(1 − e^(−σ0 s))
 //!   at the reference wavelength, query weight β σ_s(λ) e^(−σ_t(λ) t)/q(t),
 //!   because L = ∫_0^s e^(−σ_t t) σ_s ∫p L dω dt + e^(−σ_t s) L_beyond;
-//!   the ray then continues with β ×= e^(−σ_t(λ) s) (diffuse depth 0:
-//!   every medium segment yields one query, none scatters);
+//!   the ray then continues with the segment's column added (β e^(−σ_t(λ) s)
+//!   at the photon's λ; diffuse depth 0: every medium segment yields one
+//!   query, none scatters);
 //! - mirrors reflect (β ×= ρ); a Lambertian surface continues the ray into
 //!   its cosine lobe (β ×= ρ) `surface_depth` times (default 0), then leaves
 //!   a surface query (eq. 2, β ρ/(π · πR²)) and ends the ray; absorbers end it.
@@ -26,7 +29,9 @@ use crate::optics::{Finish, fresnel, refract};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, Hit, Scene, Skip};
 use crate::tally::map::{FaceGrid, MapGeom, Pinhole, View};
-use crate::tally::visibility::{BETA_NODES, QueryPoint, SurfaceQuery, VisibilityMap, beta_lambda};
+use crate::tally::visibility::{
+    BETA_NODES, QueryPoint, SurfaceQuery, VisibilityMap, beta_interp, beta_lambda,
+};
 use crate::transport::flight;
 use crate::transport::kernel::{query_volume, surface_kernel_area};
 use crate::transport::surface::Site;
@@ -40,8 +45,25 @@ struct Path {
     pos: DVec3,
     d: DVec3,
     region: u32,
+    /// λ-independent factors × Fresnel factors at the nodes.
     beta: [f64; BETA_NODES],
+    /// Column M_k of each medium k travelled so far (its transmittance at
+    /// any λ is e^(−σ_t,k(λ) M_k), evaluated per photon).
+    columns: Vec<f64>,
     skip: Skip,
+}
+
+impl Path {
+    fn new(pos: DVec3, d: DVec3, region: u32, w_q: f64, n_media: usize) -> Path {
+        Path {
+            pos,
+            d,
+            region,
+            beta: [w_q; BETA_NODES],
+            columns: vec![0.0; n_media],
+            skip: Skip::NONE,
+        }
+    }
 }
 
 fn n_at(scene: &Scene, region: u32, l: f64) -> f64 {
@@ -94,39 +116,69 @@ pub fn visibility_maps(
     maps.iter()
         .enumerate()
         .map(|(m, g)| {
+            let n_media = scene.media.len();
             if !g.estimators.needs_queries() {
-                return VisibilityMap::new(Vec::new(), Vec::new(), g.radius_mm);
+                return VisibilityMap::new(
+                    Vec::new(),
+                    Vec::new(),
+                    Vec::new(),
+                    n_media,
+                    g.radius_mm,
+                );
             }
             let mut r = Rng::stream(seed, 1 + m as u64, batch);
             let mut gb = g.clone();
             gb.radius_mm = g.radius_at(batch);
-            let (volume, surface) = trace_queries(scene, &gb, &mut r);
-            VisibilityMap::new(volume, surface, gb.radius_mm)
+            let out = trace_queries(scene, &gb, &mut r);
+            VisibilityMap::new(out.volume, out.surface, out.columns, n_media, gb.radius_mm)
         })
         .collect()
 }
 
 /// Query points of one luminance map or camera for one batch.
-pub fn trace_queries(
-    scene: &Scene,
-    g: &MapGeom,
-    rng: &mut Rng,
-) -> (Vec<QueryPoint>, Vec<SurfaceQuery>) {
-    let mut out = Out {
+pub fn trace_queries(scene: &Scene, g: &MapGeom, rng: &mut Rng) -> Queries {
+    let mut out = Queries {
         volume: Vec::new(),
         surface: Vec::new(),
+        columns: Vec::new(),
+        sigma_ref: scene
+            .media
+            .iter()
+            .map(|m| m.at(LAMBDA_REF).sigma_t)
+            .collect(),
     };
     match &g.view {
         View::Face(def) => trace_face(scene, g, def, rng, &mut out),
         View::Camera(cam) => trace_camera(scene, g, cam, rng, &mut out),
     }
-    (out.volume, out.surface)
+    out
 }
 
-struct Out {
-    volume: Vec<QueryPoint>,
-    surface: Vec<SurfaceQuery>,
+/// What the backward rays of one map leave: volume and surface queries and
+/// their medium columns (scene.media.len() per query, in push order).
+pub struct Queries {
+    pub volume: Vec<QueryPoint>,
+    pub surface: Vec<SurfaceQuery>,
+    pub columns: Vec<f64>,
+    /// σ_t of each medium at the reference wavelength (the roulette's measure).
+    sigma_ref: Vec<f64>,
 }
+
+impl Queries {
+    /// Store the path's columns (plus `extra` in medium k) as a new record.
+    fn push_columns(&mut self, path: &Path, extra: Option<(usize, f64)>) -> u32 {
+        let n = path.columns.len();
+        let id = if n == 0 { 0 } else { self.columns.len() / n };
+        self.columns.extend_from_slice(&path.columns);
+        if let Some((k, m)) = extra {
+            let at = self.columns.len() - n + k;
+            self.columns[at] += m;
+        }
+        id as u32
+    }
+}
+
+type Out = Queries;
 
 /// Pinhole rays through each pixel (jittered); a query's weight is radiance
 /// along the pixel ray, so the image is in the same units as a face map.
@@ -142,13 +194,7 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
                     (2.0 * (i as f64 + rng.uniform()) / w as f64 - 1.0) * cam.tan_half_fov * aspect;
                 let sy = (1.0 - 2.0 * (j as f64 + rng.uniform()) / h as f64) * cam.tan_half_fov;
                 let d = (cam.forward + sx * cam.right + sy * cam.up).normalize();
-                let mut path = Path {
-                    pos: cam.position,
-                    d,
-                    region: g.start_region,
-                    beta: [w_q; BETA_NODES],
-                    skip: Skip::NONE,
-                };
+                let mut path = Path::new(cam.position, d, g.start_region, w_q, scene.media.len());
                 follow(scene, g, &mut path, cell, rng, out, None);
             }
         }
@@ -167,13 +213,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
                 let x0 = def.origin
                     + def.u * ((i as f64 + rng.uniform()) / nu as f64)
                     + def.v * ((j as f64 + rng.uniform()) / nv as f64);
-                let mut path = Path {
-                    pos: x0,
-                    d: -def.view,
-                    region: body.parent,
-                    beta: [w_q; BETA_NODES],
-                    skip: Skip::NONE,
-                };
+                let mut path = Path::new(x0, -def.view, body.parent, w_q, scene.media.len());
                 // The face itself is the first surface event (Fresnel, mirror,
                 // diffuse or absorbing), met from its outside region.
                 let first = Hit {
@@ -201,9 +241,15 @@ fn follow(
 ) {
     let mut surface_bounces = 0;
     for _ in 0..MAX_EVENTS {
-        // Russian roulette on a faint path (unbiased).
-        let b_max = path.beta.iter().copied().fold(0.0, f64::max);
-        if b_max < 1e-3 / g.queries as f64 {
+        // Russian roulette on a faint path (unbiased), judged at 555 nm.
+        let depth: f64 = path
+            .columns
+            .iter()
+            .zip(&out.sigma_ref)
+            .map(|(m, s)| m * s)
+            .sum();
+        let b_ref = beta_interp(&path.beta, LAMBDA_REF) * (-depth).exp();
+        if b_ref < 1e-3 / g.queries as f64 {
             if rng.uniform() < 0.5 {
                 return;
             }
@@ -225,15 +271,15 @@ fn follow(
             if let Some(f) = flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
             {
                 let pos = path.pos + f.t * path.d;
-                // Weights in the column: the profile's m(x) cancels between
-                // σ_s m(x) and the density q(M) m(x) of t.
-                let mut beta = [0.0; BETA_NODES];
-                for (kk, b) in beta.iter_mut().enumerate() {
-                    let at = m.at(beta_lambda(kk));
-                    let sigma_s = at.sigma_t * at.albedo;
-                    *b = path.beta[kk] * sigma_s * (-at.sigma_t * f.column).exp() / f.pdf;
+                // Weight β σ_s(λ) e^(−σ_t(λ) M)/q(M), σ_s and the transmittance
+                // evaluated per photon (VisibilityMap::weight); the profile's
+                // m(x) cancels between σ_s m(x) and the density q(M) m(x) of t.
+                let mut beta = path.beta;
+                for b in beta.iter_mut() {
+                    *b /= f.pdf;
                 }
                 let volume = query_volume(scene, path.region, pos, g.radius_mm);
+                let col = out.push_columns(path, Some((k, f.column)));
                 out.volume.push(QueryPoint {
                     pos,
                     wo: -path.d,
@@ -241,12 +287,12 @@ fn follow(
                     region: path.region,
                     volume,
                     beta,
+                    col,
+                    medium: k as u32,
                 });
-                // Transmittance through the whole segment: exp(−σ_t M(s)).
-                for (kk, b) in path.beta.iter_mut().enumerate() {
-                    *b *= (-m.at(beta_lambda(kk)).sigma_t * column).exp();
-                }
             }
+            // Transmittance through the whole segment: exp(−σ_t M(s)) at any λ.
+            path.columns[k] += column;
         }
         let Some(h) = hit else { return };
         path.pos += h.t * path.d;
@@ -266,8 +312,8 @@ fn follow(
                     let area =
                         surface_kernel_area(&body.shape, h.local_face, path.pos, g.radius_mm);
                     let k = c * reflectance / std::f64::consts::PI / area;
-                    out.surface
-                        .push(surface_query(path, cell, face, n_facing, k));
+                    let q = surface_query(out, path, cell, face, n_facing, k);
+                    out.surface.push(q);
                 }
                 for b in path.beta.iter_mut() {
                     *b *= 1.0 - c;
@@ -301,8 +347,8 @@ fn follow(
                     let area =
                         surface_kernel_area(&body.shape, h.local_face, path.pos, g.radius_mm);
                     let k = reflectance / std::f64::consts::PI / area;
-                    out.surface
-                        .push(surface_query(path, cell, face, n_facing, k));
+                    let q = surface_query(out, path, cell, face, n_facing, k);
+                    out.surface.push(q);
                     return;
                 }
                 surface_bounces += 1;
@@ -324,7 +370,14 @@ fn follow(
 }
 
 /// A surface query at the path's position with its weight times k.
-fn surface_query(path: &Path, cell: u32, face: u32, n_facing: DVec3, k: f64) -> SurfaceQuery {
+fn surface_query(
+    out: &mut Queries,
+    path: &Path,
+    cell: u32,
+    face: u32,
+    n_facing: DVec3,
+    k: f64,
+) -> SurfaceQuery {
     let mut beta = path.beta;
     for b in beta.iter_mut() {
         *b *= k;
@@ -335,5 +388,6 @@ fn surface_query(path: &Path, cell: u32, face: u32, n_facing: DVec3, k: f64) -> 
         face,
         n_facing,
         beta,
+        col: out.push_columns(path, None),
     }
 }

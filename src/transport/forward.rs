@@ -25,7 +25,7 @@ use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
 use crate::tally::map::MapGeom;
 use crate::tally::ray::RayTally as Tally;
 use crate::tally::scorers::{Arrival, Collision, Escape, Scorers, Segment};
-use crate::tally::visibility::VisibilityMap;
+use crate::tally::visibility::{AtLambda, VisibilityMap};
 use crate::tally::{FarFieldBins, Layout, Unit};
 
 /// Roulette starts below this fraction of the start weight (weight mode).
@@ -154,6 +154,13 @@ impl<'a> Forward<'a> {
         let mut v = vec![0.0; self.layout.len()];
         let mut c = Counters::default();
         let scorers = Scorers::new(self.layout, self.maps, vis, self.far_fields);
+        // The media at each ray's wavelength, for the queries' weights.
+        let n_media = self.scene.media.len();
+        let mut at = AtLambda {
+            lambda: 0.0,
+            sigma_t: vec![0.0; n_media],
+            sigma_s: vec![0.0; n_media],
+        };
         let mut rng = Rng::stream(seed, 0, batch);
         let w0 = self.scene.total_power_w / n_rays as f64;
         for i in 0..n_rays {
@@ -171,6 +178,14 @@ impl<'a> Forward<'a> {
             let lambda = src.source.spectrum.sample(u_lambda);
             let e = src.source.sample(u_s, &mut rng);
             let region = src.regions[e.copy];
+            if scorers.has_maps() {
+                at.lambda = lambda;
+                for (k, m) in self.scene.media.iter().enumerate() {
+                    let c = m.at(lambda);
+                    at.sigma_t[k] = c.sigma_t;
+                    at.sigma_s[k] = c.sigma_t * c.albedo;
+                }
+            }
             let ray = Ray {
                 pos: e.origin,
                 dir: e.dir,
@@ -182,7 +197,7 @@ impl<'a> Forward<'a> {
                 skip: Skip::NONE,
                 last_face: None,
             };
-            self.trace(ray, &mut rng, &mut v, &mut c, &scorers);
+            self.trace(ray, &mut rng, &mut v, &mut c, &scorers, &at);
         }
         c.rays = n_rays;
         (v, c)
@@ -196,6 +211,7 @@ impl<'a> Forward<'a> {
         v: &mut [f64],
         c: &mut Counters,
         sc: &Scorers,
+        at: &AtLambda,
     ) {
         let l = self.layout;
         let scene = self.scene;
@@ -239,7 +255,7 @@ impl<'a> Forward<'a> {
                         dir: ray.dir,
                         len,
                         region: ray.region,
-                        lambda: ray.lambda,
+                        at,
                         w: ray.w,
                     };
                     sc.segment(&mut t, &seg, phase);
@@ -253,7 +269,7 @@ impl<'a> Forward<'a> {
                             pos: ray.pos,
                             dir: ray.dir,
                             region: ray.region,
-                            lambda: ray.lambda,
+                            at,
                             w: ray.w,
                             sigma_t: m.sigma_t
                                 * medium.profile.as_ref().map_or(1.0, |p| p.mult(ray.pos)),
@@ -275,7 +291,7 @@ impl<'a> Forward<'a> {
             };
             events += 1;
             ray.pos += h.t * ray.dir;
-            if self.surface(&mut ray, h, rng, &mut t, sc, roulette_weight) == Next::End {
+            if self.surface(&mut ray, h, rng, &mut t, sc, at, roulette_weight) == Next::End {
                 return;
             }
         }
@@ -316,6 +332,7 @@ impl<'a> Forward<'a> {
         rng: &mut Rng,
         t: &mut Tally,
         sc: &Scorers,
+        at: &AtLambda,
         roulette_weight: f64,
     ) -> Next {
         let l = self.layout;
@@ -329,7 +346,7 @@ impl<'a> Forward<'a> {
             pos: ray.pos,
             face: site.face,
             dir: ray.dir,
-            lambda: ray.lambda,
+            at,
             w: ray.w,
         };
         let mut finish = site.finish;

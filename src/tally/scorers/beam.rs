@@ -19,7 +19,7 @@ pub(super) fn score(
 ) {
     let cells = l.map_cells[m];
     vis.for_segment(e.pos, e.dir, e.len, e.region, |q, chord_over_v| {
-        let c = q.beta_at(e.lambda) * phase(q.wo) * e.w * chord_over_v;
+        let c = vis.weight(&q.beta, q.col, q.medium, e.at) * phase(q.wo) * e.w * chord_over_v;
         t.add(
             l.map(m, Estimator::Beam, Unit::W, q.cell as usize),
             cells,

@@ -11,28 +11,29 @@ use glam::DVec3;
 
 use super::map::MapGeom;
 use super::ray::RayTally;
-use super::visibility::VisibilityMap;
+use super::visibility::{AtLambda, VisibilityMap};
 use super::{FarFieldBins, Layout};
 use crate::polarization::Stokes;
 
 /// A straight piece of a forward path inside a medium, from `pos` along
 /// `dir` for `len` mm (to a collision, a surface or infinity).
-pub struct Segment {
+pub struct Segment<'a> {
     pub pos: DVec3,
     pub dir: DVec3,
     pub len: f64,
     pub region: u32,
-    pub lambda: f64,
+    /// The ray's wavelength and the media's coefficients there.
+    pub at: &'a AtLambda,
     /// Flux carried, W.
     pub w: f64,
 }
 
 /// A forward collision, before absorption and scattering, arriving along `dir`.
-pub struct Collision {
+pub struct Collision<'a> {
     pub pos: DVec3,
     pub dir: DVec3,
     pub region: u32,
-    pub lambda: f64,
+    pub at: &'a AtLambda,
     pub w: f64,
     /// σ_t where the collision is, /mm.
     pub sigma_t: f64,
@@ -40,11 +41,11 @@ pub struct Collision {
 
 /// A forward ray arriving at a diffuse point of a face (printed dots or a
 /// Lambertian finish), before it is reflected or absorbed.
-pub struct Arrival {
+pub struct Arrival<'a> {
     pub pos: DVec3,
     pub face: u32,
     pub dir: DVec3,
-    pub lambda: f64,
+    pub at: &'a AtLambda,
     pub w: f64,
 }
 
@@ -86,6 +87,12 @@ impl<'a> Scorers<'a> {
             beam: maps.iter().any(|g| g.estimators.beam),
             point: maps.iter().any(|g| g.estimators.point),
         }
+    }
+
+    /// Whether any map or camera scores (the ray's `AtLambda` is needed).
+    #[inline]
+    pub fn has_maps(&self) -> bool {
+        !self.maps.is_empty()
     }
 
     /// Whether segments are scored: the caller may skip building them.

@@ -5,7 +5,7 @@
 use super::Arrival;
 use crate::tally::map::MapGeom;
 use crate::tally::ray::RayTally;
-use crate::tally::visibility::VisibilityMap;
+use crate::tally::visibility::{NO_MEDIUM, VisibilityMap};
 use crate::tally::{Estimator, Layout, Unit};
 
 /// Surface queries score in whichever volume estimators the map runs, so
@@ -21,7 +21,7 @@ pub(super) fn score(
 ) {
     let cells = l.map_cells[m];
     vis.for_surface(e.pos, e.face, e.dir, |q| {
-        let c = q.beta_at(e.lambda) * e.w;
+        let c = vis.weight(&q.beta, q.col, NO_MEDIUM, e.at) * e.w;
         for (on, est) in [
             (g.estimators.point, Estimator::Point),
             (g.estimators.beam, Estimator::Beam),
