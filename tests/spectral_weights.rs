@@ -54,3 +54,29 @@ fn a_filter_tabulated_between_the_nodes_reads_its_value_at_the_photons_wavelengt
         }
     }
 }
+
+/// A medium clear at 555 nm (where the backward pass draws its forced
+/// collisions) but scattering at the photon's 600 nm still gets its queries:
+/// point and beam agree with the forward-only estimate. (Before, no query was
+/// made where σ_t(555 nm) = 0, so both read zero.)
+#[test]
+fn a_medium_clear_at_555_nm_is_still_seen_at_other_wavelengths() {
+    let json = r#"{
+      "name": "clear-at-555", "ambient": "vacuum",
+      "materials": { "n149": { "type": "constant", "n": 1.49 } },
+      "media": { "m": { "sigma_s": { "lambda_nm": [500, 555, 610], "per_mm": [0.05, 0, 0.05] }, "sigma_a": 0,
+                        "phase": { "type": "hg", "g": 0.7 } } },
+      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
+      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 600 }, "flux": { "w": 1 } } ],
+      "observers": [ { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [4, 2], "estimator": "both", "forward_cone_deg": 15, "queries_per_cell": 16 } ],
+      "simulation": { "rays": 300000, "batches": 20, "seed": 21 }
+    }"#;
+    let run = run_json(json, 2);
+    let est = assert_estimators_agree(&run, 8, "σ_t(555 nm) = 0");
+    for (c, [p, _, _]) in est.iter().enumerate() {
+        if c % 4 == 0 {
+            assert!(p.mean > 10.0 * p.std_err, "cell {c} has signal: {p:?}");
+        }
+    }
+}

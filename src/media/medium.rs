@@ -67,7 +67,22 @@ pub struct MediumAt {
     pub albedo: f64,
 }
 
+impl Coefficient {
+    /// Whether it is > 0 at some wavelength (piecewise linear: at a node).
+    pub fn positive_anywhere(&self) -> bool {
+        match self {
+            Coefficient::Constant(v) => *v > 0.0,
+            Coefficient::Tabulated(t) => t.iter().any(|&(_, v)| v > 0.0),
+        }
+    }
+}
+
 impl Medium {
+    /// Whether it scatters at some wavelength.
+    pub fn scatters_anywhere(&self) -> bool {
+        self.sigma_s.positive_anywhere()
+    }
+
     pub fn at(&self, lambda_nm: f64) -> MediumAt {
         let s = self.sigma_s.at(lambda_nm);
         let a = self.sigma_a.at(lambda_nm);

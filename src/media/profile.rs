@@ -80,24 +80,53 @@ impl Profile {
 
     /// The t < t_max with M(t) = target, if the column reaches it.
     pub fn invert(&self, o: DVec3, d: DVec3, target: f64, t_max: f64) -> Option<f64> {
+        self.invert_in_cell(o, d, target, t_max).map(|(t, _)| t)
+    }
+
+    /// `invert`, with m of the cell whose column reached the target: the
+    /// density there (> 0), even where t lands on the edge of a zero cell
+    /// and `mult` at o + t d would read the zero.
+    pub fn invert_in_cell(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        target: f64,
+        t_max: f64,
+    ) -> Option<(f64, f64)> {
         let mut m = 0.0;
         let mut out = None;
         self.walk(o, d, t_max, |a, b, v| {
             let dm = if v > 0.0 { v * (b - a) } else { 0.0 };
             if v > 0.0 && m + dm >= target {
-                out = Some(a + (target - m) / v);
+                out = Some((a + (target - m) / v, v));
                 return false;
             }
             m += dm;
             true
         });
-        out.filter(|&t| t < t_max)
+        out.filter(|&(t, _)| t < t_max)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A collision whose column runs out exactly at the edge of a zero cell
+    /// has the density of the cell it was in (m = 1), not the zero beyond
+    /// (which made σ_t = 0 and the point–point score infinite).
+    #[test]
+    fn a_collision_on_the_edge_of_a_zero_cell_keeps_its_cells_density() {
+        let p = Profile {
+            axis: 0,
+            lo: 0.0,
+            hi: 2.0,
+            values: vec![1.0, 0.0],
+        };
+        let (t, m) = p.invert_in_cell(DVec3::ZERO, DVec3::X, 1.0, 10.0).unwrap();
+        assert_eq!((t, m), (1.0, 1.0));
+        assert_eq!(p.mult(DVec3::new(t, 0.0, 0.0)), 0.0);
+    }
 
     #[test]
     fn column_and_inverse_along_and_across_the_axis() {

@@ -265,9 +265,16 @@ fn follow(
         if let (Some(k), Some(h)) = (r.medium, hit) {
             let m = &scene.media[k];
             let s = h.t;
-            let s0 = m.at(LAMBDA_REF).sigma_t;
             let profile = m.profile.as_ref();
             let column = flight::column(profile, path.pos, path.d, s);
+            // The forced collision's density: σ_t at 555 nm, or, where the
+            // medium is clear at 555 nm but may scatter at other λ, one
+            // optical depth over the segment (any density > 0 is unbiased).
+            let s0 = match m.at(LAMBDA_REF).sigma_t {
+                x if x > 0.0 => x,
+                _ if column > 0.0 && m.scatters_anywhere() => 1.0 / column,
+                _ => 0.0,
+            };
             if let Some(f) = flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
             {
                 let pos = path.pos + f.t * path.d;

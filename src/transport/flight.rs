@@ -8,8 +8,9 @@ use crate::media::medium::MediumAt;
 use crate::media::profile::Profile;
 use crate::sampling::Rng;
 
-/// Forward: the distance to the next collision, drawn from σ_t e^(−σ_t M(t));
-/// infinite when the column to `t_max` (the next surface) is too short.
+/// Forward: the distance to the next collision, drawn from σ_t e^(−σ_t M(t)),
+/// and the concentration m there (1 without a profile); infinite when the
+/// column to `t_max` (the next surface) is too short.
 #[inline]
 pub fn free_path(
     m: &MediumAt,
@@ -18,12 +19,14 @@ pub fn free_path(
     dir: DVec3,
     t_max: f64,
     rng: &mut Rng,
-) -> f64 {
+) -> (f64, f64) {
     let mc = m.sample_free_path(rng);
     match profile {
-        None => mc,
-        Some(p) if mc.is_finite() => p.invert(pos, dir, mc, t_max).unwrap_or(f64::INFINITY),
-        Some(_) => f64::INFINITY,
+        None => (mc, 1.0),
+        Some(p) if mc.is_finite() => p
+            .invert_in_cell(pos, dir, mc, t_max)
+            .unwrap_or((f64::INFINITY, 1.0)),
+        Some(_) => (f64::INFINITY, 1.0),
     }
 }
 

@@ -241,7 +241,8 @@ impl<'a> Forward<'a> {
             if let Some((mk, m)) = ray.here.medium {
                 let medium = &scene.media[mk];
                 let t_hit = hit.map_or(f64::INFINITY, |h| h.t);
-                let t_free = free_path(&m, medium.profile.as_ref(), ray.pos, ray.dir, t_hit, rng);
+                let (t_free, mult) =
+                    free_path(&m, medium.profile.as_ref(), ray.pos, ray.dir, t_hit, rng);
                 let collides = t_free < t_hit;
                 let phase = |wo| ray.pol.phase_weight(&medium.phase, ray.lambda, ray.dir, wo);
                 if sc.scores_segments() {
@@ -271,8 +272,8 @@ impl<'a> Forward<'a> {
                             region: ray.region,
                             at,
                             w: ray.w,
-                            sigma_t: m.sigma_t
-                                * medium.profile.as_ref().map_or(1.0, |p| p.mult(ray.pos)),
+                            // σ_t of the cell the column ran out in (m > 0).
+                            sigma_t: m.sigma_t * mult,
                         };
                         sc.collision(&mut t, &col, phase);
                     }
