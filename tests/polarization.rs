@@ -113,3 +113,55 @@ fn single_rayleigh_scattering_polarizes_fully_at_90_degrees_and_analysers_obey_m
         .sum::<f64>();
     assert!((total - 1.0).abs() < 1e-9);
 }
+
+/// Far-field Stokes vectors are summed in one frame per bin (e_θ of the bin's
+/// centre, phi_zero at the caps), so a bin's degree of polarization does not
+/// depend on its width. Rayleigh-doped edge-lit slab, unpolarized LED: the
+/// light leaving near the normal is partly polarized (an independent polarized
+/// Monte Carlo gives DoLP 0.331 at the normal). Summed in each photon's own
+/// e_θ(φ), a 90°-wide bin beside the pole read well below a 15°-wide one and
+/// the pole cap read 0.19 at 10° bins.
+#[test]
+fn far_field_polarization_does_not_depend_on_the_bin_width() {
+    let json = r#"{
+      "name": "rayleigh-slab", "ambient": "vacuum",
+      "materials": { "n149": { "type": "constant", "n": 1.49 } },
+      "media": { "m": { "sigma_s": 0.03, "sigma_a": 0.001, "phase": { "type": "rayleigh" } } },
+      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
+      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 550 }, "flux": { "w": 1 } } ],
+      "observers": [
+        { "type": "far_field", "name": "wide", "axis": [0, 0, 1], "phi_zero": [1, 0, 0], "theta_step_deg": 10, "phi_step_deg": 90 },
+        { "type": "far_field", "name": "narrow", "axis": [0, 0, 1], "phi_zero": [1, 0, 0], "theta_step_deg": 10, "phi_step_deg": 15 }
+      ],
+      "emitting_face": "slab.+z",
+      "simulation": { "rays": 600000, "batches": 20, "seed": 4, "polarization": "on" }
+    }"#;
+    let run = run_json(json, 2);
+    let (l, s) = (&run.result.layout, &run.result.stats);
+    let dolp = |o: usize, bin: usize| s.get(l.far_field_bin_pol(o, bin) + 3);
+    // The ring θ = 10° (5°…15°): the 90° bin centred on φ = 0 against the 15°
+    // bin centred there (the wide observer has 4 φ bins, the narrow 24).
+    let (wide, narrow) = (dolp(0, 4), dolp(1, 24));
+    eprintln!(
+        "DoLP θ = 10°: 90° bin {wide:?}, 15° bin {narrow:?}; cap {:?}",
+        dolp(1, 0)
+    );
+    let tol = 4.0 * (wide.std_err.powi(2) + narrow.std_err.powi(2)).sqrt();
+    assert!(
+        narrow.mean > 0.2 && narrow.mean > 5.0 * narrow.std_err,
+        "{narrow:?}"
+    );
+    assert!(
+        (wide.mean - narrow.mean).abs() <= tol,
+        "θ = 10°: 90° bin {wide:?}, 15° bin {narrow:?}"
+    );
+    // The pole cap (θ < 5°), one direction with one frame, is as polarized
+    // as the ring beside it.
+    let cap = dolp(1, 0);
+    let tol = 4.0 * (cap.std_err.powi(2) + narrow.std_err.powi(2)).sqrt() + 0.03;
+    assert!(
+        (cap.mean - narrow.mean).abs() <= tol,
+        "cap {cap:?}, ring {narrow:?}"
+    );
+}

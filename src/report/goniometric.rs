@@ -18,7 +18,7 @@ pub fn csv(
         format!(
             "# far field {:?}: theta from axis ({}, {}, {}), phi from ({}, {}, {}) toward axis x phi_zero; \
              bins centred on theta = j*{} deg (caps at 0 and 180), phi = k*{} deg; intensity = bin flux / bin solid angle; \
-             CIE x, y of the bin; Stokes q = Q/I, u = U/I, v = V/I and DoLP referred to e_par = e_theta, e_perp = e_theta x d = -e_phi \
+             CIE x, y of the bin; Stokes q = Q/I, u = U/I, v = V/I and DoLP referred to e_par = e_theta of the bin centre (phi_zero at the caps), e_perp = e_par x d \
              (zero when polarization is not traced); empty cells: some batch had no light in the bin; std_err over {} batches\n",
             def.name, a.x, a.y, a.z, p.x, p.y, p.z, def.theta_step_deg, def.phi_step_deg, r.batches
         )

@@ -5,6 +5,10 @@
 //! each spanning φ_k ± Δφ/2). Intensity = flux in the bin / its solid angle.
 //! The two pole caps are one direction each: a photon there is shared by all
 //! the cap's φ bins, so they hold the cap's mean and every C-plane agrees.
+//! Stokes vectors are summed in one frame per bin: e∥ = e_θ of the bin's
+//! centre (phi_zero at the caps), carried to each photon's direction; a frame
+//! that turned with each photon's own φ would cancel the polarization of a
+//! bin near the pole.
 
 use glam::DVec3;
 
@@ -26,12 +30,27 @@ pub struct FarFieldBins {
     pub n_phi: usize,
     /// Transmission axes of the observer's ideal linear analysers.
     pub analysers: Vec<DVec3>,
+    /// e∥ of each bin's Stokes frame: e_θ at its centre (phi_zero at the caps).
+    frames: Vec<DVec3>,
 }
 
 impl FarFieldBins {
     pub fn new(def: &FarFieldDef) -> FarFieldBins {
         let n_theta = (180.0 / def.theta_step_deg).round() as usize + 1;
         let n_phi = (360.0 / def.phi_step_deg).round() as usize;
+        let y = def.axis.cross(def.phi_zero);
+        let frames = (0..n_theta * n_phi)
+            .map(|b| {
+                let (j, k) = (b / n_phi, b % n_phi);
+                if j == 0 || j == n_theta - 1 {
+                    return def.phi_zero;
+                }
+                let theta = (j as f64 * def.theta_step_deg).to_radians();
+                let phi = (k as f64 * def.phi_step_deg).to_radians();
+                // e_θ = ∂d/∂θ at the centre d = sin θ (cos φ x + sin φ y) + cos θ axis.
+                theta.cos() * (phi.cos() * def.phi_zero + phi.sin() * y) - theta.sin() * def.axis
+            })
+            .collect();
         FarFieldBins {
             axis: def.axis,
             x: def.phi_zero,
@@ -43,6 +62,7 @@ impl FarFieldBins {
             n_theta,
             n_phi,
             analysers: def.analysers.iter().map(|a| a.1).collect(),
+            frames,
         }
     }
 
@@ -100,7 +120,7 @@ impl FarFieldBins {
         let w = w / ring.len() as f64;
         let stokes = stokes.map(|st| {
             let mut st = *st;
-            st.rotate_to(self.e_theta(dir), dir);
+            st.rotate_to(self.frame_at(b, dir), dir);
             st
         });
         for b in ring {
@@ -139,10 +159,12 @@ impl FarFieldBins {
         (l2 > 1e-24).then(|| p / l2.sqrt())
     }
 
-    /// e_θ of a direction: the Stokes e∥ of far-field bins (e⊥ = e_θ × d = −e_φ).
+    /// The Stokes e∥ of `bin` for a photon along d: the bin's frame vector
+    /// (e_θ at its centre, phi_zero at a cap) made ⊥ d (e⊥ = e∥ × d).
     #[inline]
-    pub fn e_theta(&self, d: DVec3) -> DVec3 {
-        let v = d.dot(self.axis) * d - self.axis;
+    pub fn frame_at(&self, bin: usize, d: DVec3) -> DVec3 {
+        let e = self.frames[bin];
+        let v = e - e.dot(d) * d;
         let l2 = v.length_squared();
         if l2 > 1e-24 {
             v / l2.sqrt()
