@@ -44,6 +44,27 @@ fn merged_batch_ranges_equal_the_single_run_bit_for_bit() {
             .unwrap();
     assert_eq!(a["batches"], 5);
     assert_eq!(a["rays"], 25_000);
+    // Each part reports the kernel radii of the batches it ran: part b starts
+    // at batch 5 (smaller than batch 0's radius, default α 0.7) and ends at
+    // batch 11, the single run's last. (It used to report batches 0 and 6.)
+    let b: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(t.path().join("b/summary.json")).unwrap())
+            .unwrap();
+    let single: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(t.path().join("single/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let radii = |v: &serde_json::Value| {
+        let r = &v["luminance_maps"][0]["radius_schedule"];
+        (
+            r["first_batch_mm"].as_f64().unwrap(),
+            r["last_batch_mm"].as_f64().unwrap(),
+        )
+    };
+    let ((a0, a1), (b0, b1), (s0, s1)) = (radii(&a), radii(&b), radii(&single));
+    assert_eq!(a0, s0);
+    assert!(a1 < a0 && b0 < a1 && b1 < b0, "{a0} {a1} {b0} {b1}");
+    assert_eq!(b1, s1);
     // A missing part is refused, and nothing is written.
     let o = lg(&["merge", &d("a"), "--out", &d("half")]);
     assert!(!o.status.success());

@@ -22,12 +22,20 @@ pub struct RadiusSchedule {
 }
 
 impl RadiusSchedule {
+    /// The radii of the first and last batch this run holds (a
+    /// `--batches a..b` part: batches a and b − 1).
     pub fn of(g: &MapGeom, r: &RunResult) -> RadiusSchedule {
+        let first = r.first_batch as u64;
+        let last = first + r.batches.saturating_sub(1) as u64;
         RadiusSchedule {
             rule: "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b".into(),
             alpha: g.progressive_alpha,
-            first_batch_mm: g.radius_mm,
-            last_batch_mm: g.radius_at(r.batches.saturating_sub(1) as u64),
+            first_batch_mm: if first == 0 {
+                g.radius_mm
+            } else {
+                g.radius_at(first)
+            },
+            last_batch_mm: g.radius_at(last),
         }
     }
 }

@@ -69,6 +69,9 @@ pub struct RunResult {
     pub counters: Counters,
     pub rays: u64,
     pub batches: u32,
+    /// Index of the first batch run (a `--batches a..b` part starts at a):
+    /// batches first_batch .. first_batch + batches were run.
+    pub first_batch: u32,
     pub seed: u64,
     pub threads: usize,
     pub wall_s: f64,
@@ -195,6 +198,7 @@ impl Accumulator {
             counters: self.counters,
             rays: self.rays,
             batches: self.batches,
+            first_batch: 0,
             seed: s.seed,
             threads: s.threads,
             wall_s,
@@ -349,6 +353,7 @@ pub fn simulate_with(
     let mut r = acc.finish(setup, wall_s, stop_reason);
     r.records = kept;
     r.traced = traced;
+    r.first_batch = b_first;
     Ok(r)
 }
 
