@@ -72,10 +72,24 @@ impl MieTable {
         std::array::from_fn(|k| a[k] + (b[k] - a[k]) * w)
     }
 
-    /// Ratios at cosθ, from the node nearest in wavelength.
+    /// Ratios at cosθ of the mixed phase matrix between the two nodes
+    /// ((1 − f) M_i + f M_{i+1}, whose S11 is `eval`): each element mixed with
+    /// its node's S11 as weight, divided by the mixed S11.
     pub fn ratios(&self, lambda_nm: f64, cos_theta: f64) -> [f64; 3] {
         let (i, f) = self.locate(lambda_nm);
-        self.node_ratios(&self.nodes[if f > 0.5 { i + 1 } else { i }], cos_theta)
+        let a = self.node_ratios(&self.nodes[i], cos_theta);
+        if f == 0.0 {
+            return a;
+        }
+        let b = self.node_ratios(&self.nodes[i + 1], cos_theta);
+        let pa = (1.0 - f) * self.nodes[i].p.eval(cos_theta);
+        let pb = f * self.nodes[i + 1].p.eval(cos_theta);
+        let s = pa + pb;
+        if s > 0.0 {
+            std::array::from_fn(|k| (pa * a[k] + pb * b[k]) / s)
+        } else {
+            a
+        }
     }
 
     /// cosθ and the ratios at it, from the node picked for this event.
@@ -99,5 +113,35 @@ impl MieTable {
             i
         };
         self.nodes[k].p.sample_cos(rng)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node(lambda_nm: f64, p: f64, r: f64) -> MieNode {
+        let theta = vec![0.0, std::f64::consts::PI];
+        MieNode {
+            lambda_nm,
+            p: AngularTable::new(theta, vec![p, p]).unwrap(),
+            ratios: vec![[r, 1.0, 0.0]; 2],
+            g: 0.0,
+        }
+    }
+
+    /// Between two nodes the ratios are those of the mixed matrix, not the
+    /// nearest node's: S12/S11 = ((1 − f) p_a r_a + f p_b r_b)/((1 − f) p_a + f p_b).
+    #[test]
+    fn ratios_between_nodes_are_those_of_the_mixed_matrix() {
+        let t = MieTable {
+            theta: vec![0.0, std::f64::consts::PI],
+            nodes: vec![node(500.0, 1.0, -0.2), node(600.0, 1.0, -0.6)],
+        };
+        // p is normalised per node, so both nodes have the same S11 here.
+        let r = t.ratios(520.0, 0.3)[0];
+        assert!((r - (0.8 * -0.2 + 0.2 * -0.6)).abs() < 1e-12, "{r}");
+        assert!((t.ratios(500.0, 0.3)[0] + 0.2).abs() < 1e-12);
+        assert!((t.ratios(600.0, 0.3)[0] + 0.6).abs() < 1e-12);
     }
 }
