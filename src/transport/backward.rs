@@ -54,15 +54,27 @@ struct Path {
 }
 
 impl Path {
-    fn new(pos: DVec3, d: DVec3, region: u32, w_q: f64, n_media: usize) -> Path {
+    /// A path for `n_media` media; each backward ray then `start`s it anew
+    /// (the columns' storage is reused, nothing is allocated per ray).
+    fn with_media(n_media: usize) -> Path {
         Path {
-            pos,
-            d,
-            region,
-            beta: [w_q; BETA_NODES],
+            pos: DVec3::ZERO,
+            d: DVec3::Z,
+            region: AMBIENT,
+            beta: [0.0; BETA_NODES],
             columns: vec![0.0; n_media],
             skip: Skip::NONE,
         }
+    }
+
+    fn start(&mut self, pos: DVec3, d: DVec3, region: u32, w_q: f64) -> &mut Path {
+        self.pos = pos;
+        self.d = d;
+        self.region = region;
+        self.beta = [w_q; BETA_NODES];
+        self.columns.fill(0.0);
+        self.skip = Skip::NONE;
+        self
     }
 }
 
@@ -186,6 +198,7 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
     let [w, h] = cam.resolution;
     let aspect = w as f64 / h as f64;
     let w_q = 1.0 / g.queries as f64;
+    let mut path = Path::with_media(scene.media.len());
     for j in 0..h {
         for i in 0..w {
             let cell = (j * w + i) as u32;
@@ -194,8 +207,8 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
                     (2.0 * (i as f64 + rng.uniform()) / w as f64 - 1.0) * cam.tan_half_fov * aspect;
                 let sy = (1.0 - 2.0 * (j as f64 + rng.uniform()) / h as f64) * cam.tan_half_fov;
                 let d = (cam.forward + sx * cam.right + sy * cam.up).normalize();
-                let mut path = Path::new(cam.position, d, g.start_region, w_q, scene.media.len());
-                follow(scene, g, &mut path, cell, rng, out, None);
+                let path = path.start(cam.position, d, g.start_region, w_q);
+                follow(scene, g, path, cell, rng, out, None);
             }
         }
     }
@@ -205,6 +218,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
     let body_index = def.body as u32;
     let body = &scene.bodies[def.body];
     let w_q = 1.0 / g.queries as f64;
+    let mut path = Path::with_media(scene.media.len());
     let [nu, nv] = g.cells;
     for j in 0..nv {
         for i in 0..nu {
@@ -213,7 +227,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
                 let x0 = def.origin
                     + def.u * ((i as f64 + rng.uniform()) / nu as f64)
                     + def.v * ((j as f64 + rng.uniform()) / nv as f64);
-                let mut path = Path::new(x0, -def.view, body.parent, w_q, scene.media.len());
+                let path = path.start(x0, -def.view, body.parent, w_q);
                 // The face itself is the first surface event (Fresnel, mirror,
                 // diffuse or absorbing), met from its outside region.
                 let first = Hit {
@@ -224,7 +238,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
                     normal: def.normal,
                     exiting: false,
                 };
-                follow(scene, g, &mut path, cell, rng, out, Some(first));
+                follow(scene, g, path, cell, rng, out, Some(first));
             }
         }
     }
