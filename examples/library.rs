@@ -48,7 +48,7 @@ fn main() -> Result<(), lightguide::Error> {
         let eff = r.stats.get(r.layout.efficiency(Unit::W));
         // Map cells run along the face's first axis fastest; Lm per mm² sr → cd/m².
         let centre = 2 * 8 + 4;
-        let est = lightguide::run::primary_estimator(&r.maps[0]);
+        let est = r.maps[0].estimators.primary();
         let l = r
             .stats
             .get(r.layout.map(0, est, Unit::Lm, centre))

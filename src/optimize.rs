@@ -21,7 +21,7 @@ use serde_json::{Value, json};
 use crate::Error;
 use crate::device::Device;
 use crate::results::Uniformity;
-use crate::run::{RunOptions, RunResult, primary_estimator, simulate};
+use crate::run::{RunOptions, RunResult, simulate};
 use crate::scene::Scene;
 use crate::tally::{Estimate, Unit};
 
@@ -320,7 +320,7 @@ fn design_cell_means(
     let [pu, pv] = knobs.cells;
     let [ku, kv] = knobs.per;
     let n = pu * pv;
-    let e = primary_estimator(&r.maps[map_index]);
+    let e = r.maps[map_index].estimators.primary();
     let mut l = vec![0.0; n];
     let mut se2 = vec![0.0; n];
     let w = (ku * kv) as f64;

@@ -157,7 +157,9 @@ fn far_field_polarization_does_not_depend_on_the_bin_width() {
         "θ = 10°: 90° bin {wide:?}, 15° bin {narrow:?}"
     );
     // The pole cap (θ < 5°), one direction with one frame, is as polarized
-    // as the ring beside it.
+    // as the ring beside it; the floor 0.03 allows for the two being
+    // different directions (0–5° against 5–15°), not for the frame: summed in
+    // each photon's own frame the cap read 0.10 against the ring's 0.32.
     let cap = dolp(1, 0);
     let tol = 4.0 * (cap.std_err.powi(2) + narrow.std_err.powi(2)).sqrt() + 0.03;
     assert!(

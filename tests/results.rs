@@ -25,41 +25,40 @@ fn committed(name: &str) -> Vec<std::path::PathBuf> {
     out
 }
 
+/// Each file reads into its type and writes back to the same text.
+fn assert_round_trips(
+    files: &[std::path::PathBuf],
+    write_back: impl Fn(&str) -> Result<String, String>,
+) {
+    for p in files {
+        let text = std::fs::read_to_string(p).unwrap();
+        let again = write_back(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert_eq!(again, text, "{} changes on a round trip", p.display());
+    }
+}
+
 #[test]
 fn every_committed_run_summary_round_trips_through_its_type() {
+    let bench = Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/bench");
     let files: Vec<_> = committed("summary.json")
         .into_iter()
-        .filter(|p| !p.starts_with(Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/bench")))
+        .filter(|p| !p.starts_with(&bench))
         .collect();
     assert!(files.len() >= 8, "{files:?}");
-    for p in files {
-        let text = std::fs::read_to_string(&p).unwrap();
-        let s =
-            Summary::from_json(text.as_bytes()).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        assert_eq!(
-            s.to_json().unwrap(),
-            text,
-            "{} changes on a round trip",
-            p.display()
-        );
-    }
+    assert_round_trips(&files, |text| {
+        let s = Summary::from_json(text.as_bytes()).map_err(|e| e.to_string())?;
+        s.to_json().map_err(|e| e.to_string())
+    });
 }
 
 #[test]
 fn every_committed_optimize_summary_round_trips_through_its_type() {
     let files = committed("optimize.json");
     assert_eq!(files.len(), 2, "{files:?}");
-    for p in files {
-        let text = std::fs::read_to_string(&p).unwrap();
-        let s: OptimizeSummary =
-            serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-        assert_eq!(
-            s.to_json().unwrap(),
-            text,
-            "{} changes on a round trip",
-            p.display()
-        );
-    }
+    assert_round_trips(&files, |text| {
+        let s: OptimizeSummary = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        s.to_json().map_err(|e| e.to_string())
+    });
 }
 
 #[test]

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use super::plot::{encode_png, ensure_font};
 use crate::Error;
 use crate::results::uniformity::{PER_MM2_TO_PER_M2, sample_points};
-use crate::run::{RunResult, primary_estimator};
+use crate::run::RunResult;
 use crate::tally::Estimator;
 use crate::tally::Unit;
 use crate::tally::map::MapGeom;
@@ -112,7 +112,7 @@ pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Ve
     let Some(def) = g.face_grid() else {
         return Err(Error::Output("luminance plot: not a face map".into()));
     };
-    let est = primary_estimator(g);
+    let est = g.estimators.primary();
     let (nu, nv) = (g.cells[0], g.cells[1]);
     let vals: Vec<f64> = (0..nu * nv)
         .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean * PER_MM2_TO_PER_M2)

@@ -6,7 +6,7 @@ use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::{BodyShape, Scene};
 use crate::sources::Emitter;
-use crate::tally::{Estimate, Unit};
+use crate::tally::Unit;
 
 /// File stem of far-field observer k's outputs: "goniometric" for the first,
 /// "goniometric-<name>" for the others (likewise for the other kinds).
@@ -152,7 +152,6 @@ fn geometry(device: &Device, scene: &Scene) -> Geometry {
 /// Everything summary.json holds of a run.
 pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String]) -> Summary {
     let (l, s) = (&r.layout, &r.stats);
-    let on_face = |f: Option<usize>, e: &dyn Fn(usize) -> Estimate| f.map(e);
     Summary {
         device: device.name.clone(),
         description: device.description.clone(),
@@ -185,8 +184,8 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
             flux_terms(scene, r, Unit::Lm),
         ),
         emitting_face: r.emitting_face.map(|f| scene.faces[f].name.clone()),
-        efficiency: on_face(r.emitting_face, &|_| s.get(l.efficiency(Unit::W))),
-        efficiency_lm: on_face(r.emitting_face, &|_| s.get(l.efficiency(Unit::Lm))),
+        efficiency: r.emitting_face.map(|_| s.get(l.efficiency(Unit::W))),
+        efficiency_lm: r.emitting_face.map(|_| s.get(l.efficiency(Unit::Lm))),
         counters: CounterSummary {
             segments: r.counters.segments,
             truncated_rays: r.counters.truncated_rays,

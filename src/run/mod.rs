@@ -16,7 +16,6 @@ use crate::device::Device;
 use crate::plan::Plan;
 use crate::scene::Scene;
 use crate::tally::map::MapGeom;
-pub use crate::tally::map::primary_estimator;
 use crate::tally::{BatchStats, FarFieldBins, Layout};
 use crate::transport::{Counters, Forward};
 
@@ -175,7 +174,7 @@ impl Accumulator {
     /// Take one batch's tally (consumed: `derive` extends it in place).
     pub fn push(&mut self, s: &Setup, v: Vec<f64>, c: &Counters) {
         for (m, g) in s.maps.iter().enumerate() {
-            let e = primary_estimator(g);
+            let e = g.estimators.primary();
             let cells = g.cells[0] * g.cells[1];
             self.map_batches[m].push(
                 (0..cells)

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::tally::estimator::{Estimator, EstimatorSet};
+use crate::tally::estimator::EstimatorSet;
 
 /// A luminance map or camera as the passes see it, estimators resolved (by
 /// the plan, `plan::map_geometry`).
@@ -84,9 +84,4 @@ impl MapGeom {
             View::Camera(_) => None,
         }
     }
-}
-
-/// The estimator whose map the uniformity figures use (`EstimatorSet::primary`).
-pub fn primary_estimator(g: &MapGeom) -> Estimator {
-    g.estimators.primary()
 }

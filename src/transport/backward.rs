@@ -190,11 +190,9 @@ impl Queries {
     }
 }
 
-type Out = Queries;
-
 /// Pinhole rays through each pixel (jittered); a query's weight is radiance
 /// along the pixel ray, so the image is in the same units as a face map.
-fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &mut Out) {
+fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &mut Queries) {
     let [w, h] = cam.resolution;
     let aspect = w as f64 / h as f64;
     let w_q = 1.0 / g.queries as f64;
@@ -214,7 +212,7 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
     }
 }
 
-fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &mut Out) {
+fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &mut Queries) {
     let body_index = def.body as u32;
     let body = &scene.bodies[def.body];
     let w_q = 1.0 / g.queries as f64;
@@ -250,7 +248,7 @@ fn follow(
     path: &mut Path,
     cell: u32,
     rng: &mut Rng,
-    out: &mut Out,
+    out: &mut Queries,
     mut first: Option<Hit>,
 ) {
     let mut surface_bounces = 0;
@@ -281,14 +279,8 @@ fn follow(
             let s = h.t;
             let profile = m.profile.as_ref();
             let column = flight::column(profile, path.pos, path.d, s);
-            // The forced collision's density: σ_t at 555 nm, or, where the
-            // medium is clear at 555 nm but may scatter at other λ, one
-            // optical depth over the segment (any density > 0 is unbiased).
-            let s0 = match m.at(LAMBDA_REF).sigma_t {
-                x if x > 0.0 => x,
-                _ if column > 0.0 && m.scatters_anywhere() => 1.0 / column,
-                _ => 0.0,
-            };
+            let s0 =
+                flight::forced_density(m.at(LAMBDA_REF).sigma_t, column, m.scatters_anywhere());
             if let Some(f) = flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
             {
                 let pos = path.pos + f.t * path.d;

@@ -68,6 +68,21 @@ pub fn forced_collision(
     Some(Forced { t, column: mc, pdf })
 }
 
+/// The coefficient the backward pass draws its forced collisions with: σ_t
+/// at the reference wavelength, or, where the medium is clear there but
+/// scatters at some other λ, one optical depth over the segment's column
+/// (any density > 0 over the segment is unbiased); 0: no query.
+#[inline]
+pub fn forced_density(sigma_ref: f64, column_s: f64, scatters_anywhere: bool) -> f64 {
+    if sigma_ref > 0.0 {
+        sigma_ref
+    } else if column_s > 0.0 && scatters_anywhere {
+        1.0 / column_s
+    } else {
+        0.0
+    }
+}
+
 /// The column along a segment of length s (s itself without a profile).
 #[inline]
 pub fn column(profile: Option<&Profile>, pos: DVec3, dir: DVec3, s: f64) -> f64 {
