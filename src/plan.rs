@@ -228,7 +228,7 @@ impl Plan {
             })
             .collect();
         if !luminance_maps.is_empty() {
-            notes.push("luminance maps and cameras: progressive radius R²(b+1) = R²(b)(b + α)/(b + 1) over batches (α = 1: fixed); R above is the first batch's".into());
+            notes.push("luminance maps and cameras: progressive radius R^d(b+1) = R^d(b)(b + α)/(b + 1) over batches, d = 3 point–point, 2 point–beam and surface (α = 1: fixed); R above is the first batch's".into());
         }
         Plan {
             forward_pass: true,

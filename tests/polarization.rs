@@ -5,6 +5,7 @@
 mod common;
 
 use common::*;
+use lightguide::tally::Estimator;
 use lightguide::tally::Unit;
 
 fn brewster_device(pol: &str) -> String {
@@ -165,5 +166,89 @@ fn far_field_polarization_does_not_depend_on_the_bin_width() {
     assert!(
         (cap.mean - narrow.mean).abs() <= tol,
         "cap {cap:?}, ring {narrow:?}"
+    );
+}
+
+#[test]
+fn the_observers_fresnel_chain_polarizes_the_map_as_single_scattering_says() {
+    // A wide collimated unpolarized beam along +x (radius 5 mm, over the
+    // whole 8 × 4 mm entrance face) through a faint Rayleigh slab (n 1.49,
+    // σ_s 0.0002: multiple scattering ≲ 0.3 %; absorbing walls but the −x
+    // entrance and the +z top), its +z face seen 60° off the normal in the
+    // x–z plane. Inside, that view runs 35.5° off the normal: a scattering
+    // angle of 54.5°, whose light is polarized ⊥ to the scattering plane
+    // (Q/I = −sin²θ/(1 + cos²θ) = −0.495), the s polarization of the top
+    // face, which transmits less than p. Single scattering gives
+    //   L = T_eff/n² ∫_0^{H/cos θ_i} σ_s p(θ) E(x_e − s sin θ_i) e^(−σ_s s) ds,
+    //   T_eff = (T_p + T_s)/2 + (T_p − T_s)/2 · Q/I,
+    // E(x) = T_in e^(−σ_s (x + L/2))/(π r²) the beam's irradiance inside,
+    // averaged over each cell's exit points x_e. Dropping the chain
+    // (Fresnel as (T_s + T_p)/2 backward, the phase matrix's first row
+    // alone) read 1/0.954 of it.
+    let n: f64 = 1.49;
+    let ss = 0.0002;
+    let (len, width, h, r) = (60.0f64, 8.0f64, 4.0f64, 5.0f64);
+    let json = format!(
+        r#"{{
+      "name": "chain", "ambient": "vacuum",
+      "materials": {{ "n149": {{ "type": "constant", "n": {n} }} }},
+      "media": {{ "r": {{ "sigma_s": {ss}, "phase": {{ "type": "rayleigh" }} }} }},
+      "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [{len}, {width}, {h}] }}, "material": "n149", "medium": "r",
+                    "faces": {{ "-z": {{ "type": "absorber" }}, "+x": {{ "type": "absorber" }}, "-y": {{ "type": "absorber" }}, "+y": {{ "type": "absorber" }} }} }} ],
+      "sources": [ {{ "type": "beam", "name": "b", "position": [-35, 0, 0], "direction": [1, 0, 0], "radius": {r},
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 555 }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "view": [{vx}, 0, {vz}], "cells": [6, 1],
+                       "radius_mm": 1.5, "progressive_alpha": 1, "estimator": "beam", "forward_cone_deg": 0, "queries_per_cell": 600 }} ],
+      "simulation": {{ "rays": 60000, "batches": 20, "seed": 21, "polarization": "on" }}
+    }}"#,
+        vx = 60f64.to_radians().sin(),
+        vz = 60f64.to_radians().cos(),
+    );
+    let run = run_json(&json, 0);
+    let sin_i = 60f64.to_radians().sin() / n;
+    let cos_i = (1.0 - sin_i * sin_i).sqrt();
+    let theta = sin_i.acos(); // the beam (+x) against the inner view direction
+    let p = 3.0 / (16.0 * std::f64::consts::PI) * (1.0 + theta.cos().powi(2));
+    let q = -theta.sin().powi(2) / (1.0 + theta.cos().powi(2));
+    let f = lightguide::optics::fresnel(cos_i, n, 1.0);
+    let (ts, tp) = (1.0 - f.r_s(), 1.0 - f.r_p());
+    let t_eff = 0.5 * (tp + ts) + 0.5 * (tp - ts) * q;
+    let t_in = 1.0 - ((n - 1.0) / (n + 1.0)).powi(2);
+    let e0 = t_in / (std::f64::consts::PI * r * r);
+    // ∫_0^{s_max} e^(−σ s (1 − sin θ_i)) ds along the inner view ray.
+    let k = ss * (1.0 - sin_i);
+    let along = (1.0 - (-k * h / cos_i).exp()) / k;
+    let dx = len / 6.0;
+    let (mut sum, mut exact_sum, mut var) = (0.0, 0.0, 0.0);
+    for i in 1..6 {
+        // e^(−σ_s (x_e + L/2)) averaged over the cell's x_e.
+        let x0 = i as f64 * dx;
+        let decay = ((-ss * x0).exp() - (-ss * (x0 + dx)).exp()) / (ss * dx);
+        let exact = t_eff / (n * n) * ss * p * e0 * decay * along;
+        let m = run
+            .result
+            .stats
+            .get(run.result.layout.map(0, Estimator::Beam, Unit::W, i));
+        eprintln!(
+            "cell {i}: {:.5e} ± {:.1e} vs single scattering {exact:.5e} ({:+.2} %)",
+            m.mean,
+            m.std_err,
+            100.0 * (m.mean / exact - 1.0)
+        );
+        sum += m.mean;
+        exact_sum += exact;
+        var += m.std_err.powi(2);
+    }
+    let se = var.sqrt();
+    eprintln!(
+        "cells 1–5: {:+.2} % ± {:.2} % against single scattering; chainless value {:+.2} %",
+        100.0 * (sum / exact_sum - 1.0),
+        100.0 * se / exact_sum,
+        100.0 * (0.5 * (tp + ts) / t_eff - 1.0)
+    );
+    assert!(se < 0.006 * exact_sum, "the test must be sharp: SE {se}");
+    assert!(
+        (sum - exact_sum).abs() <= 4.0 * se + 0.005 * exact_sum,
+        "{sum} ± {se} vs {exact_sum}"
     );
 }

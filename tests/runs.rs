@@ -55,7 +55,7 @@ fn merged_batch_ranges_equal_the_single_run_bit_for_bit() {
     )
     .unwrap();
     let radii = |v: &serde_json::Value| {
-        let r = &v["luminance_maps"][0]["radius_schedule"];
+        let r = &v["luminance_maps"][0]["radius_schedule"]["volume_kernel"];
         (
             r["first_batch_mm"].as_f64().unwrap(),
             r["last_batch_mm"].as_f64().unwrap(),

@@ -287,6 +287,35 @@ impl Mesh {
         out
     }
 
+    /// Area of the surface within `r` of `p` (world): over the triangles
+    /// within r, each one's part inside the disc its plane cuts from the
+    /// ball (radius √(r² − h²) about p's projection, h its distance), exactly.
+    pub fn area_within(&self, p: DVec3, r: f64) -> f64 {
+        let lo = p - self.center;
+        let size = (self.max - self.min).max_element();
+        let pad = DVec3::splat(r + 1e-6 * size);
+        let query = Aabb::new((lo - pad).as_vec3a(), (lo + pad).as_vec3a());
+        let mut area = 0.0;
+        self.bvh.aabb_traverse(query, |bvh, node| {
+            let n = &bvh.nodes[node as usize];
+            for id in n.first_index..n.first_index + n.prim_count {
+                let v = &self.tris[id as usize];
+                let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+                let h = normal.dot(lo - v[0]);
+                if h.abs() >= r {
+                    continue;
+                }
+                let c = lo - h * normal;
+                let e1 = (v[1] - v[0]).normalize();
+                let e2 = normal.cross(e1);
+                let flat = v.map(|x| glam::DVec2::new((x - c).dot(e1), (x - c).dot(e2)));
+                area += super::disc::triangle_in_disc(flat, (r * r - h * h).sqrt());
+            }
+            true
+        });
+        area
+    }
+
     /// Point-in-solid by ray parity along a fixed skew direction (load time).
     pub fn contains(&self, p: DVec3) -> bool {
         if !(p.cmpge(self.min).all() && p.cmple(self.max).all()) {
@@ -402,6 +431,49 @@ mod tests {
             t.extend(f);
         }
         t
+    }
+
+    /// The surface within r of a point on a cube's face: the whole disc away
+    /// from the edges, and by an edge and a corner what a count of points
+    /// spread evenly over the surface finds (the facets beyond the edge
+    /// included; R2 low-discrepancy points, its error below the binomial SE).
+    #[test]
+    fn area_within_counts_the_surface_inside_the_ball() {
+        let tris = cube(DVec3::ZERO, 10.0);
+        let m = Mesh::new(tris.clone()).unwrap();
+        let r = 1.5;
+        let pi = std::f64::consts::PI;
+        assert!((m.area_within(DVec3::new(5.0, 5.0, 10.0), r) - pi * r * r).abs() < 1e-9);
+        for p in [
+            DVec3::new(9.4, 5.0, 10.0),
+            DVec3::new(10.0, 5.0, 10.0),
+            DVec3::new(9.2, 9.6, 10.0),
+        ] {
+            // Uniform points on the 6 faces (600 mm²) within the ball.
+            let n = 400_000;
+            let mut inside = 0usize;
+            for k in 0..n {
+                let t = &tris[k % 12];
+                let j = (k / 12) as f64;
+                let (a, b) = (
+                    (0.5 + j * 0.754_877_666_2).fract(),
+                    (0.5 + j * 0.569_840_291).fract(),
+                );
+                let (a, b) = if a + b > 1.0 {
+                    (1.0 - a, 1.0 - b)
+                } else {
+                    (a, b)
+                };
+                let x = t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0]);
+                if (x - p).length_squared() < r * r {
+                    inside += 1;
+                }
+            }
+            let f = inside as f64 / n as f64;
+            let (mc, se) = (600.0 * f, 600.0 * (f * (1.0 - f) / n as f64).sqrt());
+            let got = m.area_within(p, r);
+            assert!((got - mc).abs() <= 4.0 * se, "at {p}: {got} vs {mc} ± {se}");
+        }
     }
 
     #[test]

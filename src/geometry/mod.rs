@@ -2,6 +2,7 @@
 //! addressable faces, triangle meshes behind an obvhs BVH, orthonormal frames.
 
 pub mod aabox;
+pub mod disc;
 pub mod frame;
 pub mod mesh;
 

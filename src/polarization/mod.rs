@@ -20,7 +20,9 @@
 //!   to that branch's share of I, so weights never change.
 
 pub mod mueller;
+pub mod row;
 pub mod stokes;
 
 pub use mueller::PlaneMueller;
+pub use row::ObserverRow;
 pub use stokes::Stokes;

@@ -13,6 +13,13 @@ pub struct PlaneMueller {
 }
 
 impl PlaneMueller {
+    /// An ideal mirror in its plane of incidence (r_p = 1, r_s = −1).
+    pub const MIRROR: PlaneMueller = PlaneMueller {
+        m11: 1.0,
+        m12: 0.0,
+        m33: -1.0,
+        m34: 0.0,
+    };
     /// From the amplitudes (A∥, A⊥) (BH eq. 3.16).
     pub fn from_amplitudes(a_par: C, a_perp: C) -> PlaneMueller {
         let (p, s) = (a_par.norm_sqr(), a_perp.norm_sqr());
@@ -41,6 +48,23 @@ impl PlaneMueller {
             m12: k * self.m12,
             m33: k * self.m33,
             m34: k * self.m34,
+        }
+    }
+
+    /// Mᵀ: the plane block's transpose flips M34.
+    pub fn transposed(self) -> PlaneMueller {
+        PlaneMueller {
+            m34: -self.m34,
+            ..self
+        }
+    }
+
+    /// M / M11 (the identity's scale when M11 = 0: nothing passes anyway).
+    pub fn normalized(self) -> PlaneMueller {
+        if self.m11 > 0.0 {
+            self.scaled(1.0 / self.m11)
+        } else {
+            self
         }
     }
 

@@ -333,13 +333,16 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
     ));
     let _ = write!(
         h,
-        "<p class=\"small\">{e} estimator; circles: the 9 points, squares: the 4 more of the 13 (each reads its cell). {} queries per cell per batch, radius {:.3} → {:.3} mm.</p>",
+        "<p class=\"small\">{e} estimator; circles: the 9 points, squares: the 4 more of the 13 (each reads its cell). {} queries per cell per batch; kernel radius {:.3} → {:.3} mm (point–point, volume rule), {:.3} → {:.3} mm (point–beam and surface, area rule).</p>",
         m.queries_per_cell_per_batch,
-        m.radius_schedule.first_batch_mm,
-        m.radius_schedule.last_batch_mm
+        m.radius_schedule.volume_kernel.first_batch_mm,
+        m.radius_schedule.volume_kernel.last_batch_mm,
+        m.radius_schedule.area_kernel.first_batch_mm,
+        m.radius_schedule.area_kernel.last_batch_mm
     );
-    h.push_str("<table><tr><th>figure</th><th>value ± SE (jackknife over batches)</th></tr>");
-    for ((_, v), label) in u.named().into_iter().zip([
+    h.push_str("<table><tr><th>figure</th><th>as read ± SE (jackknife over batches)</th><th>bias-corrected ± error (bootstrap over batches)</th></tr>");
+    let corrected = u.bias_corrected.named();
+    for ((name, v), label) in u.named().into_iter().zip([
         "mean luminance (cd/m²)",
         "L_min / L_max",
         "L_min / L_avg",
@@ -347,9 +350,18 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
         "9-point uniformity (min/max)",
         "13-point uniformity (min/max)",
     ]) {
-        let _ = write!(h, "<tr><td>{label}</td><td>{}</td></tr>", est(v));
+        let c = corrected
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or("— (linear: no bias)".to_string(), |(_, c)| est(*c));
+        let _ = write!(
+            h,
+            "<tr><td>{label}</td><td>{}</td><td>{c}</td></tr>",
+            est(v)
+        );
     }
     h.push_str("</table>");
+    h.push_str("<p class=\"small\">A figure picked from noisy cells (a minimum, a maximum, a spread) reads low or high by the cells' noise, which the jackknife SE does not include; the right-hand column removes that bias (docs/method.md §7) and its error includes the size of the correction. Both columns are in summary.json (<code>uniformity</code>, <code>uniformity.bias_corrected</code>).</p>");
     let row = nv / 2;
     let column = nu / 2;
     let prof_u: Vec<(f64, f64, f64)> = (0..nu)

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::image::Image;
 use super::uniformity::{PER_MM2_TO_PER_M2, Uniformity, uniformity};
 use crate::run::RunResult;
-use crate::tally::map::{MapGeom, View};
+use crate::tally::map::{Kernel, MapGeom, View};
 use crate::tally::visibility::VisibilityMap;
 use crate::tally::{Estimator, Unit};
 
@@ -17,6 +17,15 @@ use crate::tally::{Estimator, Unit};
 pub struct RadiusSchedule {
     pub rule: String,
     pub alpha: f64,
+    /// The point–point kernel (a sphere's volume, R³).
+    pub volume_kernel: KernelRadii,
+    /// The point–beam and surface kernels (an area, R²).
+    pub area_kernel: KernelRadii,
+}
+
+/// One kernel's radius in the first and the last batch a run holds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KernelRadii {
     pub first_batch_mm: f64,
     pub last_batch_mm: f64,
 }
@@ -27,15 +36,17 @@ impl RadiusSchedule {
     pub fn of(g: &MapGeom, r: &RunResult) -> RadiusSchedule {
         let first = r.first_batch as u64;
         let last = first + r.batches.saturating_sub(1) as u64;
+        let kernel = |k: Kernel| KernelRadii {
+            first_batch_mm: g.radius_at(first, k),
+            last_batch_mm: g.radius_at(last, k),
+        };
         RadiusSchedule {
-            rule: "R²(b+1) = R²(b) (b + alpha)/(b + 1) over batches b".into(),
+            rule: "R^d(b+1) = R^d(b) (b + alpha)/(b + 1) over batches b: d = 3 for the \
+                   volume kernel (point), 2 for the area kernels (beam, surface)"
+                .into(),
             alpha: g.progressive_alpha,
-            first_batch_mm: if first == 0 {
-                g.radius_mm
-            } else {
-                g.radius_at(first)
-            },
-            last_batch_mm: g.radius_at(last),
+            volume_kernel: kernel(Kernel::Volume),
+            area_kernel: kernel(Kernel::Area),
         }
     }
 }

@@ -1,10 +1,13 @@
 //! The uniformity figures a backlight engineer quotes, from a map's batches:
 //! L_min/L_max, L_min/L_avg, CV and the 9- and 13-point sampled uniformity,
-//! each with a jackknife standard error over batches; and axis profiles.
+//! each with a jackknife standard error over batches, and beside them the
+//! same figures corrected for the bias that cell noise gives an extreme
+//! (bootstrap over batches); and axis profiles.
 
 use serde::{Deserialize, Serialize};
 
 use crate::run::RunResult;
+use crate::sampling::Rng;
 use crate::tally::map::MapGeom;
 use crate::tally::{Estimate, Estimator};
 
@@ -24,7 +27,56 @@ pub struct Uniformity {
     pub vesa_13_point: Estimate,
     pub sample_points_uv: SamplePoints,
     pub error_method: String,
+    /// The figures less the bias their cells' noise gives them.
+    pub bias_corrected: BiasCorrected,
 }
+
+/// Noise in the cells biases a figure picked from them: the minimum of noisy
+/// cells reads low, the maximum high, CV high. The bootstrap over batches
+/// measures that bias: resample the b batches with replacement B times and
+/// form each resample's map and figure θ*. A resample carries the estimate's
+/// noise on top of the estimate's own, so mean θ* − θ̂ is the bias of noise σ
+/// added to a map already noisy by σ:
+/// - an extreme (min/max, min/avg, the 9- and 13-point figures) has a bias
+///   that grows with the noise, at most in proportion (∝ σ exactly when many
+///   cells compete for the minimum; less when one cell is clearly lowest),
+///   and the resample's noise is √2 σ, so bias ≈ (mean θ* − θ̂)/(√2 − 1);
+/// - CV² is biased by the cells' variance, which adds: bias ≈ mean θ* − θ̂.
+/// θ_c = θ̂ − bias. The correction is exact for a flat map and over-corrects
+/// where few cells compete, by less than its own size, so the error bar adds
+/// the correction to the bootstrap's SD in quadrature: SE_c = √(SD*² + bias²).
+/// Measured on synthetic maps (10 × 6 cells, 20 batches, 10 % noise per
+/// batch and cell, 100 runs each; the unit test below): on a flat map the
+/// raw L_min/L_avg reads 0.053 low and its jackknife bar covers the truth at
+/// 2 SE in 3 runs of 100, the corrected one 0.006 low, covered in 96; with
+/// five cells 1 SE below the rest, raw −0.034 (72 covered), corrected +0.014
+/// (98); with one clearly dim corner neither is biased (93 covered).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BiasCorrected {
+    pub min_over_max: Estimate,
+    pub min_over_avg: Estimate,
+    pub cv: Estimate,
+    pub vesa_9_point: Estimate,
+    pub vesa_13_point: Estimate,
+    pub method: String,
+}
+
+impl BiasCorrected {
+    /// The figures under their summary.json names, in report order (the
+    /// mean luminance, a linear figure, has no such bias).
+    pub fn named(&self) -> [(&'static str, Estimate); 5] {
+        [
+            ("min_over_max", self.min_over_max),
+            ("min_over_avg", self.min_over_avg),
+            ("cv", self.cv),
+            ("vesa_9_point", self.vesa_9_point),
+            ("vesa_13_point", self.vesa_13_point),
+        ]
+    }
+}
+
+/// Bootstrap resamples per map.
+pub const BOOTSTRAP_RESAMPLES: usize = 256;
 
 impl Uniformity {
     /// The figures under their summary.json names, in report order.
@@ -117,10 +169,53 @@ fn figures(map: &[f64], nu: usize, nv: usize) -> Figures {
     }
 }
 
-/// Uniformity figures of map `m` with jackknife standard errors over the batches.
+/// Uniformity figures of map `m` with jackknife standard errors over the
+/// batches, and their bias-corrected values. The bootstrap draws from the
+/// stream (seed, u64::MAX − m, 0): the same seed gives the same bits, and a
+/// merged run the same as a single one.
 pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Uniformity {
-    let batches = &r.map_batches[m];
-    let (nu, nv) = (g.cells[0], g.cells[1]);
+    let mut rng = Rng::stream(r.seed, u64::MAX - m as u64, 0);
+    let (raw, bias_corrected) =
+        figures_with_errors(&r.map_batches[m], g.cells[0], g.cells[1], &mut rng);
+    Uniformity {
+        estimator: g.estimators.primary(),
+        mean_luminance_cd_m2: raw[0],
+        min_over_max: raw[1],
+        min_over_avg: raw[2],
+        cv: raw[3],
+        vesa_9_point: raw[4],
+        vesa_13_point: raw[5],
+        sample_points_uv: SamplePoints {
+            nine: sample_points(9),
+            thirteen: sample_points(13),
+        },
+        error_method: "jackknife over batches".into(),
+        bias_corrected,
+    }
+}
+
+impl Figures {
+    /// mean, min/max, min/avg, CV, 9-point, 13-point.
+    fn all(&self) -> [f64; 6] {
+        [
+            self.mean,
+            self.min_over_max,
+            self.min_over_avg,
+            self.cv,
+            self.vesa_9,
+            self.vesa_13,
+        ]
+    }
+}
+
+/// The six figures of the batches' mean map (each batch a map in lm/(mm² sr)
+/// per cell) with jackknife SEs, and the five non-linear ones bias-corrected.
+fn figures_with_errors(
+    batches: &[Vec<f64>],
+    nu: usize,
+    nv: usize,
+    rng: &mut Rng,
+) -> ([Estimate; 6], BiasCorrected) {
     let b = batches.len();
     let cells = nu * nv;
     let mut total = vec![0.0; cells];
@@ -133,39 +228,74 @@ pub fn uniformity(g: &MapGeom, r: &RunResult, m: usize) -> Uniformity {
         &total.iter().map(|t| t / b as f64).collect::<Vec<_>>(),
         nu,
         nv,
-    );
+    )
+    .all();
+    // The jackknife over leave-one-batch-out maps.
     let mut loo = Vec::new();
     for v in batches {
         let mean: Vec<f64> = (0..cells)
             .map(|c| (total[c] - v[c] * PER_MM2_TO_PER_M2) / (b - 1) as f64)
             .collect();
-        loo.push(figures(&mean, nu, nv));
+        loo.push(figures(&mean, nu, nv).all());
     }
-    // The jackknife over leave-one-batch-out maps.
-    let est = |f: fn(&Figures) -> f64| {
-        let avg = loo.iter().map(f).sum::<f64>() / b as f64;
+    let raw: [Estimate; 6] = std::array::from_fn(|k| {
+        let avg = loo.iter().map(|x| x[k]).sum::<f64>() / b as f64;
         let se = ((b - 1) as f64 / b as f64
-            * loo.iter().map(|x| (f(x) - avg).powi(2)).sum::<f64>())
+            * loo.iter().map(|x| (x[k] - avg).powi(2)).sum::<f64>())
         .sqrt();
         Estimate {
-            mean: f(&full),
+            mean: full[k],
             std_err: se,
         }
-    };
-    Uniformity {
-        estimator: g.estimators.primary(),
-        mean_luminance_cd_m2: est(|f| f.mean),
-        min_over_max: est(|f| f.min_over_max),
-        min_over_avg: est(|f| f.min_over_avg),
-        cv: est(|f| f.cv),
-        vesa_9_point: est(|f| f.vesa_9),
-        vesa_13_point: est(|f| f.vesa_13),
-        sample_points_uv: SamplePoints {
-            nine: sample_points(9),
-            thirteen: sample_points(13),
-        },
-        error_method: "jackknife over batches".into(),
+    });
+    // The bootstrap over batches (the class docs of `BiasCorrected`).
+    let mut sum = [0.0; 6];
+    let mut sum2 = [0.0; 6];
+    let mut map = vec![0.0; cells];
+    for _ in 0..BOOTSTRAP_RESAMPLES {
+        map.fill(0.0);
+        for _ in 0..b {
+            let pick = ((rng.uniform() * b as f64) as usize).min(b - 1);
+            for (m, v) in map.iter_mut().zip(&batches[pick]) {
+                *m += v * PER_MM2_TO_PER_M2;
+            }
+        }
+        for m in map.iter_mut() {
+            *m /= b as f64;
+        }
+        let f = figures(&map, nu, nv).all();
+        for k in 0..6 {
+            sum[k] += f[k];
+            sum2[k] += f[k] * f[k];
+        }
     }
+    let n = BOOTSTRAP_RESAMPLES as f64;
+    // `scale`: the bias per unit of the resamples' extra bias (see BiasCorrected).
+    let corrected = |k: usize, scale: f64| {
+        let mean = sum[k] / n;
+        let sd = ((sum2[k] / n - mean * mean) * n / (n - 1.0))
+            .max(0.0)
+            .sqrt();
+        let bias = scale * (mean - full[k]);
+        Estimate {
+            mean: full[k] - bias,
+            std_err: (sd * sd + bias * bias).sqrt(),
+        }
+    };
+    let extreme = 1.0 / (std::f64::consts::SQRT_2 - 1.0);
+    let bc = BiasCorrected {
+        min_over_max: corrected(1, extreme),
+        min_over_avg: corrected(2, extreme),
+        cv: corrected(3, 1.0),
+        vesa_9_point: corrected(4, extreme),
+        vesa_13_point: corrected(5, extreme),
+        method: format!(
+            "bootstrap over batches ({BOOTSTRAP_RESAMPLES} resamples): raw − bias, bias = \
+             (mean of resamples − raw)/(√2 − 1) for the extremes, (mean − raw) for CV; \
+             SE = √(SD of resamples² + bias²)"
+        ),
+    };
+    (raw, bc)
 }
 
 /// The map averaged across one axis, relative to the map's mean: per cell
@@ -217,6 +347,66 @@ pub fn axis_profile(g: &MapGeom, r: &RunResult, m: usize, along_u: bool) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Batches of a map with true cell values `truth` (cd/m²) and relative
+    /// noise `rel` per batch (Gaussian by Box–Muller), in lm/(mm² sr).
+    fn noisy_batches(truth: &[f64], rel: f64, b: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
+        (0..b)
+            .map(|_| {
+                truth
+                    .iter()
+                    .map(|t| {
+                        let z = (-2.0 * rng.uniform_open0().ln()).sqrt()
+                            * (2.0 * std::f64::consts::PI * rng.uniform()).cos();
+                        t * (1.0 + rel * z) / PER_MM2_TO_PER_M2
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// On maps whose true L_min/L_avg is known, the raw figure reads low,
+    /// its jackknife bar missing the truth; the bias-corrected figure is
+    /// closer and its bar covers the truth: on a flat map (the worst case,
+    /// every cell competes for the minimum), on one with a few cells a little
+    /// below the rest, and on one with a single dim corner.
+    #[test]
+    fn bias_corrected_extremes_cover_the_truth_where_the_raw_ones_miss() {
+        let (nu, nv, b) = (10, 6, 20);
+        let flat = vec![100.0; nu * nv];
+        let mut few = flat.clone();
+        few[..5].fill(97.8);
+        let mut corner = flat.clone();
+        corner[0] = 60.0;
+        let mut rng = Rng::stream(3, 0, 0);
+        for (truth, name) in [(&flat, "flat"), (&few, "few"), (&corner, "corner")] {
+            let want = truth.iter().cloned().fold(f64::INFINITY, f64::min)
+                / (truth.iter().sum::<f64>() / truth.len() as f64);
+            let reps = 100;
+            let (mut raw_err, mut c_err, mut raw_miss, mut c_miss) = (0.0, 0.0, 0, 0);
+            for _ in 0..reps {
+                let batches = noisy_batches(truth, 0.1, b, &mut rng);
+                let (raw, bc) = figures_with_errors(&batches, nu, nv, &mut rng);
+                let (r, c) = (raw[2], bc.min_over_avg);
+                raw_err += (r.mean - want) / reps as f64;
+                c_err += (c.mean - want) / reps as f64;
+                raw_miss += usize::from((r.mean - want).abs() > 2.0 * r.std_err);
+                c_miss += usize::from((c.mean - want).abs() > 2.0 * c.std_err);
+            }
+            eprintln!(
+                "{name}: raw bias {raw_err:+.4} ({raw_miss}/{reps} outside 2 SE), \
+                 corrected {c_err:+.4} ({c_miss}/{reps})"
+            );
+            assert!(c_miss <= reps / 8, "{name}: {c_miss}/{reps} outside 2 SE");
+            if name != "corner" {
+                assert!(c_err.abs() < 0.5 * raw_err.abs(), "{name}");
+                assert!(
+                    raw_miss > reps / 4,
+                    "{name}: the raw figure misses: {raw_miss}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn sampled_uniformity_reads_the_stated_points() {

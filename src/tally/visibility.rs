@@ -5,9 +5,9 @@
 //!   point–point (collision, eq. 3):  ∫p L dω ≈ Σ_coll p Φ / (σ_t V)
 //!   point–beam (track length, eq. 4): ∫p L dω ≈ Σ_seg  p Φ ℓ / V
 //!
-//! V is the part of the sphere inside the query's body (spherical caps cut
-//! off by a box's face planes are removed), so spheres touching the emitting
-//! face are not biased low. A query's pixel weight is evaluated at each
+//! V is the part of the sphere inside the query's region, exactly the set
+//! whose photons the query counts (transport/kernel.rs), so spheres touching
+//! the emitting face or a child body are not biased. A query's pixel weight is evaluated at each
 //! photon's own wavelength (`QueryWeight`): the media along its backward path
 //! enter as columns, exactly; only the Fresnel factors of dispersive
 //! interfaces sit at wavelength nodes (smooth in λ).
@@ -23,6 +23,9 @@ use obvhs::aabb::Aabb;
 use obvhs::bvh2::Bvh2;
 use obvhs::bvh2::builder::build_bvh2;
 use obvhs::ray::Ray;
+
+use crate::polarization::ObserverRow;
+use crate::tally::map::Radii;
 
 /// Wavelength nodes of the backward throughput: 380, 430, …, 780 nm.
 pub const BETA_NODES: usize = 9;
@@ -40,8 +43,10 @@ pub struct QueryPoint {
     pub wo: DVec3,
     pub cell: u32,
     pub region: u32,
-    /// Sphere volume inside the query's body (mm³).
-    pub volume: f64,
+    /// The part inside the query's region (mm³) of its sphere at the volume
+    /// kernel's radius (point–point) and at the area kernel's (point–beam).
+    pub v_point: f64,
+    pub v_beam: f64,
     /// Pixel weight per unit ∫p L dω (W/(mm² sr) per W/mm²) before the
     /// media: its λ-independent factors times the Fresnel factors (exact at
     /// the nodes, smooth between them: constant without dispersion).
@@ -50,6 +55,24 @@ pub struct QueryPoint {
     pub col: u32,
     /// The medium whose σ_s(λ) scatters toward the observer here.
     pub medium: u32,
+    /// Its observer row in `VisibilityMap::rows` (NO_ROW: an unpolarized
+    /// detector, the scalar plan).
+    pub row: u32,
+}
+
+/// Marks a query without an observer row (D = (1, 0, 0, 0)).
+pub const NO_ROW: u32 = u32::MAX;
+
+/// What one observer's backward rays of one batch leave.
+#[derive(Default)]
+pub struct QueryRecords {
+    pub volume: Vec<QueryPoint>,
+    pub surface: Vec<SurfaceQuery>,
+    /// Per record, `n_media` columns M_k (mm).
+    pub columns: Vec<f64>,
+    /// The first row of the Mueller chain from each polarized volume query
+    /// to the observer (referred to a frame ⊥ its `wo`).
+    pub rows: Vec<ObserverRow>,
 }
 
 /// The media's coefficients at one forward ray's wavelength (per medium k:
@@ -150,8 +173,10 @@ pub struct SurfaceQuery {
     pub cell: u32,
     /// Global face id.
     pub face: u32,
-    /// Unit normal on the observer's side of the surface.
-    pub n_facing: DVec3,
+    /// The region on the observer's side of the surface: forward rays
+    /// arriving from it are counted (on a curved or creased mesh the side
+    /// of whichever facet they meet, as the kernel's area counts them).
+    pub region: u32,
     pub beta: [f64; BETA_NODES],
     /// Its medium columns in `VisibilityMap::columns`.
     pub col: u32,
@@ -163,8 +188,12 @@ pub struct VisibilityMap {
     /// Per query record, `n_media` columns: the column M_k = ∫ m dt of each
     /// medium k along the backward path up to the query.
     pub columns: Vec<f64>,
+    /// Observer rows of polarized volume queries (`QueryPoint::row`).
+    pub rows: Vec<ObserverRow>,
     pub n_media: usize,
-    pub radius: f64,
+    /// This batch's kernel radii: the volume kernel's (point–point) and the
+    /// area kernels' (point–beam, surface queries).
+    pub radii: Radii,
     center: DVec3,
     bvh: Bvh2,
     surface_bvh: Bvh2,
@@ -189,13 +218,14 @@ fn sphere_bvh(points: impl Iterator<Item = DVec3>, center: DVec3, pad: f64) -> B
 }
 
 impl VisibilityMap {
-    pub fn new(
-        queries: Vec<QueryPoint>,
-        surface: Vec<SurfaceQuery>,
-        columns: Vec<f64>,
-        n_media: usize,
-        radius: f64,
-    ) -> VisibilityMap {
+    pub fn new(records: QueryRecords, n_media: usize, radii: Radii) -> VisibilityMap {
+        let QueryRecords {
+            volume: queries,
+            surface,
+            columns,
+            rows,
+        } = records;
+        let radius = radii.max();
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for p in queries
@@ -223,8 +253,9 @@ impl VisibilityMap {
             queries,
             surface,
             columns,
+            rows,
             n_media,
-            radius,
+            radii,
             center,
             bvh,
             surface_bvh,
@@ -232,12 +263,12 @@ impl VisibilityMap {
     }
 
     /// Calls `f(query)` for every surface query of `face` within R of x whose
-    /// side the forward ray (direction d) arrives from.
+    /// side (region) the forward ray arrives from.
     #[inline]
-    pub fn for_surface(&self, x: DVec3, face: u32, d: DVec3, mut f: impl FnMut(&SurfaceQuery)) {
-        let r2 = self.radius * self.radius;
+    pub fn for_surface(&self, x: DVec3, face: u32, region: u32, mut f: impl FnMut(&SurfaceQuery)) {
+        let r2 = self.radii.area * self.radii.area;
         self.candidates(&self.surface_bvh, &self.surface, x, |q| {
-            if q.face == face && d.dot(q.n_facing) < 0.0 && (q.pos - x).length_squared() < r2 {
+            if q.face == face && q.region == region && (q.pos - x).length_squared() < r2 {
                 f(q);
             }
         });
@@ -265,6 +296,12 @@ impl VisibilityMap {
         w
     }
 
+    /// A volume query's observer row (None: an unpolarized detector).
+    #[inline]
+    pub fn row(&self, q: &QueryPoint) -> Option<&ObserverRow> {
+        self.rows.get(q.row as usize)
+    }
+
     /// Bytes of state per volume query point (the memory bound: O(queries)).
     /// Each also holds `n_media` columns (8 bytes each).
     pub const BYTES_PER_QUERY: usize = std::mem::size_of::<QueryPoint>();
@@ -272,10 +309,10 @@ impl VisibilityMap {
     /// Calls `f(query, 1/V)` for every query of `region` whose sphere holds x.
     #[inline]
     pub fn for_point(&self, x: DVec3, region: u32, mut f: impl FnMut(&QueryPoint, f64)) {
-        let r2 = self.radius * self.radius;
+        let r2 = self.radii.volume * self.radii.volume;
         self.candidates(&self.bvh, &self.queries, x, |q| {
             if q.region == region && (q.pos - x).length_squared() < r2 {
-                f(q, 1.0 / q.volume);
+                f(q, 1.0 / q.v_point);
             }
         });
     }
@@ -309,7 +346,7 @@ impl VisibilityMap {
         if self.queries.is_empty() || !(len > 0.0) {
             return;
         }
-        let r2 = self.radius * self.radius;
+        let r2 = self.radii.area * self.radii.area;
         let lo = (o - self.center).as_vec3a();
         let t_max = if len.is_finite() {
             (len * (1.0 + 1e-6) + 1e-6) as f32
@@ -333,7 +370,7 @@ impl VisibilityMap {
             let s = disc.sqrt();
             let chord = (-b + s).min(len) - (-b - s).max(0.0);
             if chord > 0.0 {
-                f(q, chord / q.volume);
+                f(q, chord / q.v_beam);
             }
         });
     }
@@ -343,16 +380,33 @@ impl VisibilityMap {
 mod tests {
     use super::*;
 
+    fn unit_radii() -> Radii {
+        Radii {
+            volume: 1.0,
+            area: 1.0,
+        }
+    }
+
     fn q(pos: DVec3) -> QueryPoint {
         QueryPoint {
             pos,
             wo: DVec3::Z,
             cell: 0,
             region: 1,
-            volume: 1.0,
+            v_point: 1.0,
+            v_beam: 1.0,
             beta: [1.0; BETA_NODES],
             col: 0,
             medium: NO_MEDIUM,
+            row: NO_ROW,
+        }
+    }
+
+    fn records(volume: Vec<QueryPoint>, columns: Vec<f64>) -> QueryRecords {
+        QueryRecords {
+            volume,
+            columns,
+            ..Default::default()
         }
     }
 
@@ -362,7 +416,7 @@ mod tests {
     fn weights_are_exact_at_the_photons_wavelength() {
         let mut p = q(DVec3::ZERO);
         p.medium = 1;
-        let m = VisibilityMap::new(vec![p.clone()], vec![], vec![2.0, 0.5], 2, 1.0);
+        let m = VisibilityMap::new(records(vec![p.clone()], vec![2.0, 0.5]), 2, unit_radii());
         let at = AtLambda {
             lambda: 567.0,
             sigma_t: vec![0.4, 3.0],
@@ -376,11 +430,9 @@ mod tests {
     #[test]
     fn chords_and_points_are_exact() {
         let m = VisibilityMap::new(
-            vec![q(DVec3::ZERO), q(DVec3::new(10.0, 0.0, 0.0))],
-            vec![],
-            vec![],
+            records(vec![q(DVec3::ZERO), q(DVec3::new(10.0, 0.0, 0.0))], vec![]),
             0,
-            1.0,
+            unit_radii(),
         );
         let mut got = Vec::new();
         m.for_segment(DVec3::new(-5.0, 0.5, 0.0), DVec3::X, 20.0, 1, |q, l| {

@@ -1,5 +1,5 @@
-//! The backward pass: unpolarized rays from a luminance map's cells into the
-//! device (docs/method.md §3), leaving query points.
+//! The backward pass: rays from a luminance map's cells into the device
+//! (docs/method.md §3), leaving query points.
 //!
 //! A backward ray starts on the face, travelling along −view. Its pixel
 //! weight β splits in two: the surface factors, carried at the wavelength
@@ -21,19 +21,31 @@
 //!   a surface query (eq. 2, β ρ/(π · πR²)) and ends the ray; absorbers end it.
 //! Each query also carries 1/(queries per cell), so a cell's deposits average
 //! its queries.
+//!
+//! Under the polarized plan the path also carries the observer's row D of
+//! the Mueller chain (polarization/row.rs, docs/method.md §5), from D = (1, 0,
+//! 0, 0) at the unpolarized observer: each Fresnel event applies its Mueller
+//! matrix normalized by M11 (β holds M11, the unpolarized factor, at the
+//! nodes; the ratios are those of the reference wavelength), a mirror its
+//! diag(1, 1, −1, −1), a Lambertian bounce depolarizes (D → (D_I, 0, 0, 0)).
+//! A volume query keeps D for the deposit's D·P·S; a surface query, where
+//! the forward light is depolarized, folds D_I into β.
 
 use glam::DVec3;
 
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
+use crate::optics::fresnel::reflection_amplitudes;
 use crate::optics::{Finish, fresnel, refract};
+use crate::polarization::{ObserverRow, PlaneMueller};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, Hit, Scene, Skip};
-use crate::tally::map::{FaceGrid, MapGeom, Pinhole, View};
+use crate::tally::map::{FaceGrid, MapGeom, Pinhole, Radii, View};
 use crate::tally::visibility::{
-    BETA_NODES, QueryPoint, SurfaceQuery, VisibilityMap, beta_interp, beta_lambda,
+    BETA_NODES, NO_ROW, QueryPoint, QueryRecords, SurfaceQuery, VisibilityMap, beta_interp,
+    beta_lambda,
 };
 use crate::transport::flight;
-use crate::transport::kernel::{query_volume, surface_kernel_area};
+use crate::transport::kernel::{query_volumes, surface_kernel_area};
 use crate::transport::surface::Site;
 
 /// The wavelength at which backward branch choices and forced-collision
@@ -51,12 +63,16 @@ struct Path {
     /// any λ is e^(−σ_t,k(λ) M_k), evaluated per photon).
     columns: Vec<f64>,
     skip: Skip,
+    /// The observer's row of the Mueller chain, for light travelling along
+    /// −d here (the polarized plan; None: scalar).
+    row: Option<ObserverRow>,
+    polarized: bool,
 }
 
 impl Path {
     /// A path for `n_media` media; each backward ray then `start`s it anew
     /// (the columns' storage is reused, nothing is allocated per ray).
-    fn with_media(n_media: usize) -> Path {
+    fn with_media(n_media: usize, polarized: bool) -> Path {
         Path {
             pos: DVec3::ZERO,
             d: DVec3::Z,
@@ -64,6 +80,8 @@ impl Path {
             beta: [0.0; BETA_NODES],
             columns: vec![0.0; n_media],
             skip: Skip::NONE,
+            row: None,
+            polarized,
         }
     }
 
@@ -74,7 +92,28 @@ impl Path {
         self.beta = [w_q; BETA_NODES];
         self.columns.fill(0.0);
         self.skip = Skip::NONE;
+        self.row = self.polarized.then(|| ObserverRow::unpolarized(-d));
         self
+    }
+
+    /// The light meets a plane interaction M (e⊥ from the plane's normal
+    /// `n`) on its way from −d_new to −d: D ← D·M/M11.
+    fn row_through(&mut self, m: PlaneMueller, n: DVec3, d_new: DVec3) {
+        if let Some(row) = self.row.as_mut() {
+            let (d_out, d_in) = (-self.d, -d_new);
+            let p = d_out.cross(n);
+            let perp = if p.length_squared() > 1e-20 {
+                p.normalize()
+            } else {
+                row.perp(d_out)
+            };
+            row.back_through(&m.normalized(), perp, d_out, d_in);
+        }
+    }
+
+    /// D_I: what reaches the observer of light made unpolarized here.
+    fn row_intensity(&self) -> f64 {
+        self.row.map_or(1.0, |r| r.d[0])
     }
 }
 
@@ -109,50 +148,65 @@ fn interface(
             (1.0 - r) * (na / nb).powi(2) / (1.0 - p_r)
         };
     }
-    if reflected {
-        (reflect(path.d, n_facing), false)
+    let d_new = if reflected {
+        reflect(path.d, n_facing)
     } else {
-        (refract(path.d, n_facing, na0 / nb0, cos_i, f0.cos_t), true)
+        refract(path.d, n_facing, na0 / nb0, cos_i, f0.cos_t)
+    };
+    if path.row.is_some() {
+        // The light's own interaction: reflection inside a off the a|b
+        // interface, or transmission b → a (whose normalized Mueller matrix
+        // equals that of a → b: t_p/t_s is symmetric in the two sides).
+        let m = if reflected {
+            let (rp, rs) = reflection_amplitudes(cos_i, na0, nb0, &f0);
+            PlaneMueller::from_amplitudes(rp, rs)
+        } else {
+            PlaneMueller::from_amplitudes(f0.tp.into(), f0.ts.into())
+        };
+        path.row_through(m, n_facing, d_new);
     }
+    (d_new, !reflected)
 }
 
 /// This batch's query points of every map and camera, each from its own
 /// stream (seed, 1 + map, batch) with the batch's kernel radius; an observer
-/// without a bidirectional estimator gets an empty map.
+/// without a bidirectional estimator gets an empty map. `polarized`: carry
+/// the observer's Mueller row (the plan's Stokes state).
 pub fn visibility_maps(
     scene: &Scene,
     maps: &[MapGeom],
     seed: u64,
     batch: u64,
+    polarized: bool,
 ) -> Vec<VisibilityMap> {
     maps.iter()
         .enumerate()
         .map(|(m, g)| {
             let n_media = scene.media.len();
+            let radii = g.radii_at(batch);
             if !g.estimators.needs_queries() {
-                return VisibilityMap::new(
-                    Vec::new(),
-                    Vec::new(),
-                    Vec::new(),
-                    n_media,
-                    g.radius_mm,
-                );
+                return VisibilityMap::new(QueryRecords::default(), n_media, radii);
             }
             let mut r = Rng::stream(seed, 1 + m as u64, batch);
-            let mut gb = g.clone();
-            gb.radius_mm = g.radius_at(batch);
-            let out = trace_queries(scene, &gb, &mut r);
-            VisibilityMap::new(out.volume, out.surface, out.columns, n_media, gb.radius_mm)
+            let out = trace_queries(scene, g, radii, polarized, &mut r);
+            VisibilityMap::new(out.rec, n_media, radii)
         })
         .collect()
 }
 
-/// Query points of one luminance map or camera for one batch.
-pub fn trace_queries(scene: &Scene, g: &MapGeom, rng: &mut Rng) -> Queries {
+/// Query points of one luminance map or camera for one batch, with that
+/// batch's kernel radii.
+pub fn trace_queries(
+    scene: &Scene,
+    g: &MapGeom,
+    radii: Radii,
+    polarized: bool,
+    rng: &mut Rng,
+) -> Queries {
     let mut out = Queries {
-        volume: Vec::new(),
-        surface: Vec::new(),
-        columns: Vec::new(),
+        radii,
+        polarized,
+        rec: QueryRecords::default(),
         sigma_ref: scene
             .media
             .iter()
@@ -169,9 +223,11 @@ pub fn trace_queries(scene: &Scene, g: &MapGeom, rng: &mut Rng) -> Queries {
 /// What the backward rays of one map leave: volume and surface queries and
 /// their medium columns (scene.media.len() per query, in push order).
 pub struct Queries {
-    pub volume: Vec<QueryPoint>,
-    pub surface: Vec<SurfaceQuery>,
-    pub columns: Vec<f64>,
+    /// The batch's kernel radii the queries' volumes and areas are for.
+    pub radii: Radii,
+    /// Whether paths carry the observer's Mueller row.
+    pub polarized: bool,
+    pub rec: QueryRecords,
     /// σ_t of each medium at the reference wavelength (the roulette's measure).
     sigma_ref: Vec<f64>,
 }
@@ -179,12 +235,13 @@ pub struct Queries {
 impl Queries {
     /// Store the path's columns (plus `extra` in medium k) as a new record.
     fn push_columns(&mut self, path: &Path, extra: Option<(usize, f64)>) -> u32 {
+        let cols = &mut self.rec.columns;
         let n = path.columns.len();
-        let id = if n == 0 { 0 } else { self.columns.len() / n };
-        self.columns.extend_from_slice(&path.columns);
+        let id = if n == 0 { 0 } else { cols.len() / n };
+        cols.extend_from_slice(&path.columns);
         if let Some((k, m)) = extra {
-            let at = self.columns.len() - n + k;
-            self.columns[at] += m;
+            let at = cols.len() - n + k;
+            cols[at] += m;
         }
         id as u32
     }
@@ -196,7 +253,7 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
     let [w, h] = cam.resolution;
     let aspect = w as f64 / h as f64;
     let w_q = 1.0 / g.queries as f64;
-    let mut path = Path::with_media(scene.media.len());
+    let mut path = Path::with_media(scene.media.len(), out.polarized);
     for j in 0..h {
         for i in 0..w {
             let cell = (j * w + i) as u32;
@@ -216,7 +273,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
     let body_index = def.body as u32;
     let body = &scene.bodies[def.body];
     let w_q = 1.0 / g.queries as f64;
-    let mut path = Path::with_media(scene.media.len());
+    let mut path = Path::with_media(scene.media.len(), out.polarized);
     let [nu, nv] = g.cells;
     for j in 0..nv {
         for i in 0..nu {
@@ -291,17 +348,26 @@ fn follow(
                 for b in beta.iter_mut() {
                     *b /= f.pdf;
                 }
-                let volume = query_volume(scene, path.region, pos, g.radius_mm);
+                let [v_point, v_beam] = query_volumes(scene, path.region, pos, out.radii);
                 let col = out.push_columns(path, Some((k, f.column)));
-                out.volume.push(QueryPoint {
+                let row = match path.row {
+                    Some(r) => {
+                        out.rec.rows.push(r);
+                        (out.rec.rows.len() - 1) as u32
+                    }
+                    None => NO_ROW,
+                };
+                out.rec.volume.push(QueryPoint {
                     pos,
                     wo: -path.d,
                     cell,
                     region: path.region,
-                    volume,
+                    v_point,
+                    v_beam,
                     beta,
                     col,
                     medium: k as u32,
+                    row,
                 });
             }
             // Transmittance through the whole segment: exp(−σ_t M(s)) at any λ.
@@ -323,10 +389,10 @@ fn follow(
                 // (the same expectation, far less noise at low coverage).
                 if c > 0.0 {
                     let area =
-                        surface_kernel_area(&body.shape, h.local_face, path.pos, g.radius_mm);
+                        surface_kernel_area(&body.shape, h.local_face, path.pos, out.radii.area);
                     let k = c * reflectance / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, n_facing, k);
-                    out.surface.push(q);
+                    let q = surface_query(out, path, cell, face, k);
+                    out.rec.surface.push(q);
                 }
                 for b in path.beta.iter_mut() {
                     *b *= 1.0 - c;
@@ -347,7 +413,9 @@ fn follow(
                 }
             }
             Finish::Mirror { reflectance } => {
-                path.d = reflect(path.d, n_facing);
+                let d_new = reflect(path.d, n_facing);
+                path.row_through(PlaneMueller::MIRROR, n_facing, d_new);
+                path.d = d_new;
                 for b in path.beta.iter_mut() {
                     *b *= reflectance;
                 }
@@ -358,14 +426,17 @@ fn follow(
                     // the disc πR² on the face (a box face's rectangle; a mesh's
                     // whole disc), so queries near an edge are not biased low.
                     let area =
-                        surface_kernel_area(&body.shape, h.local_face, path.pos, g.radius_mm);
+                        surface_kernel_area(&body.shape, h.local_face, path.pos, out.radii.area);
                     let k = reflectance / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, n_facing, k);
-                    out.surface.push(q);
+                    let q = surface_query(out, path, cell, face, k);
+                    out.rec.surface.push(q);
                     return;
                 }
                 surface_bounces += 1;
                 path.d = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
+                if let Some(row) = path.row.as_mut() {
+                    row.depolarize(-path.d);
+                }
                 for b in path.beta.iter_mut() {
                     *b *= reflectance;
                 }
@@ -383,14 +454,9 @@ fn follow(
 }
 
 /// A surface query at the path's position with its weight times k.
-fn surface_query(
-    out: &mut Queries,
-    path: &Path,
-    cell: u32,
-    face: u32,
-    n_facing: DVec3,
-    k: f64,
-) -> SurfaceQuery {
+fn surface_query(out: &mut Queries, path: &Path, cell: u32, face: u32, k: f64) -> SurfaceQuery {
+    // The forward light is depolarized here: D·S = D_I S_I.
+    let k = k * path.row_intensity();
     let mut beta = path.beta;
     for b in beta.iter_mut() {
         *b *= k;
@@ -399,7 +465,7 @@ fn surface_query(
         pos: path.pos,
         cell,
         face,
-        n_facing,
+        region: path.region,
         beta,
         col: out.push_columns(path, None),
     }

@@ -18,7 +18,7 @@ use super::surface::Site;
 use crate::device::AbsorptionMode;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
-use crate::polarization::Stokes;
+use crate::polarization::{ObserverRow, Stokes};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, RegionAt, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
@@ -244,7 +244,10 @@ impl<'a> Forward<'a> {
                 let (t_free, mult) =
                     free_path(&m, medium.profile.as_ref(), ray.pos, ray.dir, t_hit, rng);
                 let collides = t_free < t_hit;
-                let phase = |wo| ray.pol.phase_weight(&medium.phase, ray.lambda, ray.dir, wo);
+                let phase = |wo, row: Option<&ObserverRow>| {
+                    ray.pol
+                        .phase_weight(&medium.phase, ray.lambda, ray.dir, wo, row)
+                };
                 if sc.scores_segments() {
                     let len = if collides {
                         t_free
@@ -346,7 +349,7 @@ impl<'a> Forward<'a> {
         let arrival = |ray: &Ray<P>| Arrival {
             pos: ray.pos,
             face: site.face,
-            dir: ray.dir,
+            region: ray.region,
             at,
             w: ray.w,
         };

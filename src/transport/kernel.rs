@@ -5,16 +5,21 @@
 //! A kernel cut by a boundary but divided by its whole size would read low
 //! within R of every wall.
 //!
+//! The scorers (tally/visibility.rs) count every photon inside the sphere and
+//! in the query's region, so the volume divided by is exactly that support,
+//! |sphere ∩ region| — the same rule on both sides:
 //! - A box region with no child body within R: the exact sphere ∩ box
 //!   volume (tally/visibility.rs).
 //! - A mesh region with no child within R and only one plane of its surface
 //!   within R (a wall, away from its edges): the sphere less that cap, exactly.
 //! - Otherwise, when a boundary (a mesh edge, a child body) comes within R:
-//!   the ball's part visible from its centre, V = ∫ min(t(ω), R)³/3 dΩ
-//!   (t: distance to the region's boundary along ω), by a 512-point
-//!   Fibonacci-sphere rule — exact for a star-shaped region about the centre
-//!   (any convex one), within 0.4 % of the cap formula for a wall through
-//!   the centre and closer elsewhere (unit test).
+//!   V = ∫ dΩ ∫_0^R 1[x + rω ∈ region] r² dr, each direction walked through
+//!   every boundary crossing within R (into a child and out again, out of a
+//!   concave mesh and back in), by a 512-point Fibonacci-sphere rule: within
+//!   0.4 % of the cap formula for a wall through the centre and closer
+//!   elsewhere (unit test). (Dividing by the part visible from the centre
+//!   instead, while scoring photons behind a thin child plate too, read the
+//!   cells over such a plate +8 to +11 % high.)
 //! - No boundary within R: the whole sphere, 4πR³/3.
 
 use std::sync::OnceLock;
@@ -23,7 +28,9 @@ use glam::DVec3;
 
 use crate::geometry::mesh::Near;
 use crate::scene::{BodyShape, Scene, Skip};
+use crate::tally::map::Radii;
 use crate::tally::visibility::{disc_area_in_rect, sphere_volume_in_box};
+use crate::transport::surface::Site;
 
 /// Directions of the Fibonacci-sphere rule (equal weights 4π/N).
 const DIRECTIONS: usize = 512;
@@ -46,13 +53,31 @@ fn directions() -> &'static [DVec3] {
 /// ∫ min(t(ω), r)³/3 dΩ over the sphere of directions; `t` gives the
 /// distance to the boundary along a unit direction (None: none within reach).
 pub fn visible_ball_volume(r: f64, mut t: impl FnMut(DVec3) -> Option<f64>) -> f64 {
-    let d = directions();
-    let sum: f64 = d
-        .iter()
-        .map(|&w| t(w).map_or(r, |t| t.clamp(0.0, r)).powi(3))
-        .sum();
-    4.0 * std::f64::consts::PI / (3.0 * d.len() as f64) * sum
+    let r = Radii { volume: r, area: r };
+    ball_volumes(r, |w, add| add(0.0, t(w).unwrap_or(f64::INFINITY).max(0.0)))[0]
 }
+
+/// ∫ dΩ Σ (min(b, r)³ − min(a, r)³)/3 by the Fibonacci-sphere rule, for both
+/// kernels' radii at once ([volume kernel's, area kernel's]): `inside(ω, add)`
+/// calls `add(a, b)` for each interval [a, b] of distance from the centre
+/// along ω that lies in the region.
+fn ball_volumes(r: Radii, mut inside: impl FnMut(DVec3, &mut dyn FnMut(f64, f64))) -> [f64; 2] {
+    let d = directions();
+    let mut sum = [0.0; 2];
+    for &w in d {
+        inside(w, &mut |a, b| {
+            for (s, rr) in sum.iter_mut().zip([r.volume, r.area]) {
+                *s += b.min(rr).powi(3) - a.min(rr).powi(3);
+            }
+        });
+    }
+    let k = 4.0 * std::f64::consts::PI / (3.0 * d.len() as f64);
+    [k * sum[0], k * sum[1]]
+}
+
+/// Boundary crossings followed along one direction of the rule (a child
+/// body is two; more than this many within R is not a real device).
+const MAX_CROSSINGS: usize = 32;
 
 fn shape_within(shape: &BodyShape, p: DVec3, r: f64) -> bool {
     match shape {
@@ -61,47 +86,83 @@ fn shape_within(shape: &BodyShape, p: DVec3, r: f64) -> bool {
     }
 }
 
-/// The volume of the query sphere (centre `pos`, radius `r`) inside `region`.
-pub fn query_volume(scene: &Scene, region: u32, pos: DVec3, r: f64) -> f64 {
+/// The volume of the query sphere (centre `pos`) inside `region` at each
+/// kernel's radius: [volume kernel's (point–point), area kernel's (point–beam)].
+pub fn query_volumes(scene: &Scene, region: u32, pos: DVec3, r: Radii) -> [f64; 2] {
     let reg = &scene.regions[region as usize];
+    let reach = r.max();
     let child_near = reg
         .children
         .iter()
-        .any(|&c| shape_within(&scene.bodies[c as usize].shape, pos, r));
+        .any(|&c| shape_within(&scene.bodies[c as usize].shape, pos, reach));
     let own = reg.body.map(|b| &scene.bodies[b as usize].shape);
+    let ball = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let each = |f: &dyn Fn(f64) -> f64| [f(r.volume), f(r.area)];
     match own {
-        Some(BodyShape::Box(bx)) if !child_near => sphere_volume_in_box(pos, r, bx.min, bx.max),
-        Some(BodyShape::Mesh(m)) if !child_near => match m.near(pos, r) {
-            Near::Clear => 4.0 / 3.0 * std::f64::consts::PI * r.powi(3),
+        Some(BodyShape::Box(bx)) if !child_near => {
+            each(&|r| sphere_volume_in_box(pos, r, bx.min, bx.max))
+        }
+        Some(BodyShape::Mesh(m)) if !child_near => match m.near(pos, reach) {
+            Near::Clear => each(&ball),
             // Sphere less the cap beyond one wall at distance d: πh²(3r − h)/3, h = r − d.
-            Near::Plane(d) => {
+            Near::Plane(d) => each(&|r| {
                 let h = (r - d).max(0.0);
-                std::f64::consts::PI * (4.0 / 3.0 * r.powi(3) - h * h * (3.0 * r - h) / 3.0)
-            }
-            Near::Complex => visible_ball(scene, region, pos, r),
+                ball(r) - std::f64::consts::PI * h * h * (3.0 * r - h) / 3.0
+            }),
+            Near::Complex => region_ball(scene, region, pos, r),
         },
-        None if !child_near => 4.0 / 3.0 * std::f64::consts::PI * r.powi(3),
-        _ => visible_ball(scene, region, pos, r),
+        None if !child_near => each(&ball),
+        _ => region_ball(scene, region, pos, r),
     }
 }
 
-/// The ball's part visible from its centre within `region` (the rule above).
-fn visible_ball(scene: &Scene, region: u32, pos: DVec3, r: f64) -> f64 {
-    visible_ball_volume(r, |w| {
-        scene.intersect(region, pos, w, Skip::NONE).map(|h| h.t)
+/// |ball ∩ region| by the rule above: each direction walked from the centre
+/// through every boundary within reach, counting the stretches in `region`.
+fn region_ball(scene: &Scene, region: u32, pos: DVec3, r: Radii) -> [f64; 2] {
+    let reach = r.max();
+    ball_volumes(r, |w, add| {
+        let (mut cur, mut p, mut skip, mut t) = (region, pos, Skip::NONE, 0.0);
+        let mut entered = Some(0.0);
+        for _ in 0..MAX_CROSSINGS {
+            let Some(h) = scene.intersect(cur, p, w, skip) else {
+                break;
+            };
+            if t + h.t >= reach {
+                break;
+            }
+            t += h.t;
+            if let Some(a) = entered.take() {
+                add(a, t);
+            }
+            let site = Site::at(scene, h, w);
+            cur = site.other;
+            p += h.t * w;
+            skip = site.skip(!h.exiting);
+            if cur == region {
+                entered = Some(t);
+            }
+        }
+        if let Some(a) = entered {
+            add(a, reach);
+        }
     })
 }
 
-/// The surface estimator's kernel area (eq. 2): the part of the disc πR² on
-/// the face — a box face's rectangle, or the whole disc on a mesh (a mesh
-/// face's disc is not cut at the mesh's edges: left as is).
+/// The surface estimator's kernel area (eq. 2): the part of the surface
+/// within R that the query counts arrivals on — a box face's rectangle ∩
+/// disc, or on a mesh (one face) every facet within R, each cut exactly (a
+/// flat stretch: πR²; by an edge of the mesh, the facets beyond it too, whose
+/// arrivals from the query's side count as well).
 pub fn surface_kernel_area(shape: &BodyShape, local_face: u32, pos: DVec3, r: f64) -> f64 {
     match shape {
         BodyShape::Box(bx) => {
             let (o, u, v) = bx.face_frame(local_face as usize);
             disc_area_in_rect(pos, r, o, u, v)
         }
-        BodyShape::Mesh(_) => std::f64::consts::PI * r * r,
+        BodyShape::Mesh(m) => match m.near(pos, r) {
+            Near::Clear | Near::Plane(_) => std::f64::consts::PI * r * r,
+            Near::Complex => m.area_within(pos, r),
+        },
     }
 }
 

@@ -16,7 +16,7 @@ pub use forward::{Counters, Forward};
 /// tally vector and counters (with the backward pass's thread time).
 pub fn trace_batch(fwd: &Forward, seed: u64, batch: u64, n_rays: u64) -> (Vec<f64>, Counters) {
     let t_backward = std::time::Instant::now();
-    let vis = backward::visibility_maps(fwd.scene, fwd.maps, seed, batch);
+    let vis = backward::visibility_maps(fwd.scene, fwd.maps, seed, batch, fwd.polarized);
     let backward_ns = t_backward.elapsed().as_nanos() as u64;
     let (v, mut c) = fwd.run_batch(seed, batch, n_rays, &vis);
     c.backward_ns = backward_ns;

@@ -13,7 +13,7 @@ use crate::media::Phase;
 use crate::optics::Fresnel;
 use crate::optics::fresnel::reflection_amplitudes;
 use crate::polarization::stokes::perpendicular;
-use crate::polarization::{PlaneMueller, Stokes};
+use crate::polarization::{ObserverRow, PlaneMueller, Stokes};
 use crate::sampling::Rng;
 
 pub trait PolState: Copy {
@@ -45,11 +45,19 @@ pub trait PolState: Copy {
     fn depolarize(&mut self, d_new: DVec3);
     fn scatter(&mut self, phase: &Phase, lambda: f64, d: DVec3, rng: &mut Rng) -> DVec3;
     fn stokes(&self) -> Option<&Stokes>;
-    /// The phase function toward `wo` for light travelling along d, times the
-    /// polarized intensity ratio (1 + (S12/S11) Q') where the state polarizes
-    /// (Q' referred to the plane of d and wo): the first row of the phase
-    /// matrix applied to the Stokes vector (docs/method.md §5).
-    fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64;
+    /// What reaches the observer, per unit flux, of this ray scattered
+    /// toward `wo`: D·P(d → wo)·S (docs/method.md §5), D the observer's row
+    /// of the Mueller chain beyond the scattering (None: an unpolarized
+    /// detector, D = (1, 0, 0, 0), which gives p (1 + (S12/S11) Q')). A
+    /// scalar phase function's matrix is p·diag(1, 0, 0, 0) (depolarizing).
+    fn phase_weight(
+        &self,
+        phase: &Phase,
+        lambda: f64,
+        d: DVec3,
+        wo: DVec3,
+        row: Option<&ObserverRow>,
+    ) -> f64;
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -89,7 +97,14 @@ impl PolState for Scalar {
         None
     }
     #[inline]
-    fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64 {
+    fn phase_weight(
+        &self,
+        phase: &Phase,
+        lambda: f64,
+        d: DVec3,
+        wo: DVec3,
+        _: Option<&ObserverRow>,
+    ) -> f64 {
         phase.eval(lambda, d.dot(wo))
     }
 }
@@ -154,13 +169,7 @@ impl PolState for Stokes {
     fn mirror(&mut self, d: DVec3, n_facing: DVec3, d_new: DVec3) {
         let perp = plane_perp(self, d, n_facing);
         self.rotate_to(d.cross(perp), d);
-        let m = PlaneMueller {
-            m11: 1.0,
-            m12: 0.0,
-            m33: -1.0,
-            m34: 0.0,
-        };
-        self.apply(&m, d_new.cross(perp));
+        self.apply(&PlaneMueller::MIRROR, d_new.cross(perp));
     }
     #[inline]
     fn depolarize(&mut self, d_new: DVec3) {
@@ -206,20 +215,41 @@ impl PolState for Stokes {
     fn stokes(&self) -> Option<&Stokes> {
         Some(self)
     }
-    fn phase_weight(&self, phase: &Phase, lambda: f64, d: DVec3, wo: DVec3) -> f64 {
+    fn phase_weight(
+        &self,
+        phase: &Phase,
+        lambda: f64,
+        d: DVec3,
+        wo: DVec3,
+        row: Option<&ObserverRow>,
+    ) -> f64 {
         let c = d.dot(wo);
         let p = phase.eval(lambda, c);
-        match phase.ratios(lambda, c) {
-            Some(r) if self.dolp() > 0.0 => {
-                let perp = d.cross(wo);
-                if perp.length_squared() < 1e-20 {
-                    return p;
-                }
-                let mut st = *self;
-                st.rotate_to(d.cross(perp.normalize()), d);
-                p * (1.0 + r[0] * st.s[1])
+        let Some(ratios) = phase.ratios(lambda, c) else {
+            // Depolarizing: D·p diag(1, 0, 0, 0)·S = p D_I.
+            return row.map_or(p, |r| p * r.d[0]);
+        };
+        if row.is_none() && self.dolp() == 0.0 {
+            return p;
+        }
+        // The scattering plane's e⊥ (any ⊥ d when wo = ±d), e∥ = d × e⊥
+        // before and wo × e⊥ after (as in `scatter`).
+        let cross = d.cross(wo);
+        let perp = if cross.length_squared() > 1e-20 {
+            cross.normalize()
+        } else {
+            self.perp(d)
+        };
+        let mut st = *self;
+        st.rotate_to(d.cross(perp), d);
+        let out = PlaneMueller::from_ratios(ratios).apply(st.s);
+        match row {
+            None => p * out[0],
+            Some(r) => {
+                let mut r = *r;
+                r.rotate_to(wo.cross(perp), wo);
+                p * r.measure(out)
             }
-            _ => p,
         }
     }
 }

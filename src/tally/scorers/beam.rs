@@ -1,8 +1,6 @@
 //! Point–beam estimator (docs/method.md §3, eq. 4): a forward segment deposits
 //! β p(wi→wo) Φ ℓ / V into every volume query whose sphere it crosses, ℓ the chord.
 
-use glam::DVec3;
-
 use super::Segment;
 use crate::tally::ray::RayTally;
 use crate::tally::visibility::VisibilityMap;
@@ -15,11 +13,14 @@ pub(super) fn score(
     vis: &VisibilityMap,
     t: &mut RayTally,
     e: &Segment,
-    phase: &impl Fn(DVec3) -> f64,
+    phase: &impl super::Phase,
 ) {
     let cells = l.map_cells[m];
     vis.for_segment(e.pos, e.dir, e.len, e.region, |q, chord_over_v| {
-        let c = vis.weight(&q.beta, q.col, q.medium, e.at) * phase(q.wo) * e.w * chord_over_v;
+        let c = vis.weight(&q.beta, q.col, q.medium, e.at)
+            * phase(q.wo, vis.row(q))
+            * e.w
+            * chord_over_v;
         t.add(
             l.map(m, Estimator::Beam, Unit::W, q.cell as usize),
             cells,

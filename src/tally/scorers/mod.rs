@@ -13,7 +13,7 @@ use super::map::MapGeom;
 use super::ray::RayTally;
 use super::visibility::{AtLambda, VisibilityMap};
 use super::{FarFieldBins, Layout};
-use crate::polarization::Stokes;
+use crate::polarization::{ObserverRow, Stokes};
 
 /// A straight piece of a forward path inside a medium, from `pos` along
 /// `dir` for `len` mm (to a collision, a surface or infinity).
@@ -44,7 +44,8 @@ pub struct Collision<'a> {
 pub struct Arrival<'a> {
     pub pos: DVec3,
     pub face: u32,
-    pub dir: DVec3,
+    /// The region it arrives from.
+    pub region: u32,
     pub at: &'a AtLambda,
     pub w: f64,
 }
@@ -58,6 +59,11 @@ pub struct Escape<'s> {
     /// Its Stokes vector when the plan traces them.
     pub stokes: Option<&'s Stokes>,
 }
+
+/// The path's phase weight toward a query: `phase(wo, row)` = D·P(dir → wo)·S
+/// (transport/polarization.rs `phase_weight`).
+pub trait Phase: Fn(DVec3, Option<&ObserverRow>) -> f64 {}
+impl<F: Fn(DVec3, Option<&ObserverRow>) -> f64> Phase for F {}
 
 /// Everything one batch scores into besides the balance terms: the maps and
 /// cameras with this batch's query points, and the far fields.
@@ -107,10 +113,11 @@ impl<'a> Scorers<'a> {
         self.point
     }
 
-    /// Point–beam deposits along a segment; `phase(wo)` is the path's phase
-    /// weight from `dir` toward `wo` (polarized or not).
+    /// Point–beam deposits along a segment; `phase(wo, row)` is what reaches
+    /// the observer of the path scattered from `dir` toward `wo`, the query's
+    /// observer row applied (polarized or not).
     #[inline]
-    pub fn segment(&self, t: &mut RayTally, e: &Segment, phase: impl Fn(DVec3) -> f64) {
+    pub fn segment(&self, t: &mut RayTally, e: &Segment, phase: impl Phase) {
         for (m, g) in self.maps.iter().enumerate() {
             if g.estimators.beam {
                 beam::score(self.layout, m, &self.vis[m], t, e, &phase);
@@ -120,7 +127,7 @@ impl<'a> Scorers<'a> {
 
     /// Point–point deposits at a collision.
     #[inline]
-    pub fn collision(&self, t: &mut RayTally, e: &Collision, phase: impl Fn(DVec3) -> f64) {
+    pub fn collision(&self, t: &mut RayTally, e: &Collision, phase: impl Phase) {
         for (m, g) in self.maps.iter().enumerate() {
             if g.estimators.point {
                 point::score(self.layout, m, &self.vis[m], t, e, &phase);

@@ -1,8 +1,6 @@
 //! Point–point estimator (docs/method.md §3, eq. 3): a forward collision at x
 //! deposits β p(wi→wo) Φ / (σ_t V) into every volume query whose sphere holds x.
 
-use glam::DVec3;
-
 use super::Collision;
 use crate::tally::ray::RayTally;
 use crate::tally::visibility::VisibilityMap;
@@ -15,11 +13,12 @@ pub(super) fn score(
     vis: &VisibilityMap,
     t: &mut RayTally,
     e: &Collision,
-    phase: &impl Fn(DVec3) -> f64,
+    phase: &impl super::Phase,
 ) {
     let cells = l.map_cells[m];
     vis.for_point(e.pos, e.region, |q, inv_v| {
-        let c = vis.weight(&q.beta, q.col, q.medium, e.at) * phase(q.wo) * e.w * inv_v / e.sigma_t;
+        let c = vis.weight(&q.beta, q.col, q.medium, e.at) * phase(q.wo, vis.row(q)) * e.w * inv_v
+            / e.sigma_t;
         t.add(
             l.map(m, Estimator::Point, Unit::W, q.cell as usize),
             cells,

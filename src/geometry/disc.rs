@@ -1,0 +1,94 @@
+//! The area of a triangle inside a disc, exactly: the sum over its edges of
+//! the signed area of disc ∩ triangle (centre, a, b), each a fan of straight
+//! pieces (inside the circle) and circular sectors (outside it). The surface
+//! estimator's kernel on a mesh (transport/kernel.rs) sums it over the
+//! triangles within R.
+
+use glam::DVec2;
+
+/// Area of the triangle `t` (2-D, coordinates relative to the disc's centre)
+/// inside the disc of radius r.
+pub fn triangle_in_disc(t: [DVec2; 3], r: f64) -> f64 {
+    (edge_fan(t[0], t[1], r) + edge_fan(t[1], t[2], r) + edge_fan(t[2], t[0], r)).abs()
+}
+
+/// Signed area of disc(0, r) ∩ triangle (0, p, q).
+fn edge_fan(p: DVec2, q: DVec2, r: f64) -> f64 {
+    let sector = |u: DVec2, v: DVec2| 0.5 * r * r * u.perp_dot(v).atan2(u.dot(v));
+    let straight = |u: DVec2, v: DVec2| 0.5 * u.perp_dot(v);
+    let d = q - p;
+    let a = d.length_squared();
+    if a == 0.0 {
+        return 0.0;
+    }
+    // |p + t d|² = r²: t = (−b ± √(b² − a c))/a.
+    let b = p.dot(d);
+    let c = p.length_squared() - r * r;
+    let disc = b * b - a * c;
+    if disc <= 0.0 {
+        return sector(p, q);
+    }
+    let s = disc.sqrt();
+    let (t0, t1) = (((-b - s) / a).max(0.0), ((-b + s) / a).min(1.0));
+    if t0 >= t1 {
+        return sector(p, q);
+    }
+    let (u, v) = (p + t0 * d, p + t1 * d);
+    sector(p, u) + straight(u, v) + sector(v, q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn triangle_areas_inside_a_disc() {
+        let pi = std::f64::consts::PI;
+        let tri = [
+            DVec2::new(-0.3, -0.2),
+            DVec2::new(0.4, -0.1),
+            DVec2::new(0.0, 0.5),
+        ];
+        let area = 0.5 * (tri[1] - tri[0]).perp_dot(tri[2] - tri[0]).abs();
+        // Wholly inside: the triangle; a huge triangle about the disc: the disc.
+        assert!((triangle_in_disc(tri, 1.0) - area).abs() < 1e-14);
+        let big = [
+            DVec2::new(-10.0, -10.0),
+            DVec2::new(10.0, -10.0),
+            DVec2::new(0.0, 20.0),
+        ];
+        assert!((triangle_in_disc(big, 1.0) - pi).abs() < 1e-12);
+        // A right triangle with its corner at the centre and legs longer than
+        // r: a quarter disc.
+        let corner = [DVec2::ZERO, DVec2::new(5.0, 0.0), DVec2::new(0.0, 5.0)];
+        assert!((triangle_in_disc(corner, 1.0) - pi / 4.0).abs() < 1e-12);
+        // Against a fine grid count for a triangle crossing the circle.
+        let t = [
+            DVec2::new(-0.2, -1.5),
+            DVec2::new(1.4, 0.3),
+            DVec2::new(-0.9, 0.8),
+        ];
+        let inside = |p: DVec2| {
+            let s = |a: DVec2, b: DVec2| (b - a).perp_dot(p - a);
+            let (s0, s1, s2) = (s(t[0], t[1]), s(t[1], t[2]), s(t[2], t[0]));
+            (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0)
+        };
+        let n = 2000;
+        let h = 4.0 / n as f64;
+        let mut count = 0usize;
+        for i in 0..n {
+            for j in 0..n {
+                let p = DVec2::new(-2.0 + (i as f64 + 0.5) * h, -2.0 + (j as f64 + 0.5) * h);
+                if p.length_squared() < 1.0 && inside(p) {
+                    count += 1;
+                }
+            }
+        }
+        let grid = count as f64 * h * h;
+        assert!(
+            (triangle_in_disc(t, 1.0) - grid).abs() < 2e-4,
+            "{} vs {grid}",
+            triangle_in_disc(t, 1.0)
+        );
+    }
+}
