@@ -4,10 +4,10 @@
 
 use serde::Serialize;
 
-use crate::device::{AbsorptionMode, Device, PolarizationMode};
+use crate::device::{AbsorptionMode, Device, EstimatorChoice, LuminanceMapDef, PolarizationMode};
 use crate::scene::Scene;
 use crate::spectral::LAMBDA_REF;
-use crate::tally::estimator::{Cone, EstimatorSet};
+use crate::tally::estimator::{ColumnView, Cone, EstimatorSet};
 use crate::tally::map::{FaceGrid, MapGeom, Pinhole, View};
 
 #[derive(Clone, Debug, Serialize)]
@@ -323,7 +323,7 @@ fn estimators(
 ) -> (bool, bool) {
     use crate::device::EstimatorChoice;
     match (has_medium, choice) {
-        (_, EstimatorChoice::Forward) => (false, false),
+        (_, EstimatorChoice::Forward | EstimatorChoice::Column) => (false, false),
         // No medium: only diffuse surfaces are seen, scored in the point block.
         (false, _) => (true, false),
         (_, EstimatorChoice::Point) => (true, false),
@@ -334,6 +334,30 @@ fn estimators(
             (!beam, beam)
         }
     }
+}
+
+/// The column estimator's view of a face map's box (tally/scorers/column.rs),
+/// where it can see the map (Scene::column_unfit); None otherwise.
+pub fn column_view(scene: &Scene, def: &LuminanceMapDef) -> Option<ColumnView> {
+    if scene
+        .column_unfit(def.face.body, def.view, def.normal)
+        .is_some()
+    {
+        return None;
+    }
+    let body = &scene.bodies[def.face.body];
+    let crate::scene::BodyShape::Box(bx) = &body.shape else {
+        return None;
+    };
+    let medium = scene.regions[body.region as usize].medium?;
+    Some(ColumnView {
+        bx: *bx,
+        face: crate::geometry::aabox::BoxFace::ALL[def.face.local],
+        face_base: body.face_base,
+        region: body.region,
+        outside: body.parent,
+        medium,
+    })
 }
 
 /// What the forward pass needs of each luminance map and camera, estimators resolved.
@@ -347,7 +371,18 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
             let sigma_t_r = medium.map_or(0.0, |k| {
                 scene.media[k].at(LAMBDA_REF).sigma_t * def.radius_mm
             });
-            let (point, beam) = estimators(def.estimator, medium.is_some(), sigma_t_r);
+            // `auto` takes the column estimator wherever it can see the map
+            // (kernel-free; 1.7–18× the efficiency of the faster of point
+            // and beam on the benchmark slab, reports/bench).
+            let column = match def.estimator {
+                EstimatorChoice::Column | EstimatorChoice::Auto => column_view(scene, def),
+                _ => None,
+            };
+            let (point, beam) = if column.is_some() {
+                (false, false)
+            } else {
+                estimators(def.estimator, medium.is_some(), sigma_t_r)
+            };
             let forward = (def.forward_cone_deg > 0.0)
                 .then(|| Cone::from_half_angle_deg(def.forward_cone_deg));
             let cell_area = def.u.length() * def.v.length() / (def.cells[0] * def.cells[1]) as f64;
@@ -373,6 +408,7 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                     point,
                     beam,
                     forward,
+                    column,
                 },
                 cell_area,
             }
@@ -407,6 +443,7 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 point,
                 beam,
                 forward: None,
+                column: None,
             },
             cell_area: 0.0,
         });

@@ -185,9 +185,19 @@ fn the_observers_fresnel_chain_polarizes_the_map_as_single_scattering_says() {
     // averaged over each cell's exit points x_e. Dropping the chain
     // (Fresnel as (T_s + T_p)/2 backward, the phase matrix's first row
     // alone) read 1/0.954 of it.
+    // Both ways of carrying the chain: the backward path's row (point–beam,
+    // queries) and the column estimator's chain built from the exit (many
+    // more forward rays: it scores collisions, rare in so faint a medium).
+    for (estimator, rays) in [(Estimator::Beam, 60_000), (Estimator::Column, 12_000_000)] {
+        chain_case(estimator, rays);
+    }
+}
+
+fn chain_case(estimator: Estimator, rays: u64) {
     let n: f64 = 1.49;
     let ss = 0.0002;
     let (len, width, h, r) = (60.0f64, 8.0f64, 4.0f64, 5.0f64);
+    let est = estimator.name();
     let json = format!(
         r#"{{
       "name": "chain", "ambient": "vacuum",
@@ -198,8 +208,8 @@ fn the_observers_fresnel_chain_polarizes_the_map_as_single_scattering_says() {
       "sources": [ {{ "type": "beam", "name": "b", "position": [-35, 0, 0], "direction": [1, 0, 0], "radius": {r},
                      "spectrum": {{ "type": "monochromatic", "wavelength_nm": 555 }}, "flux": {{ "w": 1 }} }} ],
       "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "view": [{vx}, 0, {vz}], "cells": [6, 1],
-                       "radius_mm": 1.5, "progressive_alpha": 1, "estimator": "beam", "forward_cone_deg": 0, "queries_per_cell": 600 }} ],
-      "simulation": {{ "rays": 60000, "batches": 20, "seed": 21, "polarization": "on" }}
+                       "radius_mm": 1.5, "progressive_alpha": 1, "estimator": "{est}", "forward_cone_deg": 0, "queries_per_cell": 600 }} ],
+      "simulation": {{ "rays": {rays}, "batches": 20, "seed": 21, "polarization": "on" }}
     }}"#,
         vx = 60f64.to_radians().sin(),
         vz = 60f64.to_radians().cos(),
@@ -228,9 +238,9 @@ fn the_observers_fresnel_chain_polarizes_the_map_as_single_scattering_says() {
         let m = run
             .result
             .stats
-            .get(run.result.layout.map(0, Estimator::Beam, Unit::W, i));
+            .get(run.result.layout.map(0, estimator, Unit::W, i));
         eprintln!(
-            "cell {i}: {:.5e} ± {:.1e} vs single scattering {exact:.5e} ({:+.2} %)",
+            "{est} cell {i}: {:.5e} ± {:.1e} vs single scattering {exact:.5e} ({:+.2} %)",
             m.mean,
             m.std_err,
             100.0 * (m.mean / exact - 1.0)
@@ -241,7 +251,7 @@ fn the_observers_fresnel_chain_polarizes_the_map_as_single_scattering_says() {
     }
     let se = var.sqrt();
     eprintln!(
-        "cells 1–5: {:+.2} % ± {:.2} % against single scattering; chainless value {:+.2} %",
+        "{est}, cells 1–5: {:+.2} % ± {:.2} % against single scattering; chainless value {:+.2} %",
         100.0 * (sum / exact_sum - 1.0),
         100.0 * se / exact_sum,
         100.0 * (0.5 * (tp + ts) / t_eff - 1.0)

@@ -65,7 +65,7 @@ fn chart(rows: &[Row], x_desc: &str, x_of: fn(&Row) -> f64) -> Result<Vec<u8>, E
             .map_err(|x| e(x.to_string()))?;
         for (k, &s) in sigmas.iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
-            for est in ["point", "beam", "forward"] {
+            for est in ["point", "beam", "forward", "column"] {
                 let mut pts: Vec<(f64, f64)> = ok
                     .iter()
                     .filter(|r| r.sigma_s == s && r.estimator == est)
@@ -75,6 +75,7 @@ fn chart(rows: &[Row], x_desc: &str, x_of: fn(&Row) -> f64) -> Result<Vec<u8>, E
                 let style = match est {
                     "point" => ShapeStyle::from(&colour).stroke_width(2),
                     "beam" => ShapeStyle::from(&colour).stroke_width(1),
+                    "column" => ShapeStyle::from(&colour).stroke_width(3),
                     _ => ShapeStyle::from(&colour.mix(0.5)).stroke_width(1),
                 };
                 ch.draw_series(LineSeries::new(pts.clone(), style))
@@ -90,6 +91,9 @@ fn chart(rows: &[Row], x_desc: &str, x_of: fn(&Row) -> f64) -> Result<Vec<u8>, E
                             pts.iter()
                                 .map(|&p| TriangleMarker::new(p, 6, colour.filled())),
                         )
+                        .map(|_| ()),
+                    "column" => ch
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour)))
                         .map(|_| ()),
                     _ => ch
                         .draw_series(pts.iter().map(|&p| Cross::new(p, 5, colour)))

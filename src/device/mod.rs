@@ -103,12 +103,17 @@ pub enum EstimatorChoice {
     Both,
     /// The forward-only cone estimate alone: no backward pass for this map.
     Forward,
+    /// The column estimator (kernel-free, face maps of a box with a medium):
+    /// no backward pass for this map.
+    Column,
 }
 
 /// A luminance map of a box face: cells on the face rectangle spanned by
 /// `u` (cells[0]) and `v` (cells[1]) from `origin`.
 #[derive(Clone, Debug)]
 pub struct LuminanceMapDef {
+    /// Its JSON path (`observers[i]`), for messages about it.
+    pub path: String,
     pub name: String,
     pub face: FaceRef,
     pub origin: DVec3,

@@ -413,7 +413,7 @@ pub enum RawObserver {
         /// Progressive radius: R^d_{b+1} = R^d_b (b + α)/(b + 1) over batches, d = 3 point–point, 2 point–beam and surface (default 0.7; 1 = fixed).
         #[serde(default)]
         progressive_alpha: Option<f64>,
-        /// "auto", "point", "beam", "both" or "forward".
+        /// "auto", "point", "beam", "both", "forward" or "column".
         #[serde(default)]
         #[schemars(with = "Option<RawEstimator>")]
         estimator: Option<String>,
@@ -505,6 +505,7 @@ pub enum RawEstimator {
     Beam,
     Both,
     Forward,
+    Column,
 }
 
 /// How absorption is traced: survival (Russian roulette on absorption) or weight.

@@ -2,6 +2,8 @@
 //! with its block in the map's tally (tally/layout.rs `map`) and its name in
 //! the outputs. Which ones run is the plan's rule (`plan::map_geometry`).
 
+pub use super::scorers::column::ColumnView;
+
 /// One luminance estimator. The discriminant is its block in the layout;
 /// outputs name it in lower case (`name`).
 #[derive(
@@ -15,11 +17,19 @@ pub enum Estimator {
     Beam = 1,
     /// Forward-only: escapes through the map's face within a cone.
     Forward = 2,
+    /// Column: forward collisions joined to the map face along the specular
+    /// chain toward the observer (kernel-free, tally/scorers/column.rs).
+    Column = 3,
 }
 
 impl Estimator {
     /// Every estimator, in layout order.
-    pub const ALL: [Estimator; 3] = [Estimator::Point, Estimator::Beam, Estimator::Forward];
+    pub const ALL: [Estimator; 4] = [
+        Estimator::Point,
+        Estimator::Beam,
+        Estimator::Forward,
+        Estimator::Column,
+    ];
 
     /// Its block among a map's estimator blocks.
     #[inline]
@@ -33,6 +43,7 @@ impl Estimator {
             Estimator::Point => "point",
             Estimator::Beam => "beam",
             Estimator::Forward => "forward",
+            Estimator::Column => "column",
         }
     }
 }
@@ -66,6 +77,9 @@ pub struct EstimatorSet {
     pub beam: bool,
     /// The forward-only estimate and its cone (face maps only).
     pub forward: Option<Cone>,
+    /// The column estimator and what it needs of the scene (face maps of a
+    /// box with a medium only).
+    pub column: Option<ColumnView>,
 }
 
 impl EstimatorSet {
@@ -74,6 +88,7 @@ impl EstimatorSet {
             Estimator::Point => self.point,
             Estimator::Beam => self.beam,
             Estimator::Forward => self.forward.is_some(),
+            Estimator::Column => self.column.is_some(),
         }
     }
 
@@ -87,10 +102,13 @@ impl EstimatorSet {
         self.point || self.beam
     }
 
-    /// The estimator whose map the uniformity figures use: point–beam when it
-    /// runs, else point–point, else the forward-only estimate.
+    /// The estimator whose map the uniformity figures use: the column
+    /// estimator when it runs (no kernel, no bias), else point–beam, else
+    /// point–point, else the forward-only estimate.
     pub fn primary(&self) -> Estimator {
-        if self.beam {
+        if self.column.is_some() {
+            Estimator::Column
+        } else if self.beam {
             Estimator::Beam
         } else if self.point {
             Estimator::Point
@@ -116,6 +134,7 @@ mod tests {
             point: true,
             beam: false,
             forward: Some(c),
+            column: None,
         };
         assert_eq!(set.primary(), Estimator::Point);
         assert_eq!(

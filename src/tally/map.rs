@@ -160,6 +160,7 @@ mod tests {
                 point: true,
                 beam: true,
                 forward: None,
+                column: None,
             },
             cell_area: 0.0,
         }

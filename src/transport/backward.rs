@@ -183,7 +183,11 @@ pub fn visibility_maps(
         .enumerate()
         .map(|(m, g)| {
             let n_media = scene.media.len();
-            let radii = g.radii_at(batch);
+            let mut radii = g.radii_at(batch);
+            if !g.estimators.point {
+                // No volume kernel runs: the spheres' BVH need not reach further.
+                radii.volume = radii.area;
+            }
             if !g.estimators.needs_queries() {
                 return VisibilityMap::new(QueryRecords::default(), n_media, radii);
             }

@@ -153,7 +153,14 @@ impl<'a> Forward<'a> {
     ) -> (Vec<f64>, Counters) {
         let mut v = vec![0.0; self.layout.len()];
         let mut c = Counters::default();
-        let scorers = Scorers::new(self.layout, self.maps, vis, self.far_fields);
+        let scorers = Scorers::new(
+            self.layout,
+            self.maps,
+            vis,
+            self.far_fields,
+            self.scene,
+            P::POLARIZED,
+        );
         // The media at each ray's wavelength, for the queries' weights.
         let n_media = self.scene.media.len();
         let mut at = AtLambda {

@@ -63,10 +63,11 @@ impl Ctx {
             Some(RawEstimator::Beam) => EstimatorChoice::Beam,
             Some(RawEstimator::Both) => EstimatorChoice::Both,
             Some(RawEstimator::Forward) if allow_forward => EstimatorChoice::Forward,
-            Some(RawEstimator::Forward) => {
+            Some(RawEstimator::Column) if allow_forward => EstimatorChoice::Column,
+            Some(RawEstimator::Forward | RawEstimator::Column) => {
                 return self.err(
                     path,
-                    "\"forward\" is for face maps only; valid here: auto, point, beam, both",
+                    "\"forward\" and \"column\" are for face maps only; valid here: auto, point, beam, both",
                 );
             }
         })
@@ -232,6 +233,7 @@ impl Ctx {
         let forward_cone_deg = self.forward_cone(path, *forward_cone_deg, estimator)?;
         let surface_depth = self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
         Ok(LuminanceMapDef {
+            path: path.to_string(),
             name: name.clone(),
             face: f,
             origin,

@@ -3,6 +3,7 @@
 //! surface, an escape) and the scorers turn them into deposits, one file each.
 
 mod beam;
+pub mod column;
 mod forward_cone;
 mod point;
 mod surface;
@@ -14,6 +15,7 @@ use super::ray::RayTally;
 use super::visibility::{AtLambda, VisibilityMap};
 use super::{FarFieldBins, Layout};
 use crate::polarization::{ObserverRow, Stokes};
+use crate::scene::Scene;
 
 /// A straight piece of a forward path inside a medium, from `pos` along
 /// `dir` for `len` mm (to a collision, a surface or infinity).
@@ -73,7 +75,12 @@ pub struct Scorers<'a> {
     /// Query points of each map (the backward pass of this batch).
     vis: &'a [VisibilityMap],
     far_fields: &'a [FarFieldBins],
-    /// Whether any map scores segments (point–beam) or collisions (point–point).
+    scene: &'a Scene,
+    /// Whether the forward state is a Stokes vector (the column estimator
+    /// then builds its chain's Mueller row).
+    polarized: bool,
+    /// Whether any map scores segments (point–beam) or collisions
+    /// (point–point, column).
     beam: bool,
     point: bool,
 }
@@ -84,14 +91,20 @@ impl<'a> Scorers<'a> {
         maps: &'a [MapGeom],
         vis: &'a [VisibilityMap],
         far_fields: &'a [FarFieldBins],
+        scene: &'a Scene,
+        polarized: bool,
     ) -> Scorers<'a> {
         Scorers {
             layout,
             maps,
             vis,
             far_fields,
+            scene,
+            polarized,
             beam: maps.iter().any(|g| g.estimators.beam),
-            point: maps.iter().any(|g| g.estimators.point),
+            point: maps
+                .iter()
+                .any(|g| g.estimators.point || g.estimators.column.is_some()),
         }
     }
 
@@ -125,12 +138,25 @@ impl<'a> Scorers<'a> {
         }
     }
 
-    /// Point–point deposits at a collision.
+    /// Point–point and column deposits at a collision.
     #[inline]
     pub fn collision(&self, t: &mut RayTally, e: &Collision, phase: impl Phase) {
         for (m, g) in self.maps.iter().enumerate() {
             if g.estimators.point {
                 point::score(self.layout, m, &self.vis[m], t, e, &phase);
+            }
+            if let Some(cv) = &g.estimators.column {
+                column::score(
+                    self.layout,
+                    m,
+                    g,
+                    cv,
+                    self.scene,
+                    self.polarized,
+                    t,
+                    e,
+                    &phase,
+                );
             }
         }
     }

@@ -1,0 +1,222 @@
+//! Column estimator (kernel-free, docs/method.md §3): a face map of a box
+//! body holding a medium, seen along one direction v (orthographic). The
+//! radiance leaving the face toward v at a point is the light arriving there
+//! inside along the one direction u that refracts into v; integrated over a
+//! cell, the light scattered at y reaches the cell along a specular chain:
+//! from y along w₀ (u with some of its components reversed), reflected at the
+//! box's faces (each reflection reverses one component), until it meets the
+//! map face travelling along u, where T leaves. Planar mirrors keep the
+//! flux tube's cross-section, so with dV = |u·N| dA ds the cell average is
+//!
+//!   L̄ = (1/A) Σ_collisions Φ (σ_s/σ_t) p(wi → w₀) e^(−σ_t(λ) M) Π R_k
+//!                          · T (n_out/n_in)² / |u·N|,
+//!
+//! M the medium's column along the chain, R_k its reflectances (Fresnel at
+//! each face, TIR included, or a mirror's), everything at the photon's own
+//! wavelength (u too, when the index disperses). Each arrival at the map
+//! face along u is one path; the part reflected there goes on. A chain stops
+//! when its weight falls below 1e-7 of its start or after 64 reflections
+//! (bias < 1e-7 relative). Under the polarized plan the chain's Mueller row
+//! is built back from the observer and the deposit is D·P(wi → w₀)·S.
+//!
+//! It sees scattered light only: unscattered source light leaving along v and
+//! diffuse faces are not in it, so the plan allows it only on a box with a
+//! medium, no body inside and no diffuse face (plan::column_view).
+
+use glam::DVec3;
+
+use super::Collision;
+use crate::geometry::aabox::{AaBox, BoxFace};
+use crate::optics::fresnel::reflection_amplitudes;
+use crate::optics::{Finish, fresnel};
+use crate::polarization::{ObserverRow, PlaneMueller};
+use crate::scene::Scene;
+use crate::tally::map::MapGeom;
+use crate::tally::ray::RayTally;
+use crate::tally::{Estimator, Layout, Unit};
+
+const MAX_REFLECTIONS: usize = 64;
+const NEGLIGIBLE: f64 = 1e-7;
+
+/// What the column estimator of one map needs of the scene (plan::column_view).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColumnView {
+    pub bx: AaBox,
+    /// The map's face.
+    pub face: BoxFace,
+    /// Global id of the box's face 0 (its finishes: `face_base + local`).
+    pub face_base: u32,
+    /// The box's region (its medium and index) and the region around it.
+    pub region: u32,
+    pub outside: u32,
+    pub medium: usize,
+}
+
+fn index(scene: &Scene, region: u32, lambda: f64) -> f64 {
+    scene.regions[region as usize]
+        .index
+        .as_ref()
+        .map_or(1.0, |m| m.n(lambda))
+}
+
+/// One reflection of a chain inside the box: which face, and the reflectance
+/// (M11 of the Mueller matrix) — or None where the light ends (an absorber).
+fn reflect_at(
+    scene: &Scene,
+    cv: &ColumnView,
+    face: BoxFace,
+    d: DVec3,
+    n_in: f64,
+    n_out: f64,
+) -> Option<(f64, PlaneMueller)> {
+    let cos_i = d.dot(face.normal()).abs();
+    match scene.faces[(cv.face_base + face as u32) as usize].finish {
+        Finish::Fresnel => {
+            let f = fresnel(cos_i, n_in, n_out);
+            let (rp, rs) = reflection_amplitudes(cos_i, n_in, n_out, &f);
+            let m = PlaneMueller::from_amplitudes(rp, rs);
+            Some((m.m11, m))
+        }
+        Finish::Mirror { reflectance } => Some((reflectance, PlaneMueller::MIRROR)),
+        _ => None,
+    }
+}
+
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn score(
+    l: &Layout,
+    m: usize,
+    g: &MapGeom,
+    cv: &ColumnView,
+    scene: &Scene,
+    polarized: bool,
+    t: &mut RayTally,
+    e: &Collision,
+    phase: &impl super::Phase,
+) {
+    let Some(def) = g.face_grid() else { return };
+    if e.region != cv.region {
+        return;
+    }
+    let k = cv.medium;
+    let (sigma_t, sigma_s) = (e.at.sigma_t[k], e.at.sigma_s[k]);
+    if !(sigma_t > 0.0) {
+        return;
+    }
+    let lambda = e.at.lambda;
+    let (n_in, n_out) = (
+        index(scene, cv.region, lambda),
+        index(scene, cv.outside, lambda),
+    );
+    // The inner direction u that refracts into v (Snell, tangential parts).
+    let nrm = def.normal;
+    let cos_v = def.view.dot(nrm);
+    let ut = (n_out / n_in) * (def.view - cos_v * nrm);
+    let s2 = ut.length_squared();
+    if cos_v <= 0.0 || s2 >= 1.0 {
+        return;
+    }
+    let cos_u = (1.0 - s2).sqrt();
+    let u = ut + cos_u * nrm;
+    let exit = fresnel(cos_u, n_in, n_out);
+    let m_exit = PlaneMueller::from_amplitudes(exit.tp.into(), exit.ts.into());
+    let t_exit = 1.0 - exit.r_unpolarized();
+    let k0 = e.w * (sigma_s / sigma_t) * t_exit * (n_out / n_in).powi(2) / (cos_u * g.cell_area);
+    let profile = scene.media[k].profile.as_ref();
+    let [nu, nv] = g.cells;
+    for mask in 0..8u32 {
+        // w₀: u with the components of `mask` reversed (each distinct once).
+        if (0..3).any(|a| mask & (1 << a) != 0 && u[a].abs() < 1e-12) {
+            continue;
+        }
+        let flip = |d: DVec3| {
+            DVec3::new(
+                if mask & 1 != 0 { -d.x } else { d.x },
+                if mask & 2 != 0 { -d.y } else { d.y },
+                if mask & 4 != 0 { -d.z } else { d.z },
+            )
+        };
+        let w0 = flip(u);
+        let (mut p, mut d) = (e.pos, w0);
+        let (mut column, mut refl) = (0.0, 1.0);
+        for bounce in 0..=MAX_REFLECTIONS {
+            let (s, face) = cv.bx.exit(p, d);
+            column += profile.map_or(s, |pr| pr.column(p, d, s));
+            p += s * d;
+            let weight = refl * (-sigma_t * column).exp();
+            if weight < NEGLIGIBLE || bounce == MAX_REFLECTIONS {
+                break;
+            }
+            if face == cv.face && d.dot(u) > 1.0 - 1e-12 {
+                // Leaves toward the observer from the cell holding p.
+                let rel = p - def.origin;
+                let a = rel.dot(def.u) / def.u.length_squared();
+                let b = rel.dot(def.v) / def.v.length_squared();
+                let (i, j) = ((a * nu as f64).floor(), (b * nv as f64).floor());
+                if i >= 0.0 && j >= 0.0 && (i as usize) < nu && (j as usize) < nv {
+                    let row =
+                        polarized.then(|| chain_row(scene, cv, p, u, bounce, m_exit, n_in, n_out));
+                    let c = k0 * weight * phase(w0, row.as_ref());
+                    let cell = j as usize * nu + i as usize;
+                    t.add(
+                        l.map(m, Estimator::Column, Unit::W, cell),
+                        l.map_cells[m],
+                        c,
+                    );
+                }
+            }
+            let Some((r, _)) = reflect_at(scene, cv, face, d, n_in, n_out) else {
+                break;
+            };
+            refl *= r;
+            d -= 2.0 * d.dot(face.normal()) * face.normal();
+        }
+    }
+}
+
+/// The observer's row of the chain that leaves the map face at `exit`
+/// along u after `reflections` reflections, referred to a frame ⊥ w₀ at its
+/// start: walked back from the observer (D = (1, 0, 0, 0)), each Mueller
+/// matrix normalized by its M11 (the scalar weight holds those).
+#[allow(clippy::too_many_arguments)]
+fn chain_row(
+    scene: &Scene,
+    cv: &ColumnView,
+    exit: DVec3,
+    u: DVec3,
+    reflections: usize,
+    m_exit: PlaneMueller,
+    n_in: f64,
+    n_out: f64,
+) -> ObserverRow {
+    let nrm = cv.face.normal();
+    let mut row = ObserverRow::unpolarized(u);
+    // The exit: light inside along u leaves along v (its frame's e⊥ from the face).
+    let plane = |d: DVec3, n: DVec3, row: &ObserverRow| {
+        let c = d.cross(n);
+        if c.length_squared() > 1e-20 {
+            c.normalize()
+        } else {
+            row.perp(d)
+        }
+    };
+    let perp = plane(u, nrm, &row);
+    let v_out = u; // the frame after exit is irrelevant: D starts unpolarized
+    row.back_through(&m_exit.normalized(), perp, v_out, u);
+    // Walk back along −u through the reflections, latest first.
+    let (mut p, mut d) = (exit, -u);
+    for _ in 0..reflections {
+        let (s, face) = cv.bx.exit(p, d);
+        p += s * d;
+        // The light arrived along −d_new and left along −d (reversed walk).
+        let d_new = d - 2.0 * d.dot(face.normal()) * face.normal();
+        let (light_out, light_in) = (-d, -d_new);
+        let m = reflect_at(scene, cv, face, light_in, n_in, n_out)
+            .map_or(PlaneMueller::MIRROR, |(_, m)| m);
+        let perp = plane(light_in, face.normal(), &row);
+        row.back_through(&m.normalized(), perp, light_out, light_in);
+        d = d_new;
+    }
+    row
+}
