@@ -340,6 +340,13 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
         m.radius_schedule.area_kernel.first_batch_mm,
         m.radius_schedule.area_kernel.last_batch_mm
     );
+    if let Some(bar) = m.error_bars.get(&u.estimator) {
+        let _ = write!(
+            h,
+            "<p class=\"small\">Error bars of the {e} map: {}.</p>",
+            esc(bar)
+        );
+    }
     h.push_str("<table><tr><th>figure</th><th>as read ± SE (jackknife over batches)</th><th>bias-corrected ± error (bootstrap over batches)</th></tr>");
     let corrected = u.bias_corrected.named();
     for ((name, v), label) in u.named().into_iter().zip([

@@ -65,7 +65,33 @@ pub struct MapSummary {
     pub estimators: Vec<Estimator>,
     /// Map average per estimator that ran, cd/m².
     pub map_mean_cd_m2: BTreeMap<Estimator, f64>,
+    /// What each estimator's error bar holds and what it leaves out.
+    pub error_bars: BTreeMap<Estimator, String>,
     pub uniformity: Uniformity,
+}
+
+/// What the standard error of estimator `e` covers on map or camera `g`:
+/// the spread of the batch means always; the bias each method has, or not.
+pub fn error_bar(g: &MapGeom, e: Estimator) -> String {
+    let batches = "standard error of the mean of independent batches";
+    match e {
+        Estimator::Point | Estimator::Beam => format!(
+            "{batches}; the kernel's smoothing bias (∝ R², largest where the luminance curves, \
+             e.g. beside a bright edge) is not in it: it fades as the radius shrinks \
+             (progressive, alpha {}; radius_schedule), and the column estimator, where it \
+             runs, has none",
+            g.progressive_alpha
+        ),
+        Estimator::Forward => format!(
+            "{batches}; the average over the {}° cone about the view is not in it (a bias \
+             where the luminance turns with angle)",
+            g.estimators.forward.map_or(0.0, |c| c.half_angle_deg)
+        ),
+        Estimator::Column => format!(
+            "{batches}; kernel-free: unbiased for the cell average (specular chains followed \
+             until their weight is below 1e-7 of its start)"
+        ),
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,6 +104,8 @@ pub struct CameraSummary {
     pub radius_mm: f64,
     pub radius_schedule: RadiusSchedule,
     pub estimators: Vec<Estimator>,
+    /// What each estimator's error bar holds and what it leaves out.
+    pub error_bars: BTreeMap<Estimator, String>,
     pub mean_luminance_cd_m2: f64,
     #[serde(deserialize_with = "crate::tally::stats::nan_if_null")]
     pub mean_relative_std_err: f64,
@@ -119,6 +147,11 @@ pub fn map_summaries(r: &RunResult) -> Vec<MapSummary> {
                 queries_per_cell_per_batch: g.queries,
                 estimators: g.estimators.running().collect(),
                 map_mean_cd_m2: g.estimators.running().map(|e| (e, mean_of(e))).collect(),
+                error_bars: g
+                    .estimators
+                    .running()
+                    .map(|e| (e, error_bar(g, e)))
+                    .collect(),
                 uniformity: uniformity(g, r, m),
             }
         })
@@ -142,6 +175,7 @@ pub fn camera_summaries(r: &RunResult) -> Vec<CameraSummary> {
                 radius_mm: g.radius_mm,
                 radius_schedule: RadiusSchedule::of(g, r),
                 estimators: g.estimators.running().collect(),
+                error_bars: g.estimators.running().map(|e| (e, error_bar(g, e))).collect(),
                 mean_luminance_cd_m2: img.mean_luminance(),
                 mean_relative_std_err: img.mean_relative_std_err(),
                 tone_map: "linear exposure: 99.5th-percentile luminance to 1, clipped, sRGB transfer function".into(),

@@ -42,6 +42,7 @@ pub struct Uniformity {
 ///   cells compete for the minimum; less when one cell is clearly lowest),
 ///   and the resample's noise is √2 σ, so bias ≈ (mean θ* − θ̂)/(√2 − 1);
 /// - CV² is biased by the cells' variance, which adds: bias ≈ mean θ* − θ̂.
+///
 /// θ_c = θ̂ − bias. The correction is exact for a flat map and over-corrects
 /// where few cells compete, by less than its own size, so the error bar adds
 /// the correction to the bootstrap's SD in quadrature: SE_c = √(SD*² + bias²).

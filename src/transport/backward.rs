@@ -8,7 +8,8 @@
 //! transmittance and σ_s are evaluated at each photon's own λ, exactly:
 //! - crossing from region a (observer side) into b: L_a = T (n_a/n_b)² L_b,
 //!   so β ×= T (n_a/n_b)²; reflection β ×= R; the branch is chosen with the
-//!   reference-wavelength probabilities and the weights divided by them;
+//!   reference wavelength's probability (mixed with the nodes' where the
+//!   index disperses: `branch_probability`) and the weights divided by it;
 //! - in a medium segment of length s, a query is forced inside it (the
 //!   "forced collision" of transport codes): t from σ0 e^(−σ0 t)/(1 − e^(−σ0 s))
 //!   at the reference wavelength, query weight β σ_s(λ) e^(−σ_t(λ) t)/q(t),
@@ -19,6 +20,7 @@
 //! - mirrors reflect (β ×= ρ); a Lambertian surface continues the ray into
 //!   its cosine lobe (β ×= ρ) `surface_depth` times (default 0), then leaves
 //!   a surface query (eq. 2, β ρ/(π · πR²)) and ends the ray; absorbers end it.
+//!
 //! Each query also carries 1/(queries per cell), so a cell's deposits average
 //! its queries.
 //!
@@ -121,8 +123,23 @@ fn n_at(scene: &Scene, region: u32, l: f64) -> f64 {
     scene.region_at(region, l).n
 }
 
+/// The probability of the reflected branch: R at 555 nm, mixed half and half
+/// with the nodes' mean R where the index disperses, so that a branch with
+/// weight at some wavelength has a positive probability (TIR within a hair
+/// of the critical angle at 555 nm only, or an interface index-matched at
+/// 555 nm only); exactly R(555) where the nodes agree (no dispersion). The
+/// weights divide by it, so any such choice is unbiased.
+fn branch_probability(r_ref: f64, r_nodes: [f64; BETA_NODES]) -> f64 {
+    let mean = r_nodes.iter().sum::<f64>() / BETA_NODES as f64;
+    if r_nodes.iter().all(|&r| r == r_ref) {
+        r_ref
+    } else {
+        0.5 * (r_ref + mean)
+    }
+}
+
 /// Fresnel event for a backward ray from region `a` into `b`: picks reflect
-/// or refract at the reference wavelength and updates β at every node.
+/// or refract (`branch_probability`) and updates β at every node.
 /// Returns the new direction and whether it refracted.
 fn interface(
     path: &mut Path,
@@ -135,23 +152,38 @@ fn interface(
     let cos_i = (-path.d.dot(n_facing)).clamp(0.0, 1.0);
     let (na0, nb0) = (n_at(scene, a, LAMBDA_REF), n_at(scene, b, LAMBDA_REF));
     let f0 = fresnel(cos_i, na0, nb0);
-    let p_r = f0.r_unpolarized();
-    let reflected = rng.uniform() < p_r;
-    for k in 0..BETA_NODES {
+    let mut nodes = [(0.0, 1.0, 1.0); BETA_NODES];
+    for (k, node) in nodes.iter_mut().enumerate() {
         let l = beta_lambda(k);
         let (na, nb) = (n_at(scene, a, l), n_at(scene, b, l));
-        let f = fresnel(cos_i, na, nb);
-        let r = f.r_unpolarized();
-        path.beta[k] *= if reflected {
+        *node = (fresnel(cos_i, na, nb).r_unpolarized(), na, nb);
+    }
+    let p_r = branch_probability(f0.r_unpolarized(), nodes.map(|n| n.0));
+    let reflected = rng.uniform() < p_r;
+    for (b, &(r, na, nb)) in path.beta.iter_mut().zip(&nodes) {
+        *b *= if reflected {
             r / p_r
         } else {
             (1.0 - r) * (na / nb).powi(2) / (1.0 - p_r)
         };
     }
+    // The refracted direction is that of 555 nm; where 555 nm is totally
+    // reflected but another node transmits, that of the node transmitting most.
+    let ft = if f0.tir {
+        let (_, na, nb) = nodes
+            .iter()
+            .copied()
+            .fold((f64::INFINITY, na0, nb0), |best, n| {
+                if n.0 < best.0 { n } else { best }
+            });
+        (fresnel(cos_i, na, nb), na / nb)
+    } else {
+        (f0, na0 / nb0)
+    };
     let d_new = if reflected {
         reflect(path.d, n_facing)
     } else {
-        refract(path.d, n_facing, na0 / nb0, cos_i, f0.cos_t)
+        refract(path.d, n_facing, ft.1, cos_i, ft.0.cos_t)
     };
     if path.row.is_some() {
         // The light's own interaction: reflection inside a off the a|b
@@ -161,7 +193,7 @@ fn interface(
             let (rp, rs) = reflection_amplitudes(cos_i, na0, nb0, &f0);
             PlaneMueller::from_amplitudes(rp, rs)
         } else {
-            PlaneMueller::from_amplitudes(f0.tp.into(), f0.ts.into())
+            PlaneMueller::from_amplitudes(ft.0.tp.into(), ft.0.ts.into())
         };
         path.row_through(m, n_facing, d_new);
     }
@@ -472,5 +504,29 @@ fn surface_query(out: &mut Queries, path: &Path, cell: u32, face: u32, k: f64) -
         region: path.region,
         beta,
         col: out.push_columns(path, None),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Where 555 nm reflects totally or not at all but another wavelength
+    /// does otherwise, both branches keep a positive probability; without
+    /// dispersion the probability is R(555) itself.
+    #[test]
+    fn a_branch_with_weight_at_some_wavelength_can_be_chosen() {
+        assert_eq!(branch_probability(0.04, [0.04; BETA_NODES]), 0.04);
+        // Index-matched at 555 nm only: R = 0 there, > 0 at the ends.
+        let mut matched = [0.0; BETA_NODES];
+        matched[0] = 1e-5;
+        matched[8] = 2e-5;
+        let p = branch_probability(0.0, matched);
+        assert!(p > 0.0 && p < 1.0, "{p}");
+        // Totally reflected at 555 nm only (just past its critical angle).
+        let mut tir = [1.0; BETA_NODES];
+        tir[0] = 0.9;
+        let p = branch_probability(1.0, tir);
+        assert!(p > 0.0 && p < 1.0, "{p}");
     }
 }

@@ -244,6 +244,13 @@ impl<'a> Forward<'a> {
             }
             let hit = scene.intersect(ray.region, ray.pos, ray.dir, ray.skip);
             c.segments += 1;
+            if hit.is_none() && ray.region != AMBIENT {
+                // No surface ahead inside a body: a leak (through a gap in a
+                // mesh, or rounding). It counts as leaked at once, not as
+                // light scattering on in the body's medium outside the body.
+                self.escape(&ray, &mut t, c, sc);
+                return;
+            }
             // Free flight in a medium (docs/method.md §3).
             if let Some((mk, m)) = ray.here.medium {
                 let medium = &scene.media[mk];

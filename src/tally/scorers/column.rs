@@ -96,7 +96,9 @@ pub(super) fn score(
     phase: &impl super::Phase,
 ) {
     let Some(def) = g.face_grid() else { return };
-    if e.region != cv.region {
+    let map_face = scene.faces[(cv.face_base + cv.face as u32) as usize].finish;
+    if e.region != cv.region || !matches!(map_face, Finish::Fresnel) {
+        // Light leaves toward the observer only through a bare (Fresnel) face.
         return;
     }
     let k = cv.medium;
