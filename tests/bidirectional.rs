@@ -7,22 +7,7 @@ mod common;
 
 use common::*;
 use lightguide::tally::Estimator;
-use lightguide::tally::Unit;
-
-/// Mean radiance (W unit) of some cells of map m and its SE (independent cells).
-fn cells_mean(run: &Run, m: usize, est: Estimator, cells: &[usize]) -> (f64, f64) {
-    let k = cells.len() as f64;
-    let (mut v, mut e) = (0.0, 0.0);
-    for &c in cells {
-        let x = run
-            .result
-            .stats
-            .get(run.result.layout.map(m, est, Unit::W, c));
-        v += x.mean / k;
-        e += x.std_err.powi(2) / (k * k);
-    }
-    (v, e.sqrt())
-}
+use lightguide::tally::{Estimate, Unit};
 
 fn edge_lit(sigma_s: f64, rays: u64) -> String {
     format!(
@@ -86,7 +71,10 @@ fn single_scattering_from_a_thin_isotropic_slab_matches_the_closed_form() {
             Estimator::Beam
         };
         // The four central cells (10 mm, well inside the 30 mm beam), averaged.
-        let (m, se) = cells_mean(&run, 0, est, &[44, 45, 54, 55]);
+        let Estimate {
+            mean: m,
+            std_err: se,
+        } = cells_mean(&run, 0, est, &[44, 45, 54, 55]);
         eprintln!(
             "{estimator}: {m:.6e} ± {se:.2e} vs single scattering {exact:.6e} ({:+.2} %)",
             100.0 * (m / exact - 1.0)
@@ -198,13 +186,19 @@ fn a_distant_camera_sees_the_luminance_the_face_map_measures() {
     }"#;
     let run = run_json(json, 0);
     // Map cells (9, 5), (10, 5), (9, 6), (10, 6); camera pixels (4..5, 4..5).
-    let (map, map_se) = cells_mean(
+    let Estimate {
+        mean: map,
+        std_err: map_se,
+    } = cells_mean(
         &run,
         0,
         Estimator::Point,
         &[5 * 20 + 9, 5 * 20 + 10, 6 * 20 + 9, 6 * 20 + 10],
     );
-    let (cam, cam_se) = cells_mean(
+    let Estimate {
+        mean: cam,
+        std_err: cam_se,
+    } = cells_mean(
         &run,
         1,
         Estimator::Point,
@@ -238,7 +232,10 @@ fn a_lambertian_plate_under_a_collimated_beam_has_luminance_rho_e_over_pi() {
         let run = run_json(&json, 0);
         let e_irr = 1.0 / (std::f64::consts::PI * radius * radius);
         let exact = rho * e_irr / std::f64::consts::PI;
-        let (m, se) = cells_mean(&run, 0, Estimator::Point, &[44, 45, 54, 55]);
+        let Estimate {
+            mean: m,
+            std_err: se,
+        } = cells_mean(&run, 0, Estimator::Point, &[44, 45, 54, 55]);
         eprintln!("view {view}: {m:.5e} ± {se:.1e} vs ρE/π = {exact:.5e}");
         assert!(
             (m - exact).abs() <= 4.0 * se + 1e-3 * exact,

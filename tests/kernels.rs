@@ -10,8 +10,8 @@ use common::*;
 use glam::DVec3;
 use lightguide::device::Device;
 use lightguide::scene::Scene;
+use lightguide::tally::Estimator;
 use lightguide::tally::map::Radii;
-use lightguide::tally::{Estimate, Estimator, Unit};
 use lightguide::transport::kernel::query_volumes;
 
 /// The edge-lit slab 60 × 60 × 10 mm, with (`plate`) a child plate 30 × 60 ×
@@ -99,24 +99,6 @@ fn a_query_divides_by_the_measure_of_the_set_it_scores() {
     }
 }
 
-/// Mean of some cells of map 0 for one estimator, and its SE.
-fn cells(run: &Run, est: Estimator, cells: &[usize]) -> Estimate {
-    let k = cells.len() as f64;
-    let (mut m, mut v) = (0.0, 0.0);
-    for &c in cells {
-        let x = run
-            .result
-            .stats
-            .get(run.result.layout.map(0, est, Unit::W, c));
-        m += x.mean / k;
-        v += x.std_err.powi(2) / (k * k);
-    }
-    Estimate {
-        mean: m,
-        std_err: v.sqrt(),
-    }
-}
-
 #[test]
 fn a_thin_child_plate_of_the_slabs_own_medium_changes_the_map_by_nothing() {
     // The case (R = 2 mm, fixed): query spheres of the slab cut by
@@ -134,7 +116,10 @@ fn a_thin_child_plate_of_the_slabs_own_medium_changes_the_map_by_nothing() {
         .collect();
     for (name, set) in [("over the plate", &over), ("beside it", &beside)] {
         for est in [Estimator::Point, Estimator::Beam] {
-            let (a, b) = (cells(&with, est, set), cells(&without, est, set));
+            let (a, b) = (
+                cells_mean(&with, 0, est, set),
+                cells_mean(&without, 0, est, set),
+            );
             let tol = 4.0 * (a.std_err.powi(2) + b.std_err.powi(2)).sqrt();
             eprintln!(
                 "{name}, {}: with the plate {:.4e} ± {:.1e}, without {:.4e} ± {:.1e} ({:+.2} %)",

@@ -123,6 +123,30 @@ pub const TIMING_KEYS: [&str; 5] = [
     "threads",
 ];
 
+/// Mean radiance (W unit) of some cells of map m of one estimator, and its
+/// SE (the cells taken as independent).
+pub fn cells_mean(
+    run: &Run,
+    m: usize,
+    est: lightguide::tally::Estimator,
+    cells: &[usize],
+) -> Estimate {
+    let k = cells.len() as f64;
+    let (mut v, mut e) = (0.0, 0.0);
+    for &c in cells {
+        let x = run
+            .result
+            .stats
+            .get(run.result.layout.map(m, est, Unit::W, c));
+        v += x.mean / k;
+        e += x.std_err.powi(2) / (k * k);
+    }
+    Estimate {
+        mean: v,
+        std_err: e.sqrt(),
+    }
+}
+
 /// Point–point, point–beam and forward-only estimates of map 0 agree cell by
 /// cell within 4 joint SE; returns (point, beam, forward) per cell.
 pub fn assert_estimators_agree(run: &Run, cells: usize, what: &str) -> Vec<[Estimate; 3]> {
