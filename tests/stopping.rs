@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use lightguide::device::Device;
-use lightguide::run::{RunOptions, Target, TargetOutput, simulate};
+use lightguide::run::{MapError, RunOptions, Target, TargetOutput, simulate};
 use lightguide::scene::Scene;
 use lightguide::tally::Unit;
 
@@ -72,4 +72,75 @@ fn time_limit_and_ray_budget_stop_the_run() {
     .unwrap();
     assert_eq!(r.stop_reason, "rays");
     assert_eq!(r.rays, 200_000);
+}
+
+#[test]
+fn map_and_cells_targets_mean_what_they_say() {
+    // An edge-lit slab, σ_s 0.3 /mm: its map spans cells thousands of times
+    // dimmer than the lit edge, so the two measures of a map's error differ.
+    let json = r#"{ "name": "slab", "ambient": "vacuum",
+      "materials": { "n149": { "type": "constant", "n": 1.49 } },
+      "media": { "m": { "sigma_s": 0.3, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
+      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 555 }, "flux": { "w": 1 } } ],
+      "observers": [ { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [5, 3] } ],
+      "simulation": { "rays": 100000, "batches": 20, "seed": 2 } }"#;
+    let device = Device::from_json(json, "t.json", Path::new(".")).unwrap();
+    let scene = Scene::build(&device, "t.json").unwrap();
+    let run = |rule: MapError| {
+        simulate(
+            &device,
+            &scene,
+            &RunOptions {
+                target: Some(Target {
+                    output: TargetOutput::Map {
+                        name: "top".into(),
+                        rule,
+                    },
+                    rel_error: 0.05,
+                }),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let cells_of = |r: &lightguide::run::RunResult| -> Vec<lightguide::tally::Estimate> {
+        let e = r.maps[0].estimators.primary();
+        (0..15)
+            .map(|c| r.stats.get(r.layout.map(0, e, Unit::Lm, c)))
+            .collect()
+    };
+    let map = run(MapError::Map);
+    let x = cells_of(&map);
+    let rms = (x.iter().map(|e| e.std_err.powi(2)).sum::<f64>() / 15.0).sqrt()
+        / (x.iter().map(|e| e.mean).sum::<f64>() / 15.0);
+    assert!(
+        map.stop_reason.starts_with("target error"),
+        "{}",
+        map.stop_reason
+    );
+    assert!(rms <= 0.05, "map: RMS SE / mean {rms}");
+    let cells = run(MapError::Cells);
+    let worst = cells_of(&cells)
+        .iter()
+        .map(|e| e.std_err / e.mean)
+        .fold(0.0, f64::max);
+    assert!(
+        cells.stop_reason.starts_with("target error"),
+        "{}",
+        cells.stop_reason
+    );
+    assert!(worst <= 0.05, "cells: worst {worst}");
+    // Here the dim far cells set the pace of the per-cell target.
+    assert!(
+        cells.batches > map.batches,
+        "{} vs {}",
+        cells.batches,
+        map.batches
+    );
+    eprintln!(
+        "map: {} batches, cells: {} batches",
+        map.batches, cells.batches
+    );
 }

@@ -28,8 +28,9 @@ pub struct SimulateArgs {
     /// Stop once the target output's relative standard error reaches this (e.g. 1% or 0.01).
     #[arg(long, value_parser = parse_fraction)]
     pub target_error: Option<f64>,
-    /// The output --target-error watches: `efficiency` (default) or `map:NAME`
-    /// (mean relative SE over a luminance map's or camera's cells).
+    /// The output --target-error watches: `efficiency` (default), `map:NAME`
+    /// (a luminance map's or camera's RMS SE over its mean luminance) or
+    /// `cells:NAME` (the worst of its lit cells' own relative SEs).
     #[arg(long)]
     pub target: Option<String>,
     /// Run only batches A..B of the device's fixed run (e.g. 0..50), keeping
@@ -135,7 +136,7 @@ fn request(a: &SimulateArgs) -> Result<Request, Error> {
     })
 }
 
-/// `--target-error E [--target efficiency|map:NAME]`.
+/// `--target-error E [--target efficiency|map:NAME|cells:NAME]`.
 fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
     Ok(match (a.target_error, a.target.as_deref()) {
         (None, None) => None,
@@ -144,14 +145,22 @@ fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
             rel_error: e,
             output: match t {
                 None | Some("efficiency") => crate::run::TargetOutput::Efficiency,
-                Some(x) => match x.strip_prefix("map:") {
-                    Some(name) => crate::run::TargetOutput::Map(name.to_string()),
-                    None => {
+                Some(x) => {
+                    use crate::run::MapError;
+                    let (name, rule) = if let Some(n) = x.strip_prefix("map:") {
+                        (n, MapError::Map)
+                    } else if let Some(n) = x.strip_prefix("cells:") {
+                        (n, MapError::Cells)
+                    } else {
                         return Err(Error::Output(format!(
-                            "--target {x:?}: use efficiency or map:NAME"
+                            "--target {x:?}: use efficiency, map:NAME or cells:NAME"
                         )));
+                    };
+                    crate::run::TargetOutput::Map {
+                        name: name.to_string(),
+                        rule,
                     }
-                },
+                }
             },
         }),
     })

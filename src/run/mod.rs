@@ -56,8 +56,24 @@ pub struct Target {
 #[derive(Clone, Debug, PartialEq)]
 pub enum TargetOutput {
     Efficiency,
-    /// A luminance map or camera by name: the mean relative SE over its cells.
-    Map(String),
+    /// A luminance map or camera by name, its error measured by `rule`.
+    Map {
+        name: String,
+        rule: MapError,
+    },
+}
+
+/// How a map's relative error is measured for a target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MapError {
+    /// `map:NAME`: the map's RMS standard error over its mean luminance,
+    /// √(mean SE²)/mean L — the error of the map as a whole, as a map is
+    /// compared with a reference (bright cells converge first, dim ones
+    /// later).
+    Map,
+    /// `cells:NAME`: every lit cell's own relative SE, the worst of them —
+    /// the dimmest cells too must reach the target.
+    Cells,
 }
 
 pub struct RunResult {

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use super::{RunOptions, Target, TargetOutput};
+use super::{MapError, RunOptions, Target, TargetOutput};
 use crate::tally::map::MapGeom;
 use crate::tally::{BatchStats, Layout, Unit};
 
@@ -33,10 +33,10 @@ impl<'a> StopRules<'a> {
             Some(t) => Some((
                 t,
                 match &t.output {
-                    TargetOutput::Map(name) => {
+                    TargetOutput::Map { name, .. } => {
                         Some(maps.iter().position(|g| &g.name == name).ok_or_else(|| {
                             crate::Error::Output(format!(
-                                "--target map:{name}: no luminance map or camera named {name:?}"
+                                "--target: no luminance map or camera named {name:?}"
                             ))
                         })?)
                     }
@@ -59,22 +59,28 @@ impl<'a> StopRules<'a> {
 
     /// The relative standard error the target is on (NaN: it has none, the
     /// output being zero).
-    fn achieved(&self, stats: &BatchStats, map: Option<usize>) -> f64 {
+    fn achieved(&self, stats: &BatchStats, map: Option<usize>, rule: MapError) -> f64 {
         let layout = self.layout;
         match map {
             Some(m) => {
                 let g = &self.maps[m];
                 let e = g.estimators.primary();
                 let cells = g.cells[0] * g.cells[1];
-                let rel: Vec<f64> = (0..cells)
+                let lit: Vec<_> = (0..cells)
                     .map(|c| stats.get(layout.map(m, e, Unit::Lm, c)))
                     .filter(|x| x.mean > 0.0)
-                    .map(|x| x.std_err / x.mean)
                     .collect();
-                if rel.is_empty() {
-                    f64::NAN // every cell dark: no relative error exists
-                } else {
-                    rel.iter().sum::<f64>() / rel.len() as f64
+                if lit.is_empty() {
+                    return f64::NAN; // every cell dark: no relative error exists
+                }
+                match rule {
+                    MapError::Map => {
+                        let n = cells as f64;
+                        let se2 = lit.iter().map(|x| x.std_err * x.std_err).sum::<f64>() / n;
+                        let mean = lit.iter().map(|x| x.mean).sum::<f64>() / n;
+                        se2.sqrt() / mean
+                    }
+                    MapError::Cells => lit.iter().map(|x| x.std_err / x.mean).fold(0.0, f64::max),
                 }
             }
             None => {
@@ -92,12 +98,16 @@ impl<'a> StopRules<'a> {
     pub fn check(&self, stats: &BatchStats, batches: u32, start: &Instant) -> Option<String> {
         if let Some((t, map)) = self.target {
             if batches >= MIN_BATCHES_FOR_TARGET {
-                let a = self.achieved(stats, map);
+                let rule = match &t.output {
+                    TargetOutput::Map { rule, .. } => *rule,
+                    TargetOutput::Efficiency => MapError::Map,
+                };
+                let a = self.achieved(stats, map, rule);
                 if a.is_nan() {
                     return Some(format!(
                         "target error undefined: {} is zero after {batches} batches, so it has no relative error",
                         match &t.output {
-                            TargetOutput::Map(name) => format!("every cell of map {name:?}"),
+                            TargetOutput::Map { name, .. } => format!("every cell of map {name:?}"),
                             TargetOutput::Efficiency => "the efficiency".to_string(),
                         }
                     ));
