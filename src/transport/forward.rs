@@ -244,15 +244,13 @@ impl<'a> Forward<'a> {
             }
             let hit = scene.intersect(ray.region, ray.pos, ray.dir, ray.skip);
             c.segments += 1;
-            if hit.is_none() && ray.region != AMBIENT {
-                // No surface ahead inside a body: a leak (through a gap in a
-                // mesh, or rounding). It counts as leaked at once, not as
-                // light scattering on in the body's medium outside the body.
-                self.escape(&ray, &mut t, c, sc);
-                return;
-            }
+            // No surface ahead inside a body is a leak (a gap in a mesh, or
+            // rounding): no free flight then, so it is counted as leaked by
+            // `escape` below at once, not scattered on in the body's medium
+            // outside the body.
+            let leak = hit.is_none() && ray.region != AMBIENT;
             // Free flight in a medium (docs/method.md §3).
-            if let Some((mk, m)) = ray.here.medium {
+            if let (false, Some((mk, m))) = (leak, ray.here.medium) {
                 let medium = &scene.media[mk];
                 let t_hit = hit.map_or(f64::INFINITY, |h| h.t);
                 let (t_free, mult) =

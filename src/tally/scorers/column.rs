@@ -82,7 +82,10 @@ fn reflect_at(
     }
 }
 
-#[inline]
+// Not inlined: a chain walk is long beside a call, and inlined into the
+// forward loop it slowed the passes that never score it (−6 % on a
+// forward-cone-only map, measured).
+#[inline(never)]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn score(
     l: &Layout,
