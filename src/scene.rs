@@ -555,14 +555,13 @@ impl Scene {
             ));
         }
         let lambda = crate::spectral::LAMBDA_REF;
-        let n_in = region.index.as_ref().map_or(1.0, |m| m.n(lambda));
-        let n_out = self.regions[body.parent as usize]
-            .index
-            .as_ref()
-            .map_or(1.0, |m| m.n(lambda));
-        let cos_v = view.dot(normal);
-        let ut = (n_out / n_in) * (view - cos_v * normal);
-        let u = ut + (1.0 - ut.length_squared()).max(0.0).sqrt() * normal;
+        let (n_in, n_out) = (
+            self.index_at(body.region, lambda),
+            self.index_at(body.parent, lambda),
+        );
+        let Some(u) = crate::optics::fresnel::inner_view(view, normal, n_in, n_out) else {
+            return Some("sees no light leaving toward this view".to_string());
+        };
         let cos_c = (1.0 - (n_out / n_in).powi(2).min(1.0)).sqrt();
         for s in &self.sources {
             for &c in &s.source.centers {
@@ -671,11 +670,19 @@ impl Scene {
             .any(|b| matches!(b.shape, BodyShape::Mesh(_)))
     }
 
+    /// The refractive index of a region at λ (1 where it has none).
     #[inline]
+    pub fn index_at(&self, region: u32, lambda_nm: f64) -> f64 {
+        self.regions[region as usize]
+            .index
+            .as_ref()
+            .map_or(1.0, |m| m.n(lambda_nm))
+    }
+
     pub fn region_at(&self, region: u32, lambda_nm: f64) -> RegionAt {
         let r = &self.regions[region as usize];
         RegionAt {
-            n: r.index.as_ref().map_or(1.0, |m| m.n(lambda_nm)),
+            n: self.index_at(region, lambda_nm),
             medium: r.medium.map(|k| (k, self.media[k].at(lambda_nm))),
         }
     }

@@ -82,6 +82,18 @@ pub fn refract(d: DVec3, n_facing: DVec3, eta: f64, cos_i: f64, cos_t: f64) -> D
     (eta * d + (eta * cos_i - cos_t) * n_facing).normalize()
 }
 
+/// The direction u inside a face (outward normal `normal`, index n_in
+/// inside, n_out outside) that refracts into `view` outside (Snell: the
+/// tangential part scales by n_out/n_in); None where no inner direction does
+/// (view behind the face, or beyond the critical angle seen from a denser
+/// outside).
+pub fn inner_view(view: DVec3, normal: DVec3, n_in: f64, n_out: f64) -> Option<DVec3> {
+    let cos_v = view.dot(normal);
+    let ut = (n_out / n_in) * (view - cos_v * normal);
+    let s2 = ut.length_squared();
+    (cos_v > 0.0 && s2 < 1.0).then(|| ut + (1.0 - s2).sqrt() * normal)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

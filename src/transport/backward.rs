@@ -120,7 +120,7 @@ impl Path {
 }
 
 fn n_at(scene: &Scene, region: u32, l: f64) -> f64 {
-    scene.region_at(region, l).n
+    scene.index_at(region, l)
 }
 
 /// The probability of the reflected branch: R at 555 nm, mixed half and half

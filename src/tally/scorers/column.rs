@@ -27,7 +27,7 @@ use glam::DVec3;
 
 use super::Collision;
 use crate::geometry::aabox::{AaBox, BoxFace};
-use crate::optics::fresnel::reflection_amplitudes;
+use crate::optics::fresnel::{inner_view, reflection_amplitudes};
 use crate::optics::{Finish, fresnel};
 use crate::polarization::{ObserverRow, PlaneMueller};
 use crate::scene::Scene;
@@ -50,13 +50,6 @@ pub struct ColumnView {
     pub region: u32,
     pub outside: u32,
     pub medium: usize,
-}
-
-fn index(scene: &Scene, region: u32, lambda: f64) -> f64 {
-    scene.regions[region as usize]
-        .index
-        .as_ref()
-        .map_or(1.0, |m| m.n(lambda))
 }
 
 /// One reflection of a chain inside the box: which face, and the reflectance
@@ -111,19 +104,14 @@ pub(super) fn score(
     }
     let lambda = e.at.lambda;
     let (n_in, n_out) = (
-        index(scene, cv.region, lambda),
-        index(scene, cv.outside, lambda),
+        scene.index_at(cv.region, lambda),
+        scene.index_at(cv.outside, lambda),
     );
-    // The inner direction u that refracts into v (Snell, tangential parts).
-    let nrm = def.normal;
-    let cos_v = def.view.dot(nrm);
-    let ut = (n_out / n_in) * (def.view - cos_v * nrm);
-    let s2 = ut.length_squared();
-    if cos_v <= 0.0 || s2 >= 1.0 {
+    // The inner direction u that refracts into v (at this λ).
+    let Some(u) = inner_view(def.view, def.normal, n_in, n_out) else {
         return;
-    }
-    let cos_u = (1.0 - s2).sqrt();
-    let u = ut + cos_u * nrm;
+    };
+    let cos_u = u.dot(def.normal);
     let exit = fresnel(cos_u, n_in, n_out);
     let m_exit = PlaneMueller::from_amplitudes(exit.tp.into(), exit.ts.into());
     let t_exit = 1.0 - exit.r_unpolarized();
