@@ -131,11 +131,11 @@ impl Plan {
                 .bodies
                 .iter()
                 .any(|b| b.index.as_ref().is_some_and(|m| m.is_dispersive()));
-        let mesh_bvh = device
+        let mesh_bvh = scene
             .bodies
             .iter()
             .filter_map(|b| match &b.shape {
-                crate::device::Shape::Mesh { mesh, .. } => {
+                crate::scene::BodyShape::Mesh(mesh) => {
                     Some(format!("{} ({} triangles)", b.name, mesh.triangle_count()))
                 }
                 _ => None,
@@ -144,7 +144,7 @@ impl Plan {
         let mut notes = Vec::new();
         // Polarization (docs/method.md §5–6): what in the device needs it.
         let mut needs = Vec::new();
-        for m in &device.media {
+        for m in &scene.media {
             if m.phase.is_polarizing() {
                 needs.push(format!(
                     "{} phase matrix in medium {:?}",
@@ -182,12 +182,14 @@ impl Plan {
                 why: format!("auto: {}", needs.join(", ")),
             },
         };
-        for b in &device.bodies {
-            if let crate::device::Shape::Mesh { mesh, file } = &b.shape {
+        for (d, b) in device.bodies.iter().zip(&scene.bodies) {
+            if let (crate::device::Shape::Mesh(spec), crate::scene::BodyShape::Mesh(mesh)) =
+                (&d.shape, &b.shape)
+            {
                 if mesh.degenerate > 0 {
                     notes.push(format!(
                         "{}: {} zero-area triangles in {} ignored",
-                        b.name, mesh.degenerate, file
+                        b.name, mesh.degenerate, spec.file
                     ));
                 }
             }

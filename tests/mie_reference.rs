@@ -69,6 +69,13 @@ fn angular_tables_match() {
     }
 }
 
+/// The device's media as the scene builds them (Mie tables computed).
+fn media_of(json: &str) -> Vec<lightguide::media::Medium> {
+    let d = lightguide::device::Device::from_json(json, "t.json", std::path::Path::new("."))
+        .unwrap_or_else(|e| panic!("{e}"));
+    lightguide::scene::build_media(&d, "t.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
 fn particle_device(particle_n: f64, host_n: f64, radius_um: f64, fv: f64, lambda: f64) -> String {
     format!(
         r#"{{
@@ -95,9 +102,8 @@ fn particle_media_match_the_medium_table() {
             f(r, "volume_fraction"),
             f(r, "lambda_nm"),
         );
-        let d = lightguide::device::Device::from_json(&json, "t.json", std::path::Path::new("."))
-            .unwrap_or_else(|e| panic!("{e}"));
-        let pm = d.media[0].particles.as_ref().unwrap();
+        let d = media_of(&json);
+        let pm = d[0].particles.as_ref().unwrap();
         assert_eq!(pm.nodes.len(), 1);
         let node = &pm.nodes[0];
         let (mus, g) = (f(r, "mus_per_mm"), f(r, "g"));
@@ -110,8 +116,8 @@ fn particle_media_match_the_medium_table() {
         assert_eq!(node.sigma_a, 0.0);
         // The medium the tracer uses carries the same numbers.
         let l = f(r, "lambda_nm");
-        assert!(((d.media[0].sigma_s.at(l) - mus) / mus).abs() < 1e-4);
-        assert!(((d.media[0].phase.mean_cosine(l) - g) / g).abs() < 1e-4);
+        assert!(((d[0].sigma_s.at(l) - mus) / mus).abs() < 1e-4);
+        assert!(((d[0].phase.mean_cosine(l) - g) / g).abs() < 1e-4);
     }
 }
 
@@ -120,9 +126,8 @@ fn tabulated_mie_phase_function_is_interpolated_and_sampled_faithfully() {
     use lightguide::sampling::Rng;
     // 2 µm polystyrene beads in PMMA at 550 nm: x ≈ 34, a sharp forward peak.
     let json = particle_device(1.59, 1.49, 2.0, 1e-3, 550.0);
-    let d =
-        lightguide::device::Device::from_json(&json, "t.json", std::path::Path::new(".")).unwrap();
-    let phase = &d.media[0].phase;
+    let d = media_of(&json);
+    let phase = &d[0].phase;
     let x = 2.0 * std::f64::consts::PI * 1.49 * 2.0e-3 / 550e-6;
     let mie = Mie::new(C::new(1.59 / 1.49, 0.0), x);
     // Between grid nodes the table stays within 1e-3 of the exact p(θ) relative to its peak.
@@ -160,9 +165,8 @@ fn wavelength_nodes_are_fine_enough() {
       "sources": [ { "type": "beam", "name": "b", "position": [0, 0, 2], "direction": [0, 0, -1],
                      "spectrum": { "type": "white_led", "variant": "neutral" }, "flux": { "w": 1 } } ]
     }"#;
-    let d =
-        lightguide::device::Device::from_json(json, "t.json", std::path::Path::new(".")).unwrap();
-    let m = &d.media[0];
+    let d = media_of(json);
+    let m = &d[0];
     let pm = m.particles.as_ref().unwrap();
     let theta = lightguide::media::particles::theta_grid(60.0);
     for l in [405.0, 455.0, 555.0, 655.0, 755.0] {

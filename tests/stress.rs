@@ -199,9 +199,10 @@ fn inverted_and_degenerate_mesh_triangles_change_nothing() {
         dir.path(),
         Default::default(),
     );
-    if let lightguide::device::Shape::Mesh { mesh, .. } = &mesh_run.device.bodies[0].shape {
-        assert_eq!(mesh.degenerate, 2);
-    }
+    let lightguide::scene::BodyShape::Mesh(mesh) = &mesh_run.scene.bodies[0].shape else {
+        panic!("a mesh body")
+    };
+    assert_eq!(mesh.degenerate, 2);
     let r = &mesh_run.result;
     let boxed = run_json(
         &body(r#"{ "type": "box", "center": [0, 0, 0], "size": [100, 100, 1] }"#),

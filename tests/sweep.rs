@@ -104,7 +104,8 @@ fn sweep_grid_rows_follow_the_physics() {
 /// built once per process, and a changed file is read again.
 #[test]
 fn meshes_are_built_once_per_file_content() {
-    use lightguide::device::{Device, Shape};
+    use lightguide::device::Device;
+    use lightguide::scene::{BodyShape, Scene};
     let t = tempfile::tempdir().unwrap();
     let obj = t.path().join("tet.obj");
     let tet = |z: f64| {
@@ -123,8 +124,9 @@ fn meshes_are_built_once_per_file_content() {
     let mesh = |scale: f64| {
         let d =
             Device::from_json(&json(scale), "tet.json", t.path()).unwrap_or_else(|e| panic!("{e}"));
-        match &d.bodies[0].shape {
-            Shape::Mesh { mesh, .. } => mesh.clone(),
+        let s = Scene::build(&d, "tet.json").unwrap_or_else(|e| panic!("{e}"));
+        match &s.bodies[0].shape {
+            BodyShape::Mesh(mesh) => mesh.clone(),
             other => panic!("{other:?}"),
         }
     };

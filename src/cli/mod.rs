@@ -173,7 +173,8 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Media { device, json } => {
             let d = Device::load(&device)?;
-            let r = crate::report::media::media_report(&d);
+            let media = crate::scene::build_media(&d, &device.display().to_string())?;
+            let r = crate::report::media::media_report(&media);
             if json {
                 let text =
                     serde_json::to_string_pretty(&r).map_err(|e| Error::Output(e.to_string()))?;

@@ -7,22 +7,33 @@ pub mod materials;
 pub mod raw;
 mod validate;
 
-use std::path::Path;
-use std::sync::Arc;
+use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
 pub use error::DeviceError;
 
-use crate::geometry::{AaBox, BoxFace, Mesh};
-use crate::media::Medium;
+use crate::geometry::{AaBox, BoxFace};
+use crate::media::MediumDef;
 use crate::optics::{Finish, IndexModel};
 use crate::sources::Source;
 
 #[derive(Debug)]
 pub enum Shape {
     Box(AaBox),
-    Mesh { mesh: Arc<Mesh>, file: String },
+    /// An OBJ file, read and checked closed when the scene is built.
+    Mesh(MeshSpec),
+}
+
+/// Where an OBJ mesh is and how it is placed: vertex · scale + translate (mm).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshSpec {
+    /// As the device file gives it.
+    pub file: String,
+    /// Resolved against the device file's folder.
+    pub path: PathBuf,
+    pub scale: f64,
+    pub translate: DVec3,
 }
 
 #[derive(Debug)]
@@ -161,7 +172,8 @@ pub struct Device {
     pub description: Option<String>,
     pub ambient_name: String,
     pub ambient: IndexModel,
-    pub media: Vec<Medium>,
+    /// As given; the scene computes particle media (scene/media.rs).
+    pub media: Vec<MediumDef>,
     pub bodies: Vec<BodyDef>,
     pub sources: Vec<Source>,
     pub far_fields: Vec<FarFieldDef>,

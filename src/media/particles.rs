@@ -17,7 +17,7 @@ use super::phase::{MieNode, MieTable};
 use crate::optics::IndexModel;
 use crate::sampling::AngularTable;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum ParticleIndex {
     /// n + ik, constant.
     Constant(C),
@@ -34,7 +34,7 @@ impl ParticleIndex {
     }
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum SizeDistribution {
     Single {
         radius_um: f64,

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::device::Device;
+use crate::media::Medium;
 
 #[derive(Serialize, Debug)]
 pub struct MediumRow {
@@ -35,9 +35,8 @@ pub struct MediumReport {
     pub rows: Vec<MediumRow>,
 }
 
-pub fn media_report(device: &Device) -> Vec<MediumReport> {
-    device
-        .media
+pub fn media_report(media: &[Medium]) -> Vec<MediumReport> {
+    media
         .iter()
         .map(|m| {
             let rows = match &m.particles {

@@ -1,7 +1,8 @@
-//! Bodies: shapes (boxes, OBJ meshes read, checked closed and cached),
+//! Bodies: shapes (boxes, OBJ mesh placements; scene/meshes.rs reads them),
 //! face finishes and printed-dot coverage tables.
 
 use super::*;
+use crate::device::MeshSpec;
 
 impl Ctx {
     pub(super) fn shape(&self, path: &str, s: &RawShape) -> R<Shape> {
@@ -29,99 +30,14 @@ impl Ctx {
                     Some(t) => self.vec3(&format!("{path}.translate"), *t)?,
                     None => DVec3::ZERO,
                 };
-                let full = self.resolve_file(file);
-                let shown = full.display().to_string();
-                let fpath = format!("{path}.file");
-                // The same file (path and bytes) placed the same way was read
-                // and its BVH built before in this process (sweep points,
-                // optimizer iterations): reuse it. The bytes are read once
-                // (capped), hashed, and parsed from memory on a miss.
-                let bytes =
-                    crate::device::files::read_capped(&full, crate::device::files::MAX_MESH_BYTES)
-                        .or_else(|e| self.err(&fpath, format!("{shown}: {e}")))?;
-                let key = format!(
-                    "{}|{}|{:016x}|{scale:e}|{:e},{:e},{:e}",
-                    full.display(),
-                    bytes.len(),
-                    crate::hash::fnv1a(&bytes, crate::hash::FNV_OFFSET),
-                    translate.x,
-                    translate.y,
-                    translate.z
-                );
-                if let Some(mesh) = mesh_cache().lock().ok().and_then(|c| c.get(&key).cloned()) {
-                    return Ok(Shape::Mesh {
-                        mesh,
-                        file: file.clone(),
-                    });
-                }
-                let opts = tobj::LoadOptions {
-                    triangulate: true,
-                    single_index: false,
-                    ..Default::default()
-                };
-                // Materials are not used: the loader refuses any mtllib.
-                let (models, _) = tobj::load_obj_buf(&mut bytes.as_slice(), &opts, |_| {
-                    Err(tobj::LoadError::OpenFileFailed)
-                })
-                .or_else(|e| self.err(&fpath, format!("{shown}: not a readable OBJ file: {e}")))?;
-                let mut tris = Vec::new();
-                for m in &models {
-                    let p = &m.mesh.positions;
-                    let idx = &m.mesh.indices;
-                    if idx.len() / 3 + tris.len() > MAX_TRIANGLES {
-                        return self.err(
-                            &fpath,
-                            format!("{shown}: more than {MAX_TRIANGLES} triangles"),
-                        );
-                    }
-                    let vert = |k: u32| -> R<DVec3> {
-                        let k = k as usize * 3;
-                        if k + 2 >= p.len() {
-                            return self
-                                .err(&fpath, format!("{shown}: face references a missing vertex"));
-                        }
-                        let v = DVec3::new(p[k] as f64, p[k + 1] as f64, p[k + 2] as f64);
-                        if !v.is_finite() {
-                            return self.err(&fpath, format!("{shown}: vertex is not finite"));
-                        }
-                        Ok(v * scale + translate)
-                    };
-                    for f in idx.chunks_exact(3) {
-                        tris.push([vert(f[0])?, vert(f[1])?, vert(f[2])?]);
-                    }
-                }
-                if tris.is_empty() {
-                    return self.err(fpath, format!("{shown}: contains no faces"));
-                }
-                match Mesh::new(tris) {
-                    Some(mesh) => {
-                        // A body is a closed solid: an open or non-manifold
-                        // surface has no inside, and rays leak through it.
-                        let edges = mesh.edge_check();
-                        if edges.open + edges.non_manifold > 0 {
-                            let at = edges.example.unwrap_or_default();
-                            return self.err(
-                                fpath,
-                                format!(
-                                    "{shown}: not a closed surface: {} edges belong to one triangle only and {} to more than two (first near ({:.4}, {:.4}, {:.4}) mm); every edge must be shared by exactly two triangles",
-                                    edges.open, edges.non_manifold, at.x, at.y, at.z
-                                ),
-                            );
-                        }
-                        let mesh = Arc::new(mesh);
-                        if let Ok(mut c) = mesh_cache().lock() {
-                            if c.len() >= MESH_CACHE_ENTRIES {
-                                c.clear();
-                            }
-                            c.insert(key, mesh.clone());
-                        }
-                        Ok(Shape::Mesh {
-                            mesh,
-                            file: file.clone(),
-                        })
-                    }
-                    None => self.err(fpath, format!("{shown}: every triangle has zero area")),
-                }
+                // Read, parsed and checked closed when the scene is built
+                // (scene/meshes.rs), which names this field in its errors.
+                Ok(Shape::Mesh(MeshSpec {
+                    file: file.clone(),
+                    path: self.resolve_file(file),
+                    scale,
+                    translate,
+                }))
             }
         }
     }

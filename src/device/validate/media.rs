@@ -104,7 +104,7 @@ impl Ctx {
         m: &RawMedium,
         lambda_range: (f64, f64),
         material: &dyn Fn(&str, &str) -> R<IndexModel>,
-    ) -> R<Medium> {
+    ) -> R<MediumDef> {
         let sigma_a = match &m.sigma_a {
             Some(c) => self.coefficient(&format!("{path}.sigma_a"), c)?,
             None => Coefficient::Constant(0.0),
@@ -121,14 +121,18 @@ impl Ctx {
                     );
                 }
             }
-            return self.particle_medium(
+            let spec = self.particle_spec(
                 &format!("{path}.particles"),
-                name,
                 p,
                 sigma_a,
                 lambda_range,
                 material,
-            );
+            )?;
+            return Ok(MediumDef {
+                name: name.to_string(),
+                profile: None,
+                optics: MediumOptics::Particles(spec),
+            });
         }
         let (Some(raw_s), Some(raw_phase)) = (&m.sigma_s, &m.phase) else {
             return self.err(path, "give sigma_s and phase, or particles");
@@ -151,25 +155,27 @@ impl Ctx {
                 Phase::Tabulated(self.angular_table(&ppath, theta_deg, p)?)
             }
         };
-        Ok(Medium {
-            profile: None,
+        Ok(MediumDef {
             name: name.to_string(),
-            sigma_s,
-            sigma_a,
-            phase,
-            particles: None,
+            profile: None,
+            optics: MediumOptics::Given {
+                sigma_s,
+                sigma_a,
+                phase,
+            },
         })
     }
 
-    pub(super) fn particle_medium(
+    /// Particles checked; their Mie optics are computed when the scene is
+    /// built (scene/media.rs).
+    pub(super) fn particle_spec(
         &self,
         path: &str,
-        name: &str,
         p: &RawParticles,
         host_sigma_a: Coefficient,
         (l_min, l_max): (f64, f64),
         material: &dyn Fn(&str, &str) -> R<IndexModel>,
-    ) -> R<Medium> {
+    ) -> R<ParticleSpec> {
         let ipath = format!("{path}.index");
         let index = match &p.index {
             RawParticleIndex::Real(n) => {
@@ -239,71 +245,16 @@ impl Ctx {
             let n = ((l_max - a) / step).ceil() as usize;
             (0..=n).map(|i| a + step * i as f64).collect()
         };
-        // Everything Mie gives is proportional to the number density, so the
-        // tables are computed once per process at unit volume fraction and
-        // scaled (sweeps over the concentration reuse them), cached or not.
-        let unit = Particles {
-            index,
-            size,
-            volume_fraction: 1.0,
-            host,
-        };
-        let key = format!(
-            "{:?}|{:?}|{:?}|{lambdas:?}",
-            unit.index, unit.size, unit.host
-        );
-        let cached = mie_cache().lock().ok().and_then(|c| c.get(&key).cloned());
-        let (unit_nodes, table) = match cached {
-            Some(t) => t,
-            None => {
-                // Midpoint checks refine the nodes where σ or g is not linear enough.
-                let lambdas = if lambdas.len() > 1 {
-                    unit.refine_nodes(&lambdas, 2e-4)
-                } else {
-                    lambdas
-                };
-                let Some(t) = unit.tabulate(&lambdas) else {
-                    return self.err(path, "these particles do not scatter (zero Mie scattering)");
-                };
-                if let Ok(mut c) = mie_cache().lock() {
-                    c.insert(key, t.clone());
-                }
-                t
-            }
-        };
-        let nodes: Vec<_> = unit_nodes
-            .into_iter()
-            .map(|mut o| {
-                o.sigma_s *= fv;
-                o.sigma_a *= fv;
-                o.number_density *= fv;
-                o
-            })
-            .collect();
-        let particles = Particles {
-            volume_fraction: fv,
-            ..unit
-        };
-        let sigma_s =
-            Coefficient::Tabulated(nodes.iter().map(|o| (o.lambda_nm, o.sigma_s)).collect());
-        let sigma_a = Coefficient::Tabulated(
-            nodes
-                .iter()
-                .map(|o| (o.lambda_nm, o.sigma_a + host_sigma_a.at(o.lambda_nm)))
-                .collect(),
-        );
-        Ok(Medium {
-            profile: None,
-            name: name.to_string(),
-            sigma_s,
-            sigma_a,
-            phase: Phase::Mie(table),
-            particles: Some(ParticleMedium {
-                particles,
-                host_name: p.host.clone(),
-                host_sigma_a,
-                nodes,
-            }),
+        Ok(ParticleSpec {
+            particles: Particles {
+                index,
+                size,
+                volume_fraction: fv,
+                host,
+            },
+            host_name: p.host.clone(),
+            host_sigma_a,
+            lambdas,
         })
     }
 
@@ -393,7 +344,7 @@ impl Ctx {
         sources: &[Source],
         material: &dyn Fn(&str, &str) -> R<IndexModel>,
         medium_names: &[String],
-    ) -> R<Vec<Medium>> {
+    ) -> R<Vec<MediumDef>> {
         let (mut l_min, mut l_max) = (f64::INFINITY, f64::NEG_INFINITY);
         for src in sources {
             let (a, b) = src.spectrum.range();
@@ -408,7 +359,7 @@ impl Ctx {
                 medium.profile = Some(self.profile(&format!("{path}.profile"), p)?);
             }
             // A particle medium is defined in its host: bodies must agree.
-            if let Some(pm) = &medium.particles {
+            if let MediumOptics::Particles(pm) = &medium.optics {
                 for (i, b) in raw.bodies.iter().enumerate() {
                     if b.medium.as_deref() == Some(name.as_str())
                         && b.material.as_deref() != Some(pm.host_name.as_str())

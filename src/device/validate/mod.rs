@@ -11,7 +11,6 @@ mod sources;
 
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use glam::DVec3;
 
@@ -22,10 +21,9 @@ use super::{
     AbsorptionMode, BodyDef, Device, DeviceError, FaceRef, FarFieldDef, Shape, Simulation,
     materials,
 };
-use crate::geometry::{AaBox, BoxFace, Frame, Mesh};
-use crate::media::medium::ParticleMedium;
+use crate::geometry::{AaBox, BoxFace, Frame};
 use crate::media::particles::{ParticleIndex, Particles, SizeDistribution};
-use crate::media::{Coefficient, Medium, Phase};
+use crate::media::{Coefficient, MediumDef, MediumOptics, ParticleSpec, Phase};
 use crate::optics::{Finish, IndexModel};
 use crate::sampling::AngularTable;
 use crate::sources::{Emitter, Pattern, Source};
@@ -34,7 +32,6 @@ use crate::spectral::{Spectrum, WhiteLed};
 use num_complex::Complex64 as C;
 
 /// Most triangles a mesh may have (a guard against files that declare billions).
-const MAX_TRIANGLES: usize = 20_000_000;
 /// Most rows a CSV table may have.
 const MAX_CSV_ROWS: usize = 1_000_000;
 /// Largest radiant flux of one source, W (a gigawatt: far beyond any
@@ -304,29 +301,4 @@ impl Ctx {
             patterns,
         })
     }
-}
-
-type MieTables = (
-    Vec<crate::media::particles::ParticleOptics>,
-    std::sync::Arc<crate::media::phase::mie_table::MieTable>,
-);
-
-/// Meshes kept by `mesh_cache` (it is emptied when full).
-const MESH_CACHE_ENTRIES: usize = 32;
-
-/// Meshes with their BVHs, per (file path, size and FNV-1a hash of its
-/// bytes, scale, translation), for this process.
-fn mesh_cache() -> &'static std::sync::Mutex<std::collections::HashMap<String, Arc<Mesh>>> {
-    static CACHE: std::sync::OnceLock<
-        std::sync::Mutex<std::collections::HashMap<String, Arc<Mesh>>>,
-    > = std::sync::OnceLock::new();
-    CACHE.get_or_init(Default::default)
-}
-
-/// Mie tables at unit volume fraction, per particle kind, for this process.
-fn mie_cache() -> &'static std::sync::Mutex<std::collections::HashMap<String, MieTables>> {
-    static CACHE: std::sync::OnceLock<
-        std::sync::Mutex<std::collections::HashMap<String, MieTables>>,
-    > = std::sync::OnceLock::new();
-    CACHE.get_or_init(Default::default)
 }
