@@ -80,3 +80,51 @@ fn a_medium_clear_at_555_nm_is_still_seen_at_other_wavelengths() {
         }
     }
 }
+
+/// A monochromatic scene is traced backward at its own wavelength: in a
+/// dispersive guide (polycarbonate, n(450) ≈ 1.603 against n(555) ≈ 1.586)
+/// viewed 60° off the normal, every query looks along the direction that
+/// Snell's law gives at 450 nm (before, the backward geometry was that of
+/// 555 nm whatever the source: 0.36° off here).
+#[test]
+fn a_monochromatic_scene_is_traced_backward_at_its_own_wavelength() {
+    use lightguide::optics::fresnel::inner_view;
+    let json = r#"{
+      "name": "pc", "ambient": "vacuum",
+      "media": { "m": { "sigma_s": 0.05, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [40, 40, 4] }, "material": "pc", "medium": "m" } ],
+      "sources": [ { "type": "led", "name": "edge", "position": [-20.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [40, 4],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 450 }, "flux": { "w": 1 } } ],
+      "observers": [ { "type": "luminance_map", "name": "top", "face": "slab.+z", "view": [0.8660254037844386, 0, 0.5], "cells": [4, 4],
+                       "estimator": "point", "queries_per_cell": 4 } ],
+      "simulation": { "rays": 1000, "batches": 2, "seed": 5 }
+    }"#;
+    let device = lightguide::device::Device::from_json(json, "pc.json", std::path::Path::new("."))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        lightguide::scene::Scene::build(&device, "pc.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.lambda_ref, 450.0);
+    let geoms = lightguide::plan::map_geometry(&device, &scene);
+    let maps = lightguide::transport::backward::visibility_maps(&scene, &geoms, 5, 0, false);
+    let n = |l: f64| scene.index_at(1, l);
+    let view = glam::DVec3::new(0.8660254037844386, 0.0, 0.5);
+    // wo, toward the observer: the inner direction that refracts into the view.
+    let want = inner_view(view, glam::DVec3::Z, n(450.0), 1.0).unwrap();
+    let at_555 = inner_view(view, glam::DVec3::Z, n(555.0), 1.0).unwrap();
+    assert!(
+        want.angle_between(at_555).to_degrees() > 0.3,
+        "the index disperses"
+    );
+    // Reflections off the box's faces flip components of the direction, so
+    // every leg of every chain runs along ±want in each axis.
+    let queries = &maps[0].queries;
+    assert!(queries.len() > 10, "{} queries", queries.len());
+    for q in queries {
+        assert!(
+            (q.wo.abs() - want.abs()).length() < 1e-12,
+            "query looks along {:?}, Snell at 450 nm gives {:?}",
+            q.wo,
+            want
+        );
+    }
+}

@@ -7,6 +7,21 @@ use super::shapes::{contains_body, mesh_contact, partially_overlap, shape_volume
 use super::{AMBIENT, Body, BodyShape, Face, Region, Scene, SceneSource, media, meshes};
 use crate::device::{BodyDef, Device, DeviceError, Shape};
 use crate::sources::{Emitter, Source};
+use crate::spectral::LAMBDA_REF;
+use crate::spectral::nodes::WavelengthNodes;
+
+/// The wavelengths the sources emit, [min, max] nm.
+fn spectral_range(sources: &[Source]) -> (f64, f64) {
+    let (lo, hi) = sources.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), s| {
+        let (a, b) = s.spectrum.range();
+        (lo.min(a), hi.max(b))
+    });
+    if lo <= hi {
+        (lo, hi)
+    } else {
+        (LAMBDA_REF, LAMBDA_REF)
+    }
+}
 
 /// Positions are f64: 1e15 mm from the origin one ulp is 0.125 mm, and a
 /// 4 mm slab or a 0.1 mm air gap there is no longer geometry. The smallest
@@ -195,6 +210,7 @@ impl Scene {
         check_mesh_contacts(&bodies).map_err(err)?;
         nest(&mut bodies).map_err(err)?;
         let regions = regions(device, &bodies).map_err(err)?;
+        let (lo, hi) = spectral_range(&device.sources);
         let mut scene = Scene {
             bodies,
             regions,
@@ -202,6 +218,8 @@ impl Scene {
             media: media::build_media(device, file)?,
             sources: Vec::new(),
             total_power_w: 0.0,
+            nodes: WavelengthNodes::new(lo, hi),
+            lambda_ref: LAMBDA_REF.clamp(lo, hi),
             patterns: device.patterns.clone(),
         };
         for (si, s) in device.sources.iter().enumerate() {

@@ -78,6 +78,13 @@ pub struct Scene {
     pub media: Vec<Medium>,
     pub sources: Vec<SceneSource>,
     pub total_power_w: f64,
+    /// Wavelength nodes over the sources' spectral range (the backward
+    /// pass's dispersive factors sit there).
+    pub nodes: crate::spectral::nodes::WavelengthNodes,
+    /// Where the backward pass makes its choices (branches, forced-collision
+    /// densities, geometry): 555 nm, the peak of V(λ), clamped into the
+    /// sources' range, so that a monochromatic scene is traced at its own λ.
+    pub lambda_ref: f64,
     /// Printed-dot coverage patterns (`Finish::Dots` indexes them).
     pub patterns: Vec<crate::optics::CoveragePattern>,
 }

@@ -3,6 +3,7 @@
 
 pub mod cie;
 pub mod colour;
+pub mod nodes;
 pub mod spectrum;
 
 pub use cie::{KM_LM_PER_W, photopic_v, xyz_bar};

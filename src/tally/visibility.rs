@@ -9,8 +9,8 @@
 //! whose photons the query counts (transport/kernel.rs), so spheres touching
 //! the emitting face or a child body are not biased. A query's pixel weight is evaluated at each
 //! photon's own wavelength (`QueryWeight`): the media along its backward path
-//! enter as columns, exactly; only the Fresnel factors of dispersive
-//! interfaces sit at wavelength nodes (smooth in λ).
+//! enter as columns, exactly; the Fresnel factors of dispersive interfaces
+//! at Chebyshev wavelength nodes, interpolated to ~1e-8 (spectral/nodes.rs).
 
 /// Marks a query with no scattering medium of its own (a surface query).
 pub const NO_MEDIUM: u32 = u32::MAX;
@@ -27,14 +27,9 @@ use obvhs::ray::Ray;
 use crate::polarization::ObserverRow;
 use crate::tally::map::Radii;
 
-/// Wavelength nodes of the backward throughput: 380, 430, …, 780 nm.
-pub const BETA_NODES: usize = 9;
-pub const BETA_LAMBDA0: f64 = 380.0;
-pub const BETA_STEP: f64 = 50.0;
-
-pub fn beta_lambda(k: usize) -> f64 {
-    BETA_LAMBDA0 + BETA_STEP * k as f64
-}
+/// Wavelength nodes of the backward throughput (the scene's
+/// `WavelengthNodes`: Chebyshev points over the sources' range).
+pub const BETA_NODES: usize = crate::spectral::nodes::NODES;
 
 #[derive(Clone, Debug)]
 pub struct QueryPoint {
@@ -49,7 +44,7 @@ pub struct QueryPoint {
     pub v_beam: f64,
     /// Pixel weight per unit ∫p L dω (W/(mm² sr) per W/mm²) before the
     /// media: its λ-independent factors times the Fresnel factors (exact at
-    /// the nodes, smooth between them: constant without dispersion).
+    /// the nodes, interpolated between them: constant without dispersion).
     pub beta: [f64; BETA_NODES],
     /// This query's medium columns M_k (mm) in `VisibilityMap::columns`.
     pub col: u32,
@@ -76,21 +71,14 @@ pub struct QueryRecords {
 }
 
 /// The media's coefficients at one forward ray's wavelength (per medium k:
-/// σ_t, σ_s in 1/mm), all a query's weight needs besides its own record.
-#[derive(Clone, Debug, Default)]
+/// σ_t, σ_s in 1/mm) and the nodes' interpolation basis there, all a
+/// query's weight needs besides its own record.
+#[derive(Clone, Debug)]
 pub struct AtLambda {
     pub lambda: f64,
     pub sigma_t: Vec<f64>,
     pub sigma_s: Vec<f64>,
-}
-
-/// β at λ from its node values, linear between nodes, clamped at the ends.
-#[inline]
-pub fn beta_interp(beta: &[f64; BETA_NODES], lambda_nm: f64) -> f64 {
-    let x = ((lambda_nm - BETA_LAMBDA0) / BETA_STEP).clamp(0.0, (BETA_NODES - 1) as f64);
-    let i = (x.floor() as usize).min(BETA_NODES - 2);
-    let f = x - i as f64;
-    beta[i] + (beta[i + 1] - beta[i]) * f
+    pub basis: [f64; BETA_NODES],
 }
 
 /// Volume of a sphere of radius r inside a box. Away from the box's edges
@@ -278,7 +266,7 @@ impl VisibilityMap {
     /// times σ_s(λ) of its own medium for a volume query (docs/method.md §3).
     #[inline]
     pub fn weight(&self, beta: &[f64; BETA_NODES], col: u32, medium: u32, at: &AtLambda) -> f64 {
-        let mut w = beta_interp(beta, at.lambda);
+        let mut w = crate::spectral::nodes::interpolate(&at.basis, beta);
         let n = self.n_media;
         if n > 0 {
             let c = &self.columns[col as usize * n..(col as usize + 1) * n];
@@ -421,6 +409,7 @@ mod tests {
             lambda: 567.0,
             sigma_t: vec![0.4, 3.0],
             sigma_s: vec![0.0, 0.25],
+            basis: crate::spectral::nodes::WavelengthNodes::new(380.0, 780.0).basis(567.0),
         };
         let want = (-(0.4 * 2.0 + 3.0 * 0.5f64)).exp() * 0.25;
         let got = m.weight(&p.beta, p.col, p.medium, &at);

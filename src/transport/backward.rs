@@ -43,16 +43,12 @@ use crate::sampling::Rng;
 use crate::scene::{AMBIENT, Hit, Scene, Skip};
 use crate::tally::map::{FaceGrid, MapGeom, Pinhole, Radii, View};
 use crate::tally::visibility::{
-    BETA_NODES, NO_ROW, QueryPoint, QueryRecords, SurfaceQuery, VisibilityMap, beta_interp,
-    beta_lambda,
+    BETA_NODES, NO_ROW, QueryPoint, QueryRecords, SurfaceQuery, VisibilityMap,
 };
 use crate::transport::flight;
 use crate::transport::kernel::{query_volumes, surface_kernel_area};
 use crate::transport::surface::Site;
 
-/// The wavelength at which backward branch choices and forced-collision
-/// densities are made (spectral::LAMBDA_REF, the peak of V(λ)).
-pub use crate::spectral::LAMBDA_REF;
 const MAX_EVENTS: u32 = 256;
 
 struct Path {
@@ -123,11 +119,11 @@ fn n_at(scene: &Scene, region: u32, l: f64) -> f64 {
     scene.index_at(region, l)
 }
 
-/// The probability of the reflected branch: R at 555 nm, mixed half and half
-/// with the nodes' mean R where the index disperses, so that a branch with
-/// weight at some wavelength has a positive probability (TIR within a hair
-/// of the critical angle at 555 nm only, or an interface index-matched at
-/// 555 nm only); exactly R(555) where the nodes agree (no dispersion). The
+/// The probability of the reflected branch: R at λ_ref (Scene::lambda_ref),
+/// mixed half and half with the nodes' mean R where the index disperses, so
+/// that a branch with weight at some wavelength has a positive probability
+/// (TIR within a hair of the critical angle at λ_ref only, or an interface
+/// index-matched at λ_ref only); exactly R(λ_ref) where the nodes agree (no dispersion). The
 /// weights divide by it, so any such choice is unbiased.
 fn branch_probability(r_ref: f64, r_nodes: [f64; BETA_NODES]) -> f64 {
     let mean = r_nodes.iter().sum::<f64>() / BETA_NODES as f64;
@@ -150,11 +146,14 @@ fn interface(
     rng: &mut Rng,
 ) -> (DVec3, bool) {
     let cos_i = (-path.d.dot(n_facing)).clamp(0.0, 1.0);
-    let (na0, nb0) = (n_at(scene, a, LAMBDA_REF), n_at(scene, b, LAMBDA_REF));
+    let (na0, nb0) = (
+        n_at(scene, a, scene.lambda_ref),
+        n_at(scene, b, scene.lambda_ref),
+    );
     let f0 = fresnel(cos_i, na0, nb0);
     let mut nodes = [(0.0, 1.0, 1.0); BETA_NODES];
     for (k, node) in nodes.iter_mut().enumerate() {
-        let l = beta_lambda(k);
+        let l = scene.nodes.lambda(k);
         let (na, nb) = (n_at(scene, a, l), n_at(scene, b, l));
         *node = (fresnel(cos_i, na, nb).r_unpolarized(), na, nb);
     }
@@ -167,7 +166,7 @@ fn interface(
             (1.0 - r) * (na / nb).powi(2) / (1.0 - p_r)
         };
     }
-    // The refracted direction is that of 555 nm; where 555 nm is totally
+    // The refracted direction is that of λ_ref; where λ_ref is totally
     // reflected but another node transmits, that of the node transmitting most.
     let ft = if f0.tir {
         let (_, na, nb) = nodes
@@ -246,8 +245,9 @@ pub fn trace_queries(
         sigma_ref: scene
             .media
             .iter()
-            .map(|m| m.at(LAMBDA_REF).sigma_t)
+            .map(|m| m.at(scene.lambda_ref).sigma_t)
             .collect(),
+        basis_ref: scene.nodes.basis(scene.lambda_ref),
     };
     match &g.view {
         View::Face(def) => trace_face(scene, g, def, rng, &mut out),
@@ -266,6 +266,8 @@ pub struct Queries {
     pub rec: QueryRecords,
     /// σ_t of each medium at the reference wavelength (the roulette's measure).
     sigma_ref: Vec<f64>,
+    /// The nodes' interpolation basis there.
+    basis_ref: [f64; BETA_NODES],
 }
 
 impl Queries {
@@ -346,14 +348,15 @@ fn follow(
 ) {
     let mut surface_bounces = 0;
     for _ in 0..MAX_EVENTS {
-        // Russian roulette on a faint path (unbiased), judged at 555 nm.
+        // Russian roulette on a faint path (unbiased), judged at λ_ref.
         let depth: f64 = path
             .columns
             .iter()
             .zip(&out.sigma_ref)
             .map(|(m, s)| m * s)
             .sum();
-        let b_ref = beta_interp(&path.beta, LAMBDA_REF) * (-depth).exp();
+        let b_ref =
+            crate::spectral::nodes::interpolate(&out.basis_ref, &path.beta) * (-depth).exp();
         if b_ref < 1e-3 / g.queries as f64 {
             if rng.uniform() < 0.5 {
                 return;
@@ -372,8 +375,11 @@ fn follow(
             let s = h.t;
             let profile = m.profile.as_ref();
             let column = flight::column(profile, path.pos, path.d, s);
-            let s0 =
-                flight::forced_density(m.at(LAMBDA_REF).sigma_t, column, m.scatters_anywhere());
+            let s0 = flight::forced_density(
+                m.at(scene.lambda_ref).sigma_t,
+                column,
+                m.scatters_anywhere(),
+            );
             if let Some(f) = flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
             {
                 let pos = path.pos + f.t * path.d;

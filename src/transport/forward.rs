@@ -167,6 +167,7 @@ impl<'a> Forward<'a> {
             lambda: 0.0,
             sigma_t: vec![0.0; n_media],
             sigma_s: vec![0.0; n_media],
+            basis: [0.0; crate::tally::visibility::BETA_NODES],
         };
         let mut rng = Rng::stream(seed, 0, batch);
         let w0 = self.scene.total_power_w / n_rays as f64;
@@ -187,6 +188,7 @@ impl<'a> Forward<'a> {
             let region = src.regions[e.copy];
             if scorers.has_maps() {
                 at.lambda = lambda;
+                at.basis = self.scene.nodes.basis(lambda);
                 for (k, m) in self.scene.media.iter().enumerate() {
                     let c = m.at(lambda);
                     at.sigma_t[k] = c.sigma_t;
