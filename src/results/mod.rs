@@ -6,6 +6,7 @@ pub mod collect;
 pub mod design;
 pub mod image;
 pub mod maps;
+pub mod resample;
 pub mod summary;
 pub mod uniformity;
 

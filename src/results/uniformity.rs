@@ -6,6 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::resample::{BOOTSTRAP_RESAMPLES, EXTREME, over_batches};
 use crate::run::RunResult;
 use crate::sampling::Rng;
 use crate::tally::map::MapGeom;
@@ -75,9 +76,6 @@ impl BiasCorrected {
         ]
     }
 }
-
-/// Bootstrap resamples per map.
-pub const BOOTSTRAP_RESAMPLES: usize = 256;
 
 impl Uniformity {
     /// The figures under their summary.json names, in report order.
@@ -217,79 +215,18 @@ fn figures_with_errors(
     nv: usize,
     rng: &mut Rng,
 ) -> ([Estimate; 6], BiasCorrected) {
-    let b = batches.len();
-    let cells = nu * nv;
-    let mut total = vec![0.0; cells];
-    for v in batches {
-        for c in 0..cells {
-            total[c] += v[c] * PER_MM2_TO_PER_M2;
-        }
-    }
-    let full = figures(
-        &total.iter().map(|t| t / b as f64).collect::<Vec<_>>(),
-        nu,
-        nv,
-    )
-    .all();
-    // The jackknife over leave-one-batch-out maps.
-    let mut loo = Vec::new();
-    for v in batches {
-        let mean: Vec<f64> = (0..cells)
-            .map(|c| (total[c] - v[c] * PER_MM2_TO_PER_M2) / (b - 1) as f64)
-            .collect();
-        loo.push(figures(&mean, nu, nv).all());
-    }
-    let raw: [Estimate; 6] = std::array::from_fn(|k| {
-        let avg = loo.iter().map(|x| x[k]).sum::<f64>() / b as f64;
-        let se = ((b - 1) as f64 / b as f64
-            * loo.iter().map(|x| (x[k] - avg).powi(2)).sum::<f64>())
-        .sqrt();
-        Estimate {
-            mean: full[k],
-            std_err: se,
-        }
-    });
-    // The bootstrap over batches (the class docs of `BiasCorrected`).
-    let mut sum = [0.0; 6];
-    let mut sum2 = [0.0; 6];
-    let mut map = vec![0.0; cells];
-    for _ in 0..BOOTSTRAP_RESAMPLES {
-        map.fill(0.0);
-        for _ in 0..b {
-            let pick = ((rng.uniform() * b as f64) as usize).min(b - 1);
-            for (m, v) in map.iter_mut().zip(&batches[pick]) {
-                *m += v * PER_MM2_TO_PER_M2;
-            }
-        }
-        for m in map.iter_mut() {
-            *m /= b as f64;
-        }
-        let f = figures(&map, nu, nv).all();
-        for k in 0..6 {
-            sum[k] += f[k];
-            sum2[k] += f[k] * f[k];
-        }
-    }
-    let n = BOOTSTRAP_RESAMPLES as f64;
-    // `scale`: the bias per unit of the resamples' extra bias (see BiasCorrected).
-    let corrected = |k: usize, scale: f64| {
-        let mean = sum[k] / n;
-        let sd = ((sum2[k] / n - mean * mean) * n / (n - 1.0))
-            .max(0.0)
-            .sqrt();
-        let bias = scale * (mean - full[k]);
-        Estimate {
-            mean: full[k] - bias,
-            std_err: (sd * sd + bias * bias).sqrt(),
-        }
-    };
-    let extreme = 1.0 / (std::f64::consts::SQRT_2 - 1.0);
+    let cd_m2: Vec<Vec<f64>> = batches
+        .iter()
+        .map(|v| v.iter().map(|x| x * PER_MM2_TO_PER_M2).collect())
+        .collect();
+    let r = over_batches(&cd_m2, |map| figures(map, nu, nv).all().to_vec(), Some(rng));
+    let raw: [Estimate; 6] = std::array::from_fn(|k| r.raw(k));
     let bc = BiasCorrected {
-        min_over_max: corrected(1, extreme),
-        min_over_avg: corrected(2, extreme),
-        cv: corrected(3, 1.0),
-        vesa_9_point: corrected(4, extreme),
-        vesa_13_point: corrected(5, extreme),
+        min_over_max: r.corrected(1, EXTREME),
+        min_over_avg: r.corrected(2, EXTREME),
+        cv: r.corrected(3, 1.0),
+        vesa_9_point: r.corrected(4, EXTREME),
+        vesa_13_point: r.corrected(5, EXTREME),
         method: format!(
             "bootstrap over batches ({BOOTSTRAP_RESAMPLES} resamples): raw − bias, bias = \
              (mean of resamples − raw)/(√2 − 1) for the extremes, (mean − raw) for CV; \

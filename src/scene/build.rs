@@ -211,6 +211,9 @@ impl Scene {
         nest(&mut bodies).map_err(err)?;
         let regions = regions(device, &bodies).map_err(err)?;
         let (lo, hi) = spectral_range(&device.sources);
+        let dispersive = regions
+            .iter()
+            .any(|r| r.index.as_ref().is_some_and(|m| m.is_dispersive()));
         let mut scene = Scene {
             bodies,
             regions,
@@ -218,7 +221,7 @@ impl Scene {
             media: media::build_media(device, file)?,
             sources: Vec::new(),
             total_power_w: 0.0,
-            nodes: WavelengthNodes::new(lo, hi),
+            nodes: WavelengthNodes::new(lo, hi, dispersive),
             lambda_ref: LAMBDA_REF.clamp(lo, hi),
             patterns: device.patterns.clone(),
         };

@@ -10,44 +10,52 @@ pub const NODES: usize = 12;
 /// The nodes of one scene's spectral range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WavelengthNodes {
-    mid: f64,
-    half: f64,
+    lambda: [f64; NODES],
+    /// Barycentric weights (−1)^k sin θ_k.
+    weight: [f64; NODES],
+    /// False where nothing the nodes carry depends on λ (no index
+    /// disperses): every node holds the same value, and node 0 is read.
+    varies: bool,
 }
 
 impl WavelengthNodes {
     /// Over [lo, hi] nm; a range narrower than 1 nm (a monochromatic
     /// source) is widened to 1 nm around its middle.
-    pub fn new(lo: f64, hi: f64) -> Self {
+    pub fn new(lo: f64, hi: f64, varies: bool) -> Self {
+        let (mid, half) = (0.5 * (lo + hi), (0.5 * (hi - lo)).max(0.5));
+        // θ_k = (2k+1)π/(2N); node k = mid − half·cos θ_k, increasing in λ.
+        let theta = |k: usize| std::f64::consts::PI * (2 * k + 1) as f64 / (2 * NODES) as f64;
         WavelengthNodes {
-            mid: 0.5 * (lo + hi),
-            half: (0.5 * (hi - lo)).max(0.5),
+            lambda: std::array::from_fn(|k| mid - half * theta(k).cos()),
+            weight: std::array::from_fn(|k| {
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                sign * theta(k).sin()
+            }),
+            varies,
         }
     }
 
-    /// Node k, increasing in λ: x_k = −cos((2k+1)π/(2N)) mapped onto the range.
+    /// Node k, increasing in λ.
     pub fn lambda(&self, k: usize) -> f64 {
-        self.mid - self.half * Self::theta(k).cos()
-    }
-
-    fn theta(k: usize) -> f64 {
-        std::f64::consts::PI * (2 * k + 1) as f64 / (2 * NODES) as f64
+        self.lambda[k]
     }
 
     /// The Lagrange basis at λ: f(λ) ≈ Σ_k basis_k f(λ_k). The barycentric
     /// formula for Chebyshev points of the first kind, weights
     /// (−1)^k sin θ_k (Berrut & Trefethen 2004, SIAM Review 46, eq. 5.3).
     pub fn basis(&self, lambda_nm: f64) -> [f64; NODES] {
+        let unit = |k: usize| std::array::from_fn(|j| if j == k { 1.0 } else { 0.0 });
+        if !self.varies {
+            return unit(0);
+        }
         let mut b = [0.0; NODES];
         let mut sum = 0.0;
         for (k, bk) in b.iter_mut().enumerate() {
-            let dx = lambda_nm - self.lambda(k);
+            let dx = lambda_nm - self.lambda[k];
             if dx == 0.0 {
-                let mut unit = [0.0; NODES];
-                unit[k] = 1.0;
-                return unit;
+                return unit(k);
             }
-            let w = if k % 2 == 0 { 1.0 } else { -1.0 } * Self::theta(k).sin();
-            *bk = w / dx;
+            *bk = self.weight[k] / dx;
             sum += *bk;
         }
         for bk in b.iter_mut() {
@@ -93,7 +101,7 @@ mod tests {
             let t = 1.0 - r(cos_o, cos_i, 1.0, n);
             t * n * n * r(cos_i, cos_o, n, 1.0)
         };
-        let nodes = WavelengthNodes::new(380.0, 780.0);
+        let nodes = WavelengthNodes::new(380.0, 780.0, true);
         let values: [f64; NODES] = std::array::from_fn(|k| chain(nodes.lambda(k)));
         let mut worst: f64 = 0.0;
         for i in 0..=800 {

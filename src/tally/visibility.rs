@@ -409,7 +409,7 @@ mod tests {
             lambda: 567.0,
             sigma_t: vec![0.4, 3.0],
             sigma_s: vec![0.0, 0.25],
-            basis: crate::spectral::nodes::WavelengthNodes::new(380.0, 780.0).basis(567.0),
+            basis: crate::spectral::nodes::WavelengthNodes::new(380.0, 780.0, false).basis(567.0),
         };
         let want = (-(0.4 * 2.0 + 3.0 * 0.5f64)).exp() * 0.25;
         let got = m.weight(&p.beta, p.col, p.medium, &at);
