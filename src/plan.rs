@@ -81,7 +81,10 @@ impl std::fmt::Display for Spectral {
             Spectral::Monochromatic { nm } => {
                 write!(f, "monochromatic {nm} nm (no spectral sampling)")
             }
-            Spectral::Sampled => write!(f, "sampled: one continuous wavelength per ray"),
+            Spectral::Sampled => write!(
+                f,
+                "sampled: one continuous wavelength per ray; face maps also give colour (x, y, u′v′ per cell)"
+            ),
         }
     }
 }
@@ -97,6 +100,12 @@ impl Plan {
     /// Whether forward rays carry Stokes vectors.
     pub fn polarized(&self) -> bool {
         self.polarization.is_stokes()
+    }
+
+    /// Whether maps give colour (x, y, u′v′ per cell: results/colour.rs):
+    /// where wavelengths are sampled.
+    pub fn gives_colour(&self) -> bool {
+        matches!(self.spectral, Spectral::Sampled)
     }
 
     pub fn new(device: &Device, scene: &Scene) -> Plan {

@@ -65,6 +65,7 @@ fn report_is_self_contained_and_renders_in_chromium() {
         "coefficient of variation",
         "profile along u",
         "colour over angle",
+        "largest Δu′v′ from the mean colour",
         "balance residual",
         "Run plan",
         "data:image/png;base64,",

@@ -12,6 +12,7 @@ use serde_json::Value;
 use super::svg::{Series, esc, heatmap, line_chart, sketch};
 use crate::Error;
 use crate::results::Summary;
+use crate::results::colour::MapColour;
 use crate::results::maps::MapSummary;
 use crate::results::summary::FarFieldSummary;
 use crate::tally::Estimate;
@@ -369,6 +370,9 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
     }
     h.push_str("</table>");
     h.push_str("<p class=\"small\">A figure picked from noisy cells (a minimum, a maximum, a spread) reads low or high by the cells' noise, which the jackknife SE does not include; the right-hand column removes that bias (docs/method.md §7) and its error includes the size of the correction. Both columns are in summary.json (<code>uniformity</code>, <code>uniformity.bias_corrected</code>).</p>");
+    if let Some(c) = &m.colour {
+        colour_section(h, dir, m, c, [pu * nu as f64, pv * nv as f64])?;
+    }
     let row = nv / 2;
     let column = nu / 2;
     let prof_u: Vec<(f64, f64, f64)> = (0..nu)
@@ -409,6 +413,70 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
             true,
         ));
     }
+    Ok(())
+}
+
+/// A map's colour: Δu′v′ from its mean colour per cell, and the figures.
+fn colour_section(
+    h: &mut String,
+    dir: &Path,
+    m: &MapSummary,
+    c: &MapColour,
+    size_mm: [f64; 2],
+) -> Result<(), Error> {
+    let (head, rows) = table(&read(dir, &c.file)?)?;
+    let Some(di) = col(&head, "duv_from_mean") else {
+        return Err(Error::Output(format!(
+            "report: {:?} lacks duv_from_mean",
+            c.file
+        )));
+    };
+    let duv: Vec<f64> = rows
+        .iter()
+        .map(|r| if r[di].is_finite() { r[di] } else { 0.0 })
+        .collect();
+    let [nu, nv] = m.cells;
+    let p = &m.uniformity.sample_points_uv;
+    let _ = write!(h, "<h3>Colour</h3>");
+    h.push_str(&heatmap(
+        &duv,
+        nu,
+        nv,
+        size_mm[0],
+        size_mm[1],
+        "Δu′v′ from the mean colour",
+        &p.nine,
+        p.thirteen.get(9..).unwrap_or(&[]),
+    ));
+    let mc = &c.mean;
+    let cct = mc.cct_k.map_or("— (off the Planckian locus)".into(), |t| {
+        format!("{} K, Duv {:+.4}", est(t), mc.duv.unwrap_or(f64::NAN))
+    });
+    let _ = write!(
+        h,
+        "<p>Mean colour ({} estimator): x = {}, y = {}; u′ = {}, v′ = {}; CCT {cct}. Per cell: {}.</p>",
+        c.estimator.name(),
+        est(mc.x),
+        est(mc.y),
+        est(mc.u_prime),
+        est(mc.v_prime),
+        esc(&c.file)
+    );
+    h.push_str("<table><tr><th>colour uniformity</th><th>as read ± SE (jackknife)</th><th>bias-corrected ± error (bootstrap)</th></tr>");
+    for ((_, raw, corrected), label) in c.named().into_iter().zip([
+        "largest Δu′v′ between two cells",
+        "largest Δu′v′ from the mean colour",
+        "largest Δu′v′ among the 9 points",
+        "largest Δu′v′ among the 13 points",
+    ]) {
+        let _ = write!(
+            h,
+            "<tr><td>{label}</td><td>{}</td><td>{}</td></tr>",
+            est(raw),
+            est(corrected)
+        );
+    }
+    h.push_str("</table><p class=\"small\">A largest Δu′v′ is an extreme of noisy cells and reads high by their noise; the right-hand column removes that bias as for the luminance figures (it can fall below 0 where the noise is all there is). summary.json: <code>colour</code>.</p>");
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 //! after the run has finished, so a failed run never leaves partial output.
 
 pub mod camera;
+pub mod colour;
 pub mod design;
 pub mod files;
 pub mod goniometric;
@@ -101,6 +102,17 @@ pub fn write_all(
                 format!("luminance-{}.png", g.name),
                 luminance::png(&device.name, g, result, m)?,
             ));
+            if result.plan.gives_colour() {
+                let (_, cells) = crate::results::colour::map_colour(g, result, m);
+                outputs.push((
+                    format!("colour-{}.csv", g.name),
+                    colour::csv(g, &cells, result.batches)?,
+                ));
+                outputs.push((
+                    format!("colour-{}.png", g.name),
+                    colour::png(&device.name, g, &cells)?,
+                ));
+            }
         } else {
             let img = camera::Image::from_run(g, result, m);
             outputs.push((format!("camera-{}.png", g.name), camera::png(&img)?));

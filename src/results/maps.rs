@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::colour::{MapColour, map_colour};
 use super::image::Image;
 use super::uniformity::{PER_MM2_TO_PER_M2, Uniformity, uniformity};
 use crate::run::RunResult;
@@ -68,6 +69,10 @@ pub struct MapSummary {
     /// What each estimator's error bar holds and what it leaves out.
     pub error_bars: BTreeMap<Estimator, String>,
     pub uniformity: Uniformity,
+    /// Colour of the cells and its uniformity (absent in files written
+    /// before it was added).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub colour: Option<MapColour>,
 }
 
 /// What the standard error of estimator `e` covers on map or camera `g`:
@@ -153,6 +158,7 @@ pub fn map_summaries(r: &RunResult) -> Vec<MapSummary> {
                     .map(|e| (e, error_bar(g, e)))
                     .collect(),
                 uniformity: uniformity(g, r, m),
+                colour: r.plan.gives_colour().then(|| map_colour(g, r, m).0),
             }
         })
         .collect()

@@ -3,6 +3,7 @@
 //! tallies; the report writes them, the HTML report and the optimizer read them.
 
 pub mod collect;
+pub mod colour;
 pub mod design;
 pub mod image;
 pub mod maps;

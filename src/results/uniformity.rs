@@ -127,13 +127,23 @@ pub fn sample_points(n: usize) -> Vec<[f64; 2]> {
 }
 
 /// min/max over the sample points of a map.
+/// The cell (index j·nu + i) under each of the n sampled points.
+pub fn sample_cells(n: usize, nu: usize, nv: usize) -> Vec<usize> {
+    sample_points(n)
+        .into_iter()
+        .map(|[fu, fv]| {
+            let i = ((fu * nu as f64) as usize).min(nu - 1);
+            let j = ((fv * nv as f64) as usize).min(nv - 1);
+            j * nu + i
+        })
+        .collect()
+}
+
 fn sampled_min_over_max(map: &[f64], nu: usize, nv: usize, n: usize) -> f64 {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for [fu, fv] in sample_points(n) {
-        let i = ((fu * nu as f64) as usize).min(nu - 1);
-        let j = ((fv * nv as f64) as usize).min(nv - 1);
-        lo = lo.min(map[j * nu + i]);
-        hi = hi.max(map[j * nu + i]);
+    for c in sample_cells(n, nu, nv) {
+        lo = lo.min(map[c]);
+        hi = hi.max(map[c]);
     }
     lo / hi
 }

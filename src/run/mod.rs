@@ -95,6 +95,9 @@ pub struct RunResult {
     /// Per map, per batch: the primary estimator's luminance per cell
     /// (lm/(mm² sr)), kept for jackknife errors of the uniformity figures.
     pub map_batches: Vec<Vec<Vec<f64>>>,
+    /// Per map, per batch: the primary estimator's X, Y (lm), Z of every
+    /// cell, as [X of each cell | Y | Z] (results/colour.rs).
+    pub map_colour_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
     /// What this process traced (resumed runs skip the checkpointed batches,
@@ -172,6 +175,7 @@ pub struct Accumulator {
     pub stats: BatchStats,
     pub counters: Counters,
     pub map_batches: Vec<Vec<Vec<f64>>>,
+    pub map_colour_batches: Vec<Vec<Vec<f64>>>,
     pub rays: u64,
     pub batches: u32,
 }
@@ -182,6 +186,7 @@ impl Accumulator {
             stats: BatchStats::new(s.layout.derived_len()),
             counters: Counters::default(),
             map_batches: vec![Vec::new(); s.maps.len()],
+            map_colour_batches: vec![Vec::new(); s.maps.len()],
             rays: 0,
             batches: 0,
         }
@@ -192,11 +197,15 @@ impl Accumulator {
         for (m, g) in s.maps.iter().enumerate() {
             let e = g.estimators.primary();
             let cells = g.cells[0] * g.cells[1];
-            self.map_batches[m].push(
-                (0..cells)
-                    .map(|k| v[s.layout.map(m, e, crate::tally::Unit::Lm, k)])
-                    .collect(),
-            );
+            let unit = |u: crate::tally::Unit| -> Vec<f64> {
+                (0..cells).map(|k| v[s.layout.map(m, e, u, k)]).collect()
+            };
+            let lm = unit(crate::tally::Unit::Lm);
+            let mut xyz = unit(crate::tally::Unit::X);
+            xyz.extend_from_slice(&lm);
+            xyz.extend(unit(crate::tally::Unit::Z));
+            self.map_batches[m].push(lm);
+            self.map_colour_batches[m].push(xyz);
         }
         self.stats.push(&s.layout.derive(v, s.emitting_face));
         self.rays += c.rays;
@@ -220,6 +229,7 @@ impl Accumulator {
             emitting_face: s.emitting_face,
             maps: s.maps,
             map_batches: self.map_batches,
+            map_colour_batches: self.map_colour_batches,
             stop_reason,
             traced: Counters::default(),
             records: Vec::new(),

@@ -28,6 +28,13 @@ pub fn uv1960(xyz: [f64; 3]) -> (f64, f64) {
     (4.0 * xyz[0] / d, 6.0 * xyz[1] / d)
 }
 
+/// CIE 1976 UCS (CIE 015:2018 eq. 8.12–8.13): u′ = 4X/(X + 15Y + 3Z),
+/// v′ = 9Y/(X + 15Y + 3Z); None for black.
+pub fn uv1976(xyz: [f64; 3]) -> Option<(f64, f64)> {
+    let d = xyz[0] + 15.0 * xyz[1] + 3.0 * xyz[2];
+    (d > 0.0).then(|| (4.0 * xyz[0] / d, 9.0 * xyz[1] / d))
+}
+
 /// Blackbody (u, v) at T by 1 nm sums over 360–830 nm.
 fn planck_uv(t: f64) -> (f64, f64) {
     let mut xyz = [0.0; 3];

@@ -1,0 +1,79 @@
+//! A face map's colour: per-cell CSV (x, y, u′, v′ and Δu′v′ from the map's
+//! mean colour, each ± SE) and a picture of Δu′v′ from the mean with the
+//! measuring points (the figures themselves are results/colour.rs).
+
+use super::luminance::{GridMarks, grid_png};
+use crate::Error;
+use crate::results::colour::CellColour;
+use crate::results::uniformity::sample_points;
+use crate::tally::map::MapGeom;
+
+pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, Error> {
+    let mut out = format!(
+        "# colour of luminance map {:?}: CIE 1931 x, y and CIE 1976 u', v' of each cell's X, Y, Z ({} estimator), and its distance in u'v' from the map's mean colour; std_err: jackknife over {batches} batches; empty where a cell has no light\n",
+        g.name,
+        g.estimators.primary().name(),
+    )
+    .into_bytes();
+    {
+        let mut w = csv::Writer::from_writer(&mut out);
+        let e = |x: csv::Error| Error::Output(format!("colour CSV: {x}"));
+        let mut head = vec!["i".to_string(), "j".into()];
+        for q in ["x", "y", "u_prime", "v_prime", "duv_from_mean"] {
+            head.push(q.into());
+            head.push(format!("{q}_std_err"));
+        }
+        w.write_record(&head).map_err(e)?;
+        let num = |v: f64, p: usize| {
+            if v.is_finite() {
+                format!("{v:.p$}")
+            } else {
+                String::new()
+            }
+        };
+        for (c, cell) in cells.iter().enumerate() {
+            let mut row = vec![format!("{}", c % g.cells[0]), format!("{}", c / g.cells[0])];
+            for v in [
+                cell.x,
+                cell.y,
+                cell.u_prime,
+                cell.v_prime,
+                cell.duv_from_mean,
+            ] {
+                row.push(num(v.mean, 6));
+                row.push(num(v.std_err, 6));
+            }
+            w.write_record(&row).map_err(e)?;
+        }
+        w.flush()
+            .map_err(|x| Error::Output(format!("colour CSV: {x}")))?;
+    }
+    Ok(out)
+}
+
+/// Δu′v′ of each cell from the map's mean colour (dark cells at 0).
+pub fn png(device_name: &str, g: &MapGeom, cells: &[CellColour]) -> Result<Vec<u8>, Error> {
+    let Some(def) = g.face_grid() else {
+        return Err(Error::Output("colour plot: not a face map".into()));
+    };
+    let vals: Vec<f64> = cells
+        .iter()
+        .map(|c| {
+            let d = c.duv_from_mean.mean;
+            if d.is_finite() { d } else { 0.0 }
+        })
+        .collect();
+    grid_png(
+        &format!("{device_name}: Δu′v′ from the mean colour of {}", g.name),
+        "Δu′v′",
+        [0.0, 0.0],
+        [def.u.length(), def.v.length()],
+        g.cells,
+        &vals,
+        &GridMarks {
+            axes: ["u (mm, face coordinates)", "v (mm)"],
+            points9: sample_points(9),
+            points13: sample_points(13)[9..].to_vec(),
+        },
+    )
+}
