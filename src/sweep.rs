@@ -287,6 +287,19 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
             for (key, x) in u.named() {
                 row.push((format!("{}_{key}", g.name), (x.mean, x.std_err)));
             }
+            if r.plan.gives_colour() {
+                let (c, _) = crate::results::colour::map_colour(g, &r, m);
+                for (key, x) in [("u_prime", c.mean.u_prime), ("v_prime", c.mean.v_prime)] {
+                    row.push((format!("{}_{key}", g.name), (x.mean, x.std_err)));
+                }
+                for (key, raw, corrected) in c.named() {
+                    row.push((format!("{}_{key}", g.name), (raw.mean, raw.std_err)));
+                    row.push((
+                        format!("{}_{key}_bias_corrected", g.name),
+                        (corrected.mean, corrected.std_err),
+                    ));
+                }
+            }
         }
         if k == 0 {
             columns = row
