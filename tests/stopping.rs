@@ -36,7 +36,7 @@ fn target_error_stops_when_reached_and_equals_the_fixed_run() {
         r.stop_reason
     );
     assert!(e.std_err / e.mean <= 0.01, "{e:?}");
-    assert!(r.batches >= 10 && r.rays == r.batches as u64 * 5000);
+    assert!(r.batches >= 20 && r.rays == r.batches as u64 * 5000);
     // The same batches as a fixed run.
     device.simulation.batches = r.batches;
     device.simulation.rays = r.rays;

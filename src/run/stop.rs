@@ -8,8 +8,12 @@ use super::{MapError, RunOptions, Target, TargetOutput};
 use crate::tally::map::MapGeom;
 use crate::tally::{BatchStats, Layout, Unit};
 
-/// Batches before a target error is trusted (a 10-batch SE is ±24 %).
-pub const MIN_BATCHES_FOR_TARGET: u32 = 10;
+/// Batches before a target error is trusted. An SE estimated from b batch
+/// means is itself noisy: (error/SE)² then averages (b − 1)/(b − 3), not 1
+/// (Student's t with b − 1 degrees of freedom) — 1.29 at 10 batches, where
+/// the SE is ±24 %, and 1.12 at 20 (±16 %), which an error bar that holds
+/// (χ² per cell ≤ 1.2 against an independent reference) needs.
+pub const MIN_BATCHES_FOR_TARGET: u32 = 20;
 
 /// A run's stop rules, resolved against its maps.
 pub struct StopRules<'a> {
