@@ -102,6 +102,9 @@ pub struct FarFieldDef {
     pub phi_step_deg: f64,
     /// Transmission axes of ideal linear analysers (unit vectors ⊥ axis).
     pub analysers: Vec<(f64, DVec3)>,
+    /// Only light leaving through this box face (axis: its outward normal),
+    /// and the face's area (mm²): its luminance against viewing angle.
+    pub face: Option<(FaceRef, f64)>,
 }
 
 /// Which volume estimators a luminance map runs (docs/method.md §3, eqs. 3–4).

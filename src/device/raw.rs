@@ -438,6 +438,12 @@ pub enum RawObserver {
         /// plane ⊥ axis, from phi_zero toward axis × phi_zero.
         #[serde(default)]
         analysers_deg: Vec<f64>,
+        /// Only light leaving through this box face ("body.+z"): its
+        /// luminance against viewing angle in the plane of phi_zero
+        /// ("horizontal") and the plane ⊥ it ("vertical"). The axis is then
+        /// the face's outward normal.
+        #[serde(default)]
+        face: Option<String>,
     },
 }
 

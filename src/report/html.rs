@@ -15,6 +15,7 @@ use crate::results::Summary;
 use crate::results::colour::MapColour;
 use crate::results::maps::MapSummary;
 use crate::results::summary::FarFieldSummary;
+use crate::results::viewing::{PlaneCurve, ViewingAngle};
 use crate::tally::Estimate;
 
 pub(crate) fn read(dir: &Path, name: &str) -> Result<Vec<u8>, Error> {
@@ -525,7 +526,77 @@ fn far_field_section(h: &mut String, dir: &Path, ff: &FarFieldSummary) -> Result
             false,
         ));
     }
+    if let Some(v) = &ff.viewing_angle {
+        viewing_section(h, v);
+    }
     Ok(())
+}
+
+/// A face's luminance and colour shift against viewing angle.
+fn viewing_section(h: &mut String, v: &ViewingAngle) {
+    let _ = write!(h, "<h3>Viewing angle of face {}</h3>", esc(&v.face));
+    let plane = |c: &PlaneCurve, colour_shift: bool| -> Vec<(f64, f64, f64)> {
+        let q = if colour_shift {
+            &c.duv_from_normal
+        } else {
+            &c.luminance_cd_m2
+        };
+        c.theta_deg
+            .iter()
+            .zip(q)
+            .map(|(t, e)| (*t, e.mean, e.std_err))
+            .collect()
+    };
+    for (title, unit, colour_shift) in [
+        (
+            "luminance against viewing angle (face average)",
+            "luminance (cd/m²)",
+            false,
+        ),
+        (
+            "colour shift against viewing angle",
+            "Δu′v′ from the normal",
+            true,
+        ),
+    ] {
+        h.push_str(&line_chart(
+            title,
+            "θ (deg)",
+            unit,
+            &[
+                Series {
+                    name: "horizontal",
+                    colour: "#1f77b4",
+                    points: plane(&v.horizontal, colour_shift),
+                },
+                Series {
+                    name: "vertical",
+                    colour: "#d62728",
+                    points: plane(&v.vertical, colour_shift),
+                },
+            ],
+            true,
+        ));
+    }
+    let half = |c: &PlaneCurve| {
+        c.half_luminance_deg
+            .iter()
+            .map(|x| {
+                x.map_or("beyond the last angle".to_string(), |e| {
+                    format!("{}°", est(e))
+                })
+            })
+            .collect::<Vec<_>>()
+            .join(" and ")
+    };
+    let _ = write!(
+        h,
+        "<p>Half-luminance angles (negative and positive side): horizontal {}, vertical {}. Data: {}. <span class=\"small\">{}.</span></p>",
+        half(&v.horizontal),
+        half(&v.vertical),
+        esc(&v.file),
+        esc(&v.method)
+    );
 }
 
 /// Write DIR/report.html atomically.

@@ -13,6 +13,7 @@ pub mod media;
 pub mod photometric;
 pub mod plot;
 pub mod svg;
+pub mod viewing;
 pub mod xy_plot;
 
 use std::path::Path;
@@ -56,6 +57,17 @@ pub fn write_all(
             format!("{cstem}.csv"),
             goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
         ));
+        let name_of = |f: crate::device::FaceRef| device.bodies[f.body].face_name(f.local);
+        if let Some(v) = ff
+            .face
+            .and_then(|(f, _)| crate::results::viewing::viewing_angle(ff, &name_of(f), result, k))
+        {
+            outputs.push((v.file.clone(), viewing::csv(&v, result.batches)?));
+            outputs.push((
+                v.file.replace(".csv", ".png"),
+                viewing::png(&device.name, &v)?,
+            ));
+        }
         let phot = photometric::from_far_field(ff, &result.far_fields[k], result, k);
         let m = result.stats.means();
         let l = &result.layout;

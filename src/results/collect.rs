@@ -2,6 +2,7 @@
 
 use super::maps::{camera_summaries, map_summaries};
 use super::summary::*;
+use super::viewing::viewing_angle;
 use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::{BodyShape, Scene};
@@ -106,6 +107,9 @@ fn far_fields(device: &Device, r: &RunResult) -> Vec<FarFieldSummary> {
                             .sum::<f64>(),
                     })
                     .collect(),
+                viewing_angle: ff.face.and_then(|(f, _)| {
+                    viewing_angle(ff, &device.bodies[f.body].face_name(f.local), r, k)
+                }),
             }
         })
         .collect()

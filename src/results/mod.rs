@@ -10,6 +10,7 @@ pub mod maps;
 pub mod resample;
 pub mod summary;
 pub mod uniformity;
+pub mod viewing;
 
 pub use collect::{far_field_flux, far_field_stem, summary};
 pub use summary::Summary;

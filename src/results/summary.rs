@@ -137,6 +137,9 @@ pub struct FarFieldSummary {
     #[serde(deserialize_with = "nan_if_null")]
     pub flux_lm_std_err: f64,
     pub analysers: Vec<AnalyserSummary>,
+    /// A far field of one face: its luminance against viewing angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viewing_angle: Option<super::viewing::ViewingAngle>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

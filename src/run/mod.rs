@@ -98,6 +98,9 @@ pub struct RunResult {
     /// Per map, per batch: the primary estimator's X, Y (lm), Z of every
     /// cell, as [X of each cell | Y | Z] (results/colour.rs).
     pub map_colour_batches: Vec<Vec<Vec<f64>>>,
+    /// Per far field of one face, per batch: X, Y (lm), Z of every bin, as
+    /// [X of each bin | Y | Z] (results/viewing.rs); empty for the others.
+    pub far_field_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
     /// What this process traced (resumed runs skip the checkpointed batches,
@@ -143,7 +146,16 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
         threads_req
     };
     let plan = Plan::new(device, scene);
-    let far_fields: Vec<FarFieldBins> = device.far_fields.iter().map(FarFieldBins::new).collect();
+    let far_fields: Vec<FarFieldBins> = device
+        .far_fields
+        .iter()
+        .map(|def| {
+            let face = def
+                .face
+                .map(|(f, _)| scene.bodies[f.body].face_base + f.local as u32);
+            FarFieldBins::new(def, face)
+        })
+        .collect();
     let maps = crate::plan::map_geometry(device, scene);
     let layout = Layout::with_maps(
         scene.faces.len(),
@@ -176,6 +188,7 @@ pub struct Accumulator {
     pub counters: Counters,
     pub map_batches: Vec<Vec<Vec<f64>>>,
     pub map_colour_batches: Vec<Vec<Vec<f64>>>,
+    pub far_field_batches: Vec<Vec<Vec<f64>>>,
     pub rays: u64,
     pub batches: u32,
 }
@@ -187,6 +200,7 @@ impl Accumulator {
             counters: Counters::default(),
             map_batches: vec![Vec::new(); s.maps.len()],
             map_colour_batches: vec![Vec::new(); s.maps.len()],
+            far_field_batches: vec![Vec::new(); s.far_fields.len()],
             rays: 0,
             batches: 0,
         }
@@ -206,6 +220,20 @@ impl Accumulator {
             xyz.extend(unit(crate::tally::Unit::Z));
             self.map_batches[m].push(lm);
             self.map_colour_batches[m].push(xyz);
+        }
+        for (k, ff) in s.far_fields.iter().enumerate() {
+            if ff.face.is_some() {
+                let v = &v;
+                let xyz = [
+                    crate::tally::Unit::X,
+                    crate::tally::Unit::Lm,
+                    crate::tally::Unit::Z,
+                ]
+                .into_iter()
+                .flat_map(|u| (0..ff.len()).map(move |b| v[s.layout.far_field(k, u, b)]))
+                .collect();
+                self.far_field_batches[k].push(xyz);
+            }
         }
         self.stats.push(&s.layout.derive(v, s.emitting_face));
         self.rays += c.rays;
@@ -230,6 +258,7 @@ impl Accumulator {
             maps: s.maps,
             map_batches: self.map_batches,
             map_colour_batches: self.map_colour_batches,
+            far_field_batches: self.far_field_batches,
             stop_reason,
             traced: Counters::default(),
             records: Vec::new(),

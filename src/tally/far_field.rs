@@ -32,10 +32,13 @@ pub struct FarFieldBins {
     pub analysers: Vec<DVec3>,
     /// e∥ of each bin's Stokes frame: e_θ at its centre (phi_zero at the caps).
     frames: Vec<DVec3>,
+    /// Only light leaving through this face (scene face id).
+    pub face: Option<u32>,
 }
 
 impl FarFieldBins {
-    pub fn new(def: &FarFieldDef) -> FarFieldBins {
+    /// `face`: the scene's id of `def.face` (None: light from everywhere).
+    pub fn new(def: &FarFieldDef, face: Option<u32>) -> FarFieldBins {
         let n_theta = (180.0 / def.theta_step_deg).round() as usize + 1;
         let n_phi = (360.0 / def.phi_step_deg).round() as usize;
         let y = def.axis.cross(def.phi_zero);
@@ -63,6 +66,7 @@ impl FarFieldBins {
             n_phi,
             analysers: def.analysers.iter().map(|a| a.1).collect(),
             frames,
+            face,
         }
     }
 
@@ -201,8 +205,9 @@ mod tests {
             theta_step_deg: 5.0,
             phi_step_deg: 15.0,
             analysers: vec![],
+            face: None,
         };
-        let b = FarFieldBins::new(&def);
+        let b = FarFieldBins::new(&def, None);
         let total: f64 = (0..b.len()).map(|i| b.solid_angle(i)).sum();
         assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-12);
         assert_eq!(b.centre_deg(b.bin(DVec3::Z)), (0.0, 0.0));

@@ -135,7 +135,7 @@ impl Ctx {
                     luminance_maps.push(self.luminance_map(&path, o, bodies, &mut seen)?)
                 }
                 RawObserver::FarField { .. } => {
-                    far_fields.push(self.far_field(&path, o, default_axis, &mut seen)?)
+                    far_fields.push(self.far_field(&path, o, default_axis, bodies, &mut seen)?)
                 }
             }
         }
@@ -256,6 +256,7 @@ impl Ctx {
         path: &str,
         o: &RawObserver,
         default_axis: DVec3,
+        bodies: &[BodyDef],
         seen: &mut HashSet<String>,
     ) -> R<FarFieldDef> {
         let RawObserver::FarField {
@@ -265,12 +266,40 @@ impl Ctx {
             theta_step_deg,
             phi_step_deg,
             analysers_deg,
+            face,
         } = o
         else {
             return self.err(path, "internal: not a far field");
         };
         self.unique_observer(seen, path, name)?;
-        let (axis, phi_zero) = self.far_field_frame(path, *axis, *phi_zero, default_axis)?;
+        // A face's far field looks along its outward normal.
+        let face = match face {
+            Some(f) => {
+                let fpath = format!("{path}.face");
+                let r = self.face_ref(&fpath, f, bodies)?;
+                let Shape::Box(bx) = &bodies[r.body].shape else {
+                    return self.err(fpath, "needs a box face (its area and normal)");
+                };
+                let bf = BoxFace::ALL[r.local];
+                let size = bx.max - bx.min;
+                let area = (0..3)
+                    .filter(|&a| a != r.local / 2)
+                    .map(|a| size[a])
+                    .product();
+                Some((r, bf.normal(), area))
+            }
+            None => None,
+        };
+        let (axis, phi_zero) =
+            self.far_field_frame(path, *axis, *phi_zero, face.map_or(default_axis, |f| f.1))?;
+        if let Some((_, normal, _)) = face {
+            if axis.dot(normal) < 1.0 - 1e-9 {
+                return self.err(
+                    format!("{path}.axis"),
+                    "a far field of one face looks along its outward normal: leave axis out",
+                );
+            }
+        }
         let theta_step_deg = self.angle_step(
             &format!("{path}.theta_step_deg"),
             *theta_step_deg,
@@ -279,6 +308,12 @@ impl Ctx {
         )?;
         let phi_step_deg =
             self.angle_step(&format!("{path}.phi_step_deg"), *phi_step_deg, 15.0, 360.0)?;
+        if face.is_some() && (90.0 / phi_step_deg - (90.0 / phi_step_deg).round()).abs() > 1e-9 {
+            return self.err(
+                format!("{path}.phi_step_deg"),
+                "must divide 90° for a face's viewing-angle planes (φ = 0, 90, 180, 270°)",
+            );
+        }
         let mut analysers = Vec::new();
         for (k, &a) in analysers_deg.iter().enumerate() {
             let a = self.finite(&format!("{path}.analysers_deg[{k}]"), a)?;
@@ -295,6 +330,7 @@ impl Ctx {
             theta_step_deg,
             phi_step_deg,
             analysers,
+            face: face.map(|(r, _, area)| (r, area)),
         })
     }
 

@@ -178,7 +178,9 @@ impl<'a> Scorers<'a> {
             }
         }
         for (o, ff) in self.far_fields.iter().enumerate() {
-            ff.score(o, self.layout, t, e.dir, e.w, e.stokes);
+            if ff.face.is_none() || ff.face == e.face {
+                ff.score(o, self.layout, t, e.dir, e.w, e.stokes);
+            }
         }
     }
 }

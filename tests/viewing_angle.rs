@@ -1,0 +1,54 @@
+//! A face's luminance against viewing angle (results/viewing.rs) against a
+//! closed form: a Lambertian reflector of reflectance ρ and area A that
+//! takes a flux Φ has the face-averaged luminance L = ρΦ/(πA) in every
+//! direction, so both planes read it at every angle out to 80° (within each
+//! bin's error), and the luminance never falls to half (no half-luminance
+//! angle). A far field of one face sees only that face's light.
+
+mod common;
+
+use common::*;
+use lightguide::results::viewing::viewing_angle;
+
+const PLATE: &str = r#"{ "name": "plate", "ambient": "vacuum",
+  "bodies": [ { "name": "plate", "shape": { "type": "box", "center": [0, 0, 0], "size": [40, 20, 2] },
+                "finish": { "type": "absorber" }, "faces": { "+z": { "type": "lambertian", "reflectance": 0.8 } } },
+              { "name": "other", "shape": { "type": "box", "center": [40, 0, -5], "size": [10, 10, 2] },
+                "finish": { "type": "lambertian", "reflectance": 0.9 } } ],
+  "sources": [ { "type": "beam", "name": "b", "position": [0, 0, 10], "direction": [0, 0, -1],
+                 "spectrum": { "type": "white_led", "variant": "neutral" }, "flux": { "w": 1 } },
+               { "type": "beam", "name": "c", "position": [40, 0, 10], "direction": [0, 0, -1],
+                 "spectrum": { "type": "white_led", "variant": "neutral" }, "flux": { "w": 1 } } ],
+  "observers": [ { "type": "far_field", "name": "va", "face": "plate.+z", "theta_step_deg": 5, "phi_step_deg": 15 } ],
+  "simulation": { "rays": 400000, "batches": 20, "seed": 1 } }"#;
+
+#[test]
+fn a_lambertian_face_is_equally_bright_at_every_viewing_angle() {
+    let run = run_json(PLATE, 2);
+    let r = &run.result;
+    let def = &run.device.far_fields[0];
+    let v = viewing_angle(def, "plate.+z", r, 0).expect("a face's far field");
+    // Φ: the first beam's luminous flux, half of all, all of it on the
+    // plate's +z face. The second beam lights another body beside the plate
+    // and below its top, which no light from the plate reaches and whose
+    // light reaches the plate's top nowhere: its light must not count.
+    let lm = r
+        .stats
+        .get(r.layout.emitted(lightguide::tally::Unit::Lm))
+        .mean;
+    let closed = 0.8 * 0.5 * lm / (std::f64::consts::PI * 800e-6);
+    let mut chi2 = 0.0;
+    let mut n = 0;
+    for c in [&v.horizontal, &v.vertical] {
+        assert_eq!(c.theta_deg.first(), Some(&-80.0));
+        for (t, l) in c.theta_deg.iter().zip(&c.luminance_cd_m2) {
+            let z = (l.mean - closed) / l.std_err;
+            assert!(z.abs() < 4.5, "θ {t}°: {l:?} against {closed}");
+            chi2 += z * z;
+            n += 1;
+        }
+        assert_eq!(c.half_luminance_deg, [None, None]);
+    }
+    chi2 /= n as f64;
+    assert!((0.5..1.6).contains(&chi2), "χ² per angle {chi2} over {n}");
+}
