@@ -144,3 +144,53 @@ fn map_and_cells_targets_mean_what_they_say() {
         map.batches, cells.batches
     );
 }
+
+/// `9-point:NAME` stops where the map's 9-point uniformity (as summary.json
+/// reports it, jackknife over batches) has reached the relative error asked,
+/// and a tighter target takes more batches.
+#[test]
+fn a_nine_point_target_stops_at_its_error() {
+    let json = r#"{ "name": "slab", "ambient": "vacuum",
+      "materials": { "n149": { "type": "constant", "n": 1.49 } },
+      "media": { "m": { "sigma_s": 0.02, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
+      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
+      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 555 }, "flux": { "w": 1 } } ],
+      "observers": [ { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [10, 6] } ],
+      "simulation": { "rays": 100000, "batches": 20, "seed": 4 } }"#;
+    let device = Device::from_json(json, "t.json", Path::new(".")).unwrap();
+    let scene = Scene::build(&device, "t.json").unwrap();
+    let run = |rel_error: f64| {
+        simulate(
+            &device,
+            &scene,
+            &RunOptions {
+                target: Some(Target {
+                    output: TargetOutput::Map {
+                        name: "top".into(),
+                        rule: MapError::NinePoint,
+                    },
+                    rel_error,
+                }),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (loose, tight) = (run(0.04), run(0.02));
+    for (r, target) in [(&loose, 0.04), (&tight, 0.02)] {
+        assert!(
+            r.stop_reason.starts_with("target error"),
+            "{}",
+            r.stop_reason
+        );
+        let u = lightguide::results::uniformity(&r.maps[0], r, 0).vesa_9_point;
+        assert!(u.std_err / u.mean <= target, "{u:?} against {target}");
+    }
+    assert!(
+        tight.batches > loose.batches,
+        "{} vs {}",
+        tight.batches,
+        loose.batches
+    );
+}

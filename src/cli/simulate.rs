@@ -29,8 +29,9 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = parse_fraction)]
     pub target_error: Option<f64>,
     /// The output --target-error watches: `efficiency` (default), `map:NAME`
-    /// (a luminance map's or camera's RMS SE over its mean luminance) or
-    /// `cells:NAME` (the worst of its lit cells' own relative SEs).
+    /// (a luminance map's or camera's RMS SE over its mean luminance),
+    /// `cells:NAME` (the worst of its lit cells' own relative SEs) or
+    /// `9-point:NAME` (the relative SE of a face map's 9-point uniformity).
     #[arg(long)]
     pub target: Option<String>,
     /// Run only batches A..B of the device's fixed run (e.g. 0..50), keeping
@@ -136,7 +137,7 @@ fn request(a: &SimulateArgs) -> Result<Request, Error> {
     })
 }
 
-/// `--target-error E [--target efficiency|map:NAME|cells:NAME]`.
+/// `--target-error E [--target efficiency|map:NAME|cells:NAME|9-point:NAME]`.
 fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
     Ok(match (a.target_error, a.target.as_deref()) {
         (None, None) => None,
@@ -151,9 +152,11 @@ fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
                         (n, MapError::Map)
                     } else if let Some(n) = x.strip_prefix("cells:") {
                         (n, MapError::Cells)
+                    } else if let Some(n) = x.strip_prefix("9-point:") {
+                        (n, MapError::NinePoint)
                     } else {
                         return Err(Error::Output(format!(
-                            "--target {x:?}: use efficiency, map:NAME or cells:NAME"
+                            "--target {x:?}: use efficiency, map:NAME, cells:NAME or 9-point:NAME"
                         )));
                     };
                     crate::run::TargetOutput::Map {

@@ -9,12 +9,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::resample::{EXTREME, Resampled, over_batches};
 use super::uniformity::sample_cells;
 use crate::run::RunResult;
 use crate::sampling::Rng;
 use crate::spectral::colour::{cct, uv1976};
 use crate::tally::map::MapGeom;
+use crate::tally::resample::{EXTREME, Resampled, over_batches};
 use crate::tally::{Estimate, Estimator};
 
 /// summary.json `luminance_maps[].colour`.

@@ -7,7 +7,6 @@ pub mod colour;
 pub mod design;
 pub mod image;
 pub mod maps;
-pub mod resample;
 pub mod summary;
 pub mod uniformity;
 pub mod viewing;

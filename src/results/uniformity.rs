@@ -6,10 +6,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::resample::{BOOTSTRAP_RESAMPLES, EXTREME, over_batches};
 use crate::run::RunResult;
 use crate::sampling::Rng;
 use crate::tally::map::MapGeom;
+use crate::tally::resample::{BOOTSTRAP_RESAMPLES, EXTREME, over_batches};
+pub use crate::tally::sample_points::{sample_cells, sample_points, sampled_min_over_max};
 use crate::tally::{Estimate, Estimator};
 
 /// W/(mm² sr) → W/(m² sr); lm/(mm² sr) → cd/m².
@@ -98,54 +99,6 @@ pub struct SamplePoints {
     pub nine: Vec<[f64; 2]>,
     #[serde(rename = "13")]
     pub thirteen: Vec<[f64; 2]>,
-}
-
-/// Sampled-uniformity points as fractions (u, v) of the face's width and height.
-///
-/// 9 points: the centres of a 3 × 3 grid of equal rectangles, at 1/6, 1/2 and
-/// 5/6 of each side (VESA FPDM 2.0, 306-1). 13 points: those nine plus the four
-/// points midway between the centre and the corners, at 1/4 and 3/4 of each
-/// side — the 13-point layout of LCD-module data sheets. The FPDM text itself
-/// was not available to check the 13-point positions against; they are written
-/// here, in summary.json and in the README so a user can see what was measured.
-/// Each point reads the map cell that contains it (the measuring spot is one
-/// cell; choose cells about the size of the meter's spot).
-pub fn sample_points(n: usize) -> Vec<[f64; 2]> {
-    let g = [1.0 / 6.0, 0.5, 5.0 / 6.0];
-    let mut pts: Vec<[f64; 2]> = g
-        .iter()
-        .flat_map(|&v| g.iter().map(move |&u| [u, v]))
-        .collect();
-    if n == 13 {
-        for v in [0.25, 0.75] {
-            for u in [0.25, 0.75] {
-                pts.push([u, v]);
-            }
-        }
-    }
-    pts
-}
-
-/// min/max over the sample points of a map.
-/// The cell (index j·nu + i) under each of the n sampled points.
-pub fn sample_cells(n: usize, nu: usize, nv: usize) -> Vec<usize> {
-    sample_points(n)
-        .into_iter()
-        .map(|[fu, fv]| {
-            let i = ((fu * nu as f64) as usize).min(nu - 1);
-            let j = ((fv * nv as f64) as usize).min(nv - 1);
-            j * nu + i
-        })
-        .collect()
-}
-
-fn sampled_min_over_max(map: &[f64], nu: usize, nv: usize, n: usize) -> f64 {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for c in sample_cells(n, nu, nv) {
-        lo = lo.min(map[c]);
-        hi = hi.max(map[c]);
-    }
-    lo / hi
 }
 
 /// The figures of one map (cd/m²).

@@ -10,12 +10,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::resample::over_batches;
 use crate::device::FarFieldDef;
 use crate::run::RunResult;
 use crate::spectral::colour::uv1976;
 use crate::tally::Estimate;
 use crate::tally::far_field::FarFieldBins;
+use crate::tally::resample::over_batches;
 
 /// The largest viewing angle reported (degrees from the normal).
 pub const THETA_MAX_DEG: f64 = 80.0;

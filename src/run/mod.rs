@@ -74,6 +74,9 @@ pub enum MapError {
     /// `cells:NAME`: every lit cell's own relative SE, the worst of them —
     /// the dimmest cells too must reach the target.
     Cells,
+    /// `9-point:NAME`: the relative SE of the map's 9-point uniformity
+    /// (min/max over the VESA points; jackknife over batches).
+    NinePoint,
 }
 
 pub struct RunResult {
@@ -394,7 +397,7 @@ pub fn simulate_with(
             }
         }
         first = last;
-        if let Some(why) = rules.check(&acc.stats, first, &start) {
+        if let Some(why) = rules.check(&acc.stats, &acc.map_batches, first, &start) {
             stop_reason = why;
             break;
         }

@@ -6,6 +6,8 @@ use std::time::Instant;
 
 use super::{MapError, RunOptions, Target, TargetOutput};
 use crate::tally::map::MapGeom;
+use crate::tally::resample::over_batches;
+use crate::tally::sample_points::sample_cells;
 use crate::tally::{BatchStats, Layout, Unit};
 
 /// Batches before a target error is trusted. An SE estimated from b batch
@@ -14,6 +16,29 @@ use crate::tally::{BatchStats, Layout, Unit};
 /// the SE is ±24 %, and 1.12 at 20 (±16 %), which an error bar that holds
 /// (χ² per cell ≤ 1.2 against an independent reference) needs.
 pub const MIN_BATCHES_FOR_TARGET: u32 = 20;
+
+/// The jackknife relative SE of the 9-point uniformity of a map's batches
+/// (NaN where the points are dark).
+fn nine_point_rel_err(batches: &[Vec<f64>], nu: usize, nv: usize) -> f64 {
+    let cells = sample_cells(9, nu, nv);
+    let points: Vec<Vec<f64>> = batches
+        .iter()
+        .map(|b| cells.iter().map(|&c| b[c]).collect())
+        .collect();
+    // min/max over the nine points' values (sample_points::sampled_min_over_max).
+    let min_over_max = |p: &[f64]| {
+        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        vec![lo / hi]
+    };
+    let r = over_batches(&points, min_over_max, None);
+    let e = r.raw(0);
+    if e.mean > 0.0 {
+        e.std_err / e.mean
+    } else {
+        f64::NAN
+    }
+}
 
 /// A run's stop rules, resolved against its maps.
 pub struct StopRules<'a> {
@@ -63,9 +88,19 @@ impl<'a> StopRules<'a> {
 
     /// The relative standard error the target is on (NaN: it has none, the
     /// output being zero).
-    fn achieved(&self, stats: &BatchStats, map: Option<usize>, rule: MapError) -> f64 {
+    fn achieved(
+        &self,
+        stats: &BatchStats,
+        map_batches: &[Vec<Vec<f64>>],
+        map: Option<usize>,
+        rule: MapError,
+    ) -> f64 {
         let layout = self.layout;
         match map {
+            Some(m) if rule == MapError::NinePoint => {
+                let [nu, nv] = self.maps[m].cells;
+                nine_point_rel_err(&map_batches[m], nu, nv)
+            }
             Some(m) => {
                 let g = &self.maps[m];
                 let e = g.estimators.primary();
@@ -85,6 +120,7 @@ impl<'a> StopRules<'a> {
                         se2.sqrt() / mean
                     }
                     MapError::Cells => lit.iter().map(|x| x.std_err / x.mean).fold(0.0, f64::max),
+                    MapError::NinePoint => unreachable!("resolved above"),
                 }
             }
             None => {
@@ -99,14 +135,20 @@ impl<'a> StopRules<'a> {
     }
 
     /// Why the run stops after `batches` batches, if it does.
-    pub fn check(&self, stats: &BatchStats, batches: u32, start: &Instant) -> Option<String> {
+    pub fn check(
+        &self,
+        stats: &BatchStats,
+        map_batches: &[Vec<Vec<f64>>],
+        batches: u32,
+        start: &Instant,
+    ) -> Option<String> {
         if let Some((t, map)) = self.target {
             if batches >= MIN_BATCHES_FOR_TARGET {
                 let rule = match &t.output {
                     TargetOutput::Map { rule, .. } => *rule,
                     TargetOutput::Efficiency => MapError::Map,
                 };
-                let a = self.achieved(stats, map, rule);
+                let a = self.achieved(stats, map_batches, map, rule);
                 if a.is_nan() {
                     return Some(format!(
                         "target error undefined: {} is zero after {batches} batches, so it has no relative error",

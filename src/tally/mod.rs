@@ -8,6 +8,8 @@ pub mod far_field;
 pub mod layout;
 pub mod map;
 pub mod ray;
+pub mod resample;
+pub mod sample_points;
 pub mod scorers;
 pub mod stats;
 pub mod visibility;

@@ -2,9 +2,10 @@
 //! extremes, chromaticities): the jackknife over leave-one-batch-out means
 //! for the standard error, and the bootstrap over batches for the bias that
 //! cell noise gives an extreme (results/uniformity.rs `BiasCorrected`).
+//! Here, beside the batch statistics, because stop rules use it too.
 
+use super::Estimate;
 use crate::sampling::Rng;
-use crate::tally::Estimate;
 
 /// Bootstrap resamples per map.
 pub const BOOTSTRAP_RESAMPLES: usize = 256;
