@@ -34,6 +34,7 @@ const DEVICE: &str = r#"{
   "observers": [
     { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [12, 8], "queries_per_cell": 2 },
     { "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 },
+    { "type": "far_field", "name": "top_view", "face": "slab.+z", "theta_step_deg": 10, "phi_step_deg": 30 },
     { "type": "camera", "name": "cam", "position": [0, -80, 80], "look_at": [0, 0, 0], "fov_deg": 40, "resolution": [48, 32] } ],
   "emitting_face": "slab.+z",
   "simulation": { "rays": 100000, "batches": 10, "seed": 5 }
@@ -66,6 +67,8 @@ fn report_is_self_contained_and_renders_in_chromium() {
         "profile along u",
         "colour over angle",
         "largest Δu′v′ from the mean colour",
+        "luminance against viewing angle",
+        "Half-luminance angles",
         "balance residual",
         "Run plan",
         "data:image/png;base64,",

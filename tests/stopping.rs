@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use lightguide::device::Device;
-use lightguide::run::{MapError, RunOptions, Target, TargetOutput, simulate};
+use lightguide::run::{MapError, RunOptions, RunResult, Target, TargetOutput, simulate};
 use lightguide::scene::Scene;
 use lightguide::tally::Unit;
 
@@ -74,38 +74,50 @@ fn time_limit_and_ray_budget_stop_the_run() {
     assert_eq!(r.rays, 200_000);
 }
 
+/// The edge-lit slab 100 × 60 × 4 mm with a map of its top face.
+fn slab(sigma_s: f64, cells: [usize; 2], seed: u64) -> (Device, Scene) {
+    let json = format!(
+        r#"{{ "name": "slab", "ambient": "vacuum",
+      "materials": {{ "n149": {{ "type": "constant", "n": 1.49 }} }},
+      "media": {{ "m": {{ "sigma_s": {sigma_s}, "sigma_a": 0.001, "phase": {{ "type": "hg", "g": 0.7 }} }} }},
+      "bodies": [ {{ "name": "slab", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }}, "material": "n149", "medium": "m" }} ],
+      "sources": [ {{ "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
+                     "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "monochromatic", "wavelength_nm": 555 }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [{}, {}] }} ],
+      "simulation": {{ "rays": 100000, "batches": 20, "seed": {seed} }} }}"#,
+        cells[0], cells[1]
+    );
+    let device = Device::from_json(&json, "t.json", Path::new(".")).unwrap();
+    let scene = Scene::build(&device, "t.json").unwrap();
+    (device, scene)
+}
+
+/// Run to a target on map "top".
+fn run_to(device: &Device, scene: &Scene, rule: MapError, rel_error: f64) -> RunResult {
+    simulate(
+        device,
+        scene,
+        &RunOptions {
+            target: Some(Target {
+                output: TargetOutput::Map {
+                    name: "top".into(),
+                    rule,
+                },
+                rel_error,
+            }),
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
 #[test]
 fn map_and_cells_targets_mean_what_they_say() {
     // An edge-lit slab, σ_s 0.3 /mm: its map spans cells thousands of times
     // dimmer than the lit edge, so the two measures of a map's error differ.
-    let json = r#"{ "name": "slab", "ambient": "vacuum",
-      "materials": { "n149": { "type": "constant", "n": 1.49 } },
-      "media": { "m": { "sigma_s": 0.3, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
-      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
-      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
-                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 555 }, "flux": { "w": 1 } } ],
-      "observers": [ { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [5, 3] } ],
-      "simulation": { "rays": 100000, "batches": 20, "seed": 2 } }"#;
-    let device = Device::from_json(json, "t.json", Path::new(".")).unwrap();
-    let scene = Scene::build(&device, "t.json").unwrap();
-    let run = |rule: MapError| {
-        simulate(
-            &device,
-            &scene,
-            &RunOptions {
-                target: Some(Target {
-                    output: TargetOutput::Map {
-                        name: "top".into(),
-                        rule,
-                    },
-                    rel_error: 0.05,
-                }),
-                ..Default::default()
-            },
-        )
-        .unwrap()
-    };
-    let cells_of = |r: &lightguide::run::RunResult| -> Vec<lightguide::tally::Estimate> {
+    let (device, scene) = slab(0.3, [5, 3], 2);
+    let run = |rule: MapError| run_to(&device, &scene, rule, 0.05);
+    let cells_of = |r: &RunResult| -> Vec<lightguide::tally::Estimate> {
         let e = r.maps[0].estimators.primary();
         (0..15)
             .map(|c| r.stats.get(r.layout.map(0, e, Unit::Lm, c)))
@@ -150,33 +162,8 @@ fn map_and_cells_targets_mean_what_they_say() {
 /// and a tighter target takes more batches.
 #[test]
 fn a_nine_point_target_stops_at_its_error() {
-    let json = r#"{ "name": "slab", "ambient": "vacuum",
-      "materials": { "n149": { "type": "constant", "n": 1.49 } },
-      "media": { "m": { "sigma_s": 0.02, "sigma_a": 0.001, "phase": { "type": "hg", "g": 0.7 } } },
-      "bodies": [ { "name": "slab", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "n149", "medium": "m" } ],
-      "sources": [ { "type": "led", "name": "edge", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [60, 4],
-                     "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 555 }, "flux": { "w": 1 } } ],
-      "observers": [ { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [10, 6] } ],
-      "simulation": { "rays": 100000, "batches": 20, "seed": 4 } }"#;
-    let device = Device::from_json(json, "t.json", Path::new(".")).unwrap();
-    let scene = Scene::build(&device, "t.json").unwrap();
-    let run = |rel_error: f64| {
-        simulate(
-            &device,
-            &scene,
-            &RunOptions {
-                target: Some(Target {
-                    output: TargetOutput::Map {
-                        name: "top".into(),
-                        rule: MapError::NinePoint,
-                    },
-                    rel_error,
-                }),
-                ..Default::default()
-            },
-        )
-        .unwrap()
-    };
+    let (device, scene) = slab(0.02, [10, 6], 4);
+    let run = |rel_error: f64| run_to(&device, &scene, MapError::NinePoint, rel_error);
     let (loose, tight) = (run(0.04), run(0.02));
     for (r, target) in [(&loose, 0.04), (&tight, 0.02)] {
         assert!(
