@@ -46,7 +46,7 @@ fn a_grey_guide_shows_the_sources_colour_in_every_cell() {
     let e = &summary.colour.emitted;
     let (u0, v0) = uv_of(e.x.mean, e.y.mean);
     let cells = cells_of(&run);
-    // χ² per cell of u′ and v′ against the source's colour (its own SE is
+    // χ² per cell of u′, v′ and CCT against the source's (its own SE is
     // 1e-4 of the cells': left out).
     let chi2 = |f: &dyn Fn(&CellColour) -> (f64, f64)| {
         cells
@@ -60,8 +60,10 @@ fn a_grey_guide_shows_the_sources_colour_in_every_cell() {
     };
     let chi_u = chi2(&|c| (c.u_prime.mean - u0, c.u_prime.std_err));
     let chi_v = chi2(&|c| (c.v_prime.mean - v0, c.v_prime.std_err));
+    let t0 = e.cct_k.expect("a white LED has a CCT");
+    let chi_t = chi2(&|c| (c.cct_k.mean - t0, c.cct_k.std_err));
     // 24 cells: χ²/cell of an honest bar lies in 0.45…1.8 at ~99 %.
-    for (name, chi) in [("u′", chi_u), ("v′", chi_v)] {
+    for (name, chi) in [("u′", chi_u), ("v′", chi_v), ("CCT", chi_t)] {
         assert!((0.45..1.8).contains(&chi), "{name}: χ² per cell {chi}");
     }
     // The map's mean colour is the source's within its error.

@@ -1,5 +1,5 @@
-//! A face map's colour: per-cell CSV (x, y, u′, v′ and Δu′v′ from the map's
-//! mean colour, each ± SE) and a picture of Δu′v′ from the mean with the
+//! A face map's colour: per-cell CSV (x, y, u′, v′, Δu′v′ from the map's
+//! mean colour, CCT and Duv, each ± SE) and a picture of Δu′v′ from the mean with the
 //! measuring points (the figures themselves are results/colour.rs).
 
 use super::luminance::{GridMarks, grid_png};
@@ -10,7 +10,7 @@ use crate::tally::map::MapGeom;
 
 pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, Error> {
     let mut out = format!(
-        "# colour of luminance map {:?}: CIE 1931 x, y and CIE 1976 u', v' of each cell's X, Y, Z ({} estimator), and its distance in u'v' from the map's mean colour; std_err: jackknife over {batches} batches; empty where a cell has no light\n",
+        "# colour of luminance map {:?}: CIE 1931 x, y and CIE 1976 u', v' of each cell's X, Y, Z ({} estimator), its distance in u'v' from the map's mean colour, and its CCT (K) and Duv where defined (1000-100000 K, |Duv| <= 0.05); std_err: jackknife over {batches} batches; empty where a cell has no light\n",
         g.name,
         g.estimators.primary().name(),
     )
@@ -19,7 +19,15 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
         let mut w = csv::Writer::from_writer(&mut out);
         let e = |x: csv::Error| Error::Output(format!("colour CSV: {x}"));
         let mut head = vec!["i".to_string(), "j".into()];
-        for q in ["x", "y", "u_prime", "v_prime", "duv_from_mean"] {
+        for q in [
+            "x",
+            "y",
+            "u_prime",
+            "v_prime",
+            "duv_from_mean",
+            "cct_k",
+            "duv",
+        ] {
             head.push(q.into());
             head.push(format!("{q}_std_err"));
         }
@@ -42,6 +50,10 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
             ] {
                 row.push(num(v.mean, 6));
                 row.push(num(v.std_err, 6));
+            }
+            for (v, p) in [(cell.cct_k, 1), (cell.duv, 6)] {
+                row.push(num(v.mean, p));
+                row.push(num(v.std_err, p));
             }
             w.write_record(&row).map_err(e)?;
         }

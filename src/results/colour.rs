@@ -1,6 +1,6 @@
 //! The colour of a face map, from its primary estimator's X, Y, Z per cell
 //! and batch: per cell CIE 1931 (x, y) and CIE 1976 (u′, v′), and the
-//! colour-uniformity figures of a backlight review: the largest Δu′v′
+//! CCT, and the colour-uniformity figures of a backlight review: the largest Δu′v′
 //! between two cells, from the map's mean colour, and between two of the
 //! 9 or 13 sampled points. Chromaticities are ratios of batch means, with
 //! jackknife SEs; the largest Δu′v′ is an extreme of noisy cells, biased
@@ -93,6 +93,9 @@ pub struct CellColour {
     pub u_prime: Estimate,
     pub v_prime: Estimate,
     pub duv_from_mean: Estimate,
+    /// CCT (K) and Duv where defined (1000–100000 K, |Duv| ≤ 0.05).
+    pub cct_k: Estimate,
+    pub duv: Estimate,
 }
 
 /// A map's batches as [X of every cell | Y | Z] (lm-scaled tristimulus per
@@ -188,10 +191,13 @@ fn figures(xyz: &Xyz, nine: &[usize], thirteen: &[usize]) -> Vec<f64> {
     ]
 }
 
-/// Per cell: x, y, u′, v′ and Δu′v′ from the map's mean colour.
+/// Values per cell in `per_cell`.
+const PER_CELL: usize = 7;
+
+/// Per cell: x, y, u′, v′, Δu′v′ from the map's mean colour, CCT and Duv.
 fn per_cell(xyz: &Xyz) -> Vec<f64> {
     let mean = uv1976(xyz.total()).unwrap_or((f64::NAN, f64::NAN));
-    let mut out = Vec::with_capacity(5 * xyz.cells);
+    let mut out = Vec::with_capacity(PER_CELL * xyz.cells);
     for c in 0..xyz.cells {
         let v = xyz.cell(c);
         let s = v[0] + v[1] + v[2];
@@ -201,7 +207,16 @@ fn per_cell(xyz: &Xyz) -> Vec<f64> {
             (f64::NAN, f64::NAN)
         };
         let uv = uv1976(v).unwrap_or((f64::NAN, f64::NAN));
-        out.extend([x, y, uv.0, uv.1, dist(uv, mean)]);
+        let c = cct(v);
+        out.extend([
+            x,
+            y,
+            uv.0,
+            uv.1,
+            dist(uv, mean),
+            c.map_or(f64::NAN, |c| c.cct_k),
+            c.map_or(f64::NAN, |c| c.duv),
+        ]);
     }
     out
 }
@@ -222,7 +237,7 @@ pub fn map_colour(g: &MapGeom, r: &RunResult, m: usize) -> (MapColour, Vec<CellC
     );
     let cell = over_batches(batches, |map| per_cell(&Xyz { map, cells }), None);
     // CCT of the mean colour, with its jackknife SE (no bootstrap: it is
-    // linear enough in the batch means, and costly).
+    // near-linear in the batch means).
     let cct_fig = over_batches(
         batches,
         |map| {
@@ -262,12 +277,17 @@ pub fn map_colour(g: &MapGeom, r: &RunResult, m: usize) -> (MapColour, Vec<CellC
         },
     };
     let rows = (0..cells)
-        .map(|c| CellColour {
-            x: at(&cell, 5 * c),
-            y: at(&cell, 5 * c + 1),
-            u_prime: at(&cell, 5 * c + 2),
-            v_prime: at(&cell, 5 * c + 3),
-            duv_from_mean: at(&cell, 5 * c + 4),
+        .map(|c| {
+            let k = PER_CELL * c;
+            CellColour {
+                x: at(&cell, k),
+                y: at(&cell, k + 1),
+                u_prime: at(&cell, k + 2),
+                v_prime: at(&cell, k + 3),
+                duv_from_mean: at(&cell, k + 4),
+                cct_k: at(&cell, k + 5),
+                duv: at(&cell, k + 6),
+            }
         })
         .collect();
     (colour, rows)
