@@ -288,7 +288,7 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
                 row.push((format!("{}_{key}", g.name), (x.mean, x.std_err)));
             }
             if r.plan.gives_colour() {
-                let (c, _) = crate::results::colour::map_colour(g, &r, m);
+                let c = crate::results::colour::map_colour(g, &r, m);
                 for (key, x) in [("u_prime", c.mean.u_prime), ("v_prime", c.mean.v_prime)] {
                     row.push((format!("{}_{key}", g.name), (x.mean, x.std_err)));
                 }

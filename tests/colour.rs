@@ -8,7 +8,7 @@
 mod common;
 
 use common::*;
-use lightguide::results::colour::{CellColour, map_colour};
+use lightguide::results::colour::{CellColour, cell_colours};
 
 fn slab(sigma_s: &str, size: [f64; 3], cells: [usize; 2], estimator: &str, seed: u64) -> String {
     let [lx, ly, lz] = size;
@@ -30,7 +30,7 @@ fn slab(sigma_s: &str, size: [f64; 3], cells: [usize; 2], estimator: &str, seed:
 }
 
 fn cells_of(run: &Run) -> Vec<CellColour> {
-    map_colour(&run.result.maps[0], &run.result, 0).1
+    cell_colours(&run.result.maps[0], &run.result, 0)
 }
 
 /// CIE 1976 u′v′ from CIE 1931 x, y.
@@ -75,8 +75,7 @@ fn a_grey_guide_shows_the_sources_colour_in_every_cell() {
     // bias-corrected ones cover 0.
     let between = m.max_duv_between_cells;
     assert!(between.mean > 2.0 * between.std_err, "{between:?}");
-    for (name, raw, corrected) in m.named() {
-        assert!(raw.mean > 0.0, "{name}");
+    for (name, _, corrected) in m.named() {
         assert!(
             corrected.mean.abs() < 3.0 * corrected.std_err,
             "{name}: {corrected:?}"

@@ -115,7 +115,7 @@ pub fn write_all(
                 luminance::png(&device.name, g, result, m)?,
             ));
             if result.plan.gives_colour() {
-                let (_, cells) = crate::results::colour::map_colour(g, result, m);
+                let cells = crate::results::colour::cell_colours(g, result, m);
                 outputs.push((
                     format!("colour-{}.csv", g.name),
                     colour::csv(g, &cells, result.batches)?,

@@ -14,7 +14,7 @@ use crate::run::RunResult;
 use crate::sampling::Rng;
 use crate::spectral::colour::{cct, uv1976};
 use crate::tally::map::MapGeom;
-use crate::tally::resample::{EXTREME, Resampled, over_batches};
+use crate::tally::resample::{EXTREME, over_batches};
 use crate::tally::{Estimate, Estimator};
 
 /// summary.json `luminance_maps[].colour`.
@@ -167,11 +167,13 @@ pub fn diameter(points: &[(f64, f64)]) -> f64 {
     best
 }
 
-/// Mean x, y, u′, v′, then the four largest-Δu′v′ figures, of one map.
+/// Mean x, y, u′, v′, the four largest-Δu′v′ figures, then the mean
+/// colour's CCT and Duv (NaN where undefined), of one map.
 fn figures(xyz: &Xyz, nine: &[usize], thirteen: &[usize]) -> Vec<f64> {
     let t = xyz.total();
     let s = t[0] + t[1] + t[2];
     let mean = uv1976(t).unwrap_or((f64::NAN, f64::NAN));
+    let c = cct(t);
     let uv = xyz.uv();
     let lit: Vec<(f64, f64)> = uv.iter().flatten().copied().collect();
     let from_mean = lit.iter().map(|&p| dist(p, mean)).fold(0.0, f64::max);
@@ -188,6 +190,8 @@ fn figures(xyz: &Xyz, nine: &[usize], thirteen: &[usize]) -> Vec<f64> {
         from_mean,
         among(nine),
         among(thirteen),
+        c.map_or(f64::NAN, |c| c.cct_k),
+        c.map_or(f64::NAN, |c| c.duv),
     ]
 }
 
@@ -221,50 +225,34 @@ fn per_cell(xyz: &Xyz) -> Vec<f64> {
     out
 }
 
-/// The colour figures of map `m` and each cell's colour. The bootstrap
-/// draws from the stream (seed, u64::MAX − 1024 − m, 0) (the luminance
-/// uniformity's is u64::MAX − m).
-pub fn map_colour(g: &MapGeom, r: &RunResult, m: usize) -> (MapColour, Vec<CellColour>) {
-    let batches = &r.map_colour_batches[m];
+/// The colour figures of map `m`. The bootstrap draws from the stream
+/// (seed, u64::MAX − 1024 − m, 0) (the luminance uniformity's is u64::MAX − m).
+pub fn map_colour(g: &MapGeom, r: &RunResult, m: usize) -> MapColour {
     let (nu, nv) = (g.cells[0], g.cells[1]);
     let cells = nu * nv;
     let (nine, thirteen) = (sample_cells(9, nu, nv), sample_cells(13, nu, nv));
     let mut rng = Rng::stream(r.seed, u64::MAX - 1024 - m as u64, 0);
     let fig = over_batches(
-        batches,
+        &r.map_colour_batches[m],
         |map| figures(&Xyz { map, cells }, &nine, &thirteen),
         Some(&mut rng),
     );
-    let cell = over_batches(batches, |map| per_cell(&Xyz { map, cells }), None);
-    // CCT of the mean colour, with its jackknife SE (no bootstrap: it is
-    // near-linear in the batch means).
-    let cct_fig = over_batches(
-        batches,
-        |map| {
-            let c = cct(Xyz { map, cells }.total());
-            vec![
-                c.map_or(f64::NAN, |c| c.cct_k),
-                c.map_or(f64::NAN, |c| c.duv),
-            ]
-        },
-        None,
-    );
-    let at = |r: &Resampled, k: usize| r.raw(k);
-    let colour = MapColour {
+    let at = |k: usize| fig.raw(k);
+    MapColour {
         estimator: g.estimators.primary(),
         file: format!("colour-{}.csv", g.name),
         mean: MeanColour {
-            x: at(&fig, 0),
-            y: at(&fig, 1),
-            u_prime: at(&fig, 2),
-            v_prime: at(&fig, 3),
-            cct_k: cct_fig.full[0].is_finite().then(|| at(&cct_fig, 0)),
-            duv: cct_fig.full[1].is_finite().then_some(cct_fig.full[1]),
+            x: at(0),
+            y: at(1),
+            u_prime: at(2),
+            v_prime: at(3),
+            cct_k: fig.full[8].is_finite().then(|| at(8)),
+            duv: fig.full[9].is_finite().then_some(fig.full[9]),
         },
-        max_duv_between_cells: at(&fig, 4),
-        max_duv_from_mean: at(&fig, 5),
-        max_duv_9_point: at(&fig, 6),
-        max_duv_13_point: at(&fig, 7),
+        max_duv_between_cells: at(4),
+        max_duv_from_mean: at(5),
+        max_duv_9_point: at(6),
+        max_duv_13_point: at(7),
         error_method: "chromaticities of the batch-mean X, Y, Z; jackknife over batches".into(),
         bias_corrected: ColourBiasCorrected {
             max_duv_between_cells: fig.corrected(4, EXTREME),
@@ -275,22 +263,31 @@ pub fn map_colour(g: &MapGeom, r: &RunResult, m: usize) -> (MapColour, Vec<CellC
                      resamples − raw)/(√2 − 1); SE = √(SD of resamples² + bias²)"
                 .into(),
         },
-    };
-    let rows = (0..cells)
+    }
+}
+
+/// Each cell's colour of map `m` (the colour CSV), jackknife SEs.
+pub fn cell_colours(g: &MapGeom, r: &RunResult, m: usize) -> Vec<CellColour> {
+    let cells = g.cells[0] * g.cells[1];
+    let cell = over_batches(
+        &r.map_colour_batches[m],
+        |map| per_cell(&Xyz { map, cells }),
+        None,
+    );
+    (0..cells)
         .map(|c| {
-            let k = PER_CELL * c;
+            let at = |q: usize| cell.raw(PER_CELL * c + q);
             CellColour {
-                x: at(&cell, k),
-                y: at(&cell, k + 1),
-                u_prime: at(&cell, k + 2),
-                v_prime: at(&cell, k + 3),
-                duv_from_mean: at(&cell, k + 4),
-                cct_k: at(&cell, k + 5),
-                duv: at(&cell, k + 6),
+                x: at(0),
+                y: at(1),
+                u_prime: at(2),
+                v_prime: at(3),
+                duv_from_mean: at(4),
+                cct_k: at(5),
+                duv: at(6),
             }
         })
-        .collect();
-    (colour, rows)
+        .collect()
 }
 
 #[cfg(test)]

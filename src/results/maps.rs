@@ -158,7 +158,7 @@ pub fn map_summaries(r: &RunResult) -> Vec<MapSummary> {
                     .map(|e| (e, error_bar(g, e)))
                     .collect(),
                 uniformity: uniformity(g, r, m),
-                colour: r.plan.gives_colour().then(|| map_colour(g, r, m).0),
+                colour: r.plan.gives_colour().then(|| map_colour(g, r, m)),
             }
         })
         .collect()

@@ -7,7 +7,7 @@ use std::time::Instant;
 use super::{MapError, RunOptions, Target, TargetOutput};
 use crate::tally::map::MapGeom;
 use crate::tally::resample::over_batches;
-use crate::tally::sample_points::sample_cells;
+use crate::tally::sample_points::{min_over_max, sample_cells};
 use crate::tally::{BatchStats, Layout, Unit};
 
 /// Batches before a target error is trusted. An SE estimated from b batch
@@ -25,13 +25,7 @@ fn nine_point_rel_err(batches: &[Vec<f64>], nu: usize, nv: usize) -> f64 {
         .iter()
         .map(|b| cells.iter().map(|&c| b[c]).collect())
         .collect();
-    // min/max over the nine points' values (sample_points::sampled_min_over_max).
-    let min_over_max = |p: &[f64]| {
-        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        vec![lo / hi]
-    };
-    let r = over_batches(&points, min_over_max, None);
+    let r = over_batches(&points, |p| vec![min_over_max(p.iter().copied())], None);
     let e = r.raw(0);
     if e.mean > 0.0 {
         e.std_err / e.mean

@@ -35,6 +35,11 @@ impl WavelengthNodes {
         }
     }
 
+    /// Whether node values may differ (some index disperses).
+    pub fn varies(&self) -> bool {
+        self.varies
+    }
+
     /// Node k, increasing in λ.
     pub fn lambda(&self, k: usize) -> f64 {
         self.lambda[k]

@@ -39,13 +39,18 @@ pub fn sample_cells(n: usize, nu: usize, nv: usize) -> Vec<usize> {
         .collect()
 }
 
+/// min/max of a map's values at its sampled points (or of any values).
+pub fn min_over_max(values: impl IntoIterator<Item = f64>) -> f64 {
+    let (lo, hi) = values
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    lo / hi
+}
+
 /// min/max over the n sampled points of a map (nu × nv cells): the 9- and
 /// 13-point uniformity.
 pub fn sampled_min_over_max(map: &[f64], nu: usize, nv: usize, n: usize) -> f64 {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for c in sample_cells(n, nu, nv) {
-        lo = lo.min(map[c]);
-        hi = hi.max(map[c]);
-    }
-    lo / hi
+    min_over_max(sample_cells(n, nu, nv).into_iter().map(|c| map[c]))
 }

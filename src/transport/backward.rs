@@ -151,12 +151,17 @@ fn interface(
         n_at(scene, b, scene.lambda_ref),
     );
     let f0 = fresnel(cos_i, na0, nb0);
-    let mut nodes = [(0.0, 1.0, 1.0); BETA_NODES];
-    for (k, node) in nodes.iter_mut().enumerate() {
+    let at_node = |k: usize| {
         let l = scene.nodes.lambda(k);
         let (na, nb) = (n_at(scene, a, l), n_at(scene, b, l));
-        *node = (fresnel(cos_i, na, nb).r_unpolarized(), na, nb);
-    }
+        (fresnel(cos_i, na, nb).r_unpolarized(), na, nb)
+    };
+    // Without dispersion every node holds the same factors: compute them once.
+    let nodes: [(f64, f64, f64); BETA_NODES] = if scene.nodes.varies() {
+        std::array::from_fn(at_node)
+    } else {
+        [at_node(0); BETA_NODES]
+    };
     let p_r = branch_probability(f0.r_unpolarized(), nodes.map(|n| n.0));
     let reflected = rng.uniform() < p_r;
     for (b, &(r, na, nb)) in path.beta.iter_mut().zip(&nodes) {
