@@ -26,8 +26,8 @@ const PLATE: &str = r#"{ "name": "plate", "ambient": "vacuum",
 fn a_lambertian_face_is_equally_bright_at_every_viewing_angle() {
     let run = run_json(PLATE, 2);
     let r = &run.result;
-    let def = &run.device.far_fields[0];
-    let v = viewing_angle(def, "plate.+z", r, 0).expect("a face's far field");
+    let v = viewing_angle(&run.device, r, 0).expect("a face's far field");
+    assert_eq!(v.face, "plate.+z");
     // Φ: the first beam's luminous flux, half of all, all of it on the
     // plate's +z face. The second beam lights another body beside the plate
     // and below its top, which no light from the plate reaches and whose

@@ -57,11 +57,7 @@ pub fn write_all(
             format!("{cstem}.csv"),
             goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
         ));
-        let name_of = |f: crate::device::FaceRef| device.bodies[f.body].face_name(f.local);
-        if let Some(v) = ff
-            .face
-            .and_then(|(f, _)| crate::results::viewing::viewing_angle(ff, &name_of(f), result, k))
-        {
+        if let Some(v) = crate::results::viewing::viewing_angle(device, result, k) {
             outputs.push((v.file.clone(), viewing::csv(&v, result.batches)?));
             outputs.push((
                 v.file.replace(".csv", ".png"),

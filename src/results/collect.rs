@@ -107,9 +107,7 @@ fn far_fields(device: &Device, r: &RunResult) -> Vec<FarFieldSummary> {
                             .sum::<f64>(),
                     })
                     .collect(),
-                viewing_angle: ff.face.and_then(|(f, _)| {
-                    viewing_angle(ff, &device.bodies[f.body].face_name(f.local), r, k)
-                }),
+                viewing_angle: viewing_angle(device, r, k),
             }
         })
         .collect()

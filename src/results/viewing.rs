@@ -10,7 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::device::FarFieldDef;
+use crate::device::Device;
 use crate::run::RunResult;
 use crate::spectral::colour::uv1976;
 use crate::tally::Estimate;
@@ -116,14 +116,11 @@ fn figures(
     out
 }
 
-/// The viewing-angle curves of far field `k`, when it is one face's.
-pub fn viewing_angle(
-    def: &FarFieldDef,
-    face_name: &str,
-    r: &RunResult,
-    k: usize,
-) -> Option<ViewingAngle> {
-    let (_, area_mm2) = def.face?;
+/// The viewing-angle curves of the device's far field `k`, when it is one face's.
+pub fn viewing_angle(device: &Device, r: &RunResult, k: usize) -> Option<ViewingAngle> {
+    let def = &device.far_fields[k];
+    let (face, area_mm2) = def.face?;
+    let face_name = device.bodies[face.body].face_name(face.local);
     let ff = &r.far_fields[k];
     let rings = ((THETA_MAX_DEG / def.theta_step_deg) + 1e-9).floor() as usize;
     let quarter = ff.n_phi / 4;
