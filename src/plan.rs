@@ -327,22 +327,38 @@ impl std::fmt::Display for Plan {
 /// sits between 0.0032 and 0.005.
 pub const AUTO_BEAM_BELOW_SIGMA_T_R: f64 = 0.004;
 
+/// Which of point–point, point–beam and ray a map or camera runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Kernels {
+    point: bool,
+    beam: bool,
+    ray: bool,
+}
+
 fn estimators(
     choice: crate::device::EstimatorChoice,
     has_medium: bool,
     sigma_t_r: f64,
-) -> (bool, bool) {
+    ray_fit: bool,
+) -> Kernels {
     use crate::device::EstimatorChoice;
+    let k = |point, beam, ray| Kernels { point, beam, ray };
     match (has_medium, choice) {
-        (_, EstimatorChoice::Forward | EstimatorChoice::Column) => (false, false),
+        (_, EstimatorChoice::Forward | EstimatorChoice::Column) => k(false, false, false),
         // No medium: only diffuse surfaces are seen, scored in the point block.
-        (false, _) => (true, false),
-        (_, EstimatorChoice::Point) => (true, false),
-        (_, EstimatorChoice::Beam) => (false, true),
-        (_, EstimatorChoice::Both) => (true, true),
+        (false, _) => k(true, false, false),
+        (_, EstimatorChoice::Point) => k(true, false, false),
+        (_, EstimatorChoice::Beam) => k(false, true, false),
+        (_, EstimatorChoice::Both) => k(true, true, false),
+        // Scene::check_ray_observers refused an unfit scene at load.
+        (_, EstimatorChoice::Ray) => k(false, false, true),
+        // The ray estimator wherever its kernel holds: no smoothing along
+        // the view, so none of the sphere's bias where σ_t R is not small
+        // (docs/method.md §3); else point–beam or point–point by σ_t R.
+        (_, EstimatorChoice::Auto) if ray_fit => k(false, false, true),
         (_, EstimatorChoice::Auto) => {
             let beam = sigma_t_r < AUTO_BEAM_BELOW_SIGMA_T_R;
-            (!beam, beam)
+            k(!beam, beam, false)
         }
     }
 }
@@ -373,6 +389,7 @@ pub fn column_view(scene: &Scene, def: &LuminanceMapDef) -> Option<ColumnView> {
 
 /// What the forward pass needs of each luminance map and camera, estimators resolved.
 pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
+    let ray_fit = scene.ray_unfit().is_none();
     let mut out: Vec<MapGeom> = device
         .luminance_maps
         .iter()
@@ -389,10 +406,14 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 EstimatorChoice::Column | EstimatorChoice::Auto => column_view(scene, def),
                 _ => None,
             };
-            let (point, beam) = if column.is_some() {
-                (false, false)
+            let kernels = if column.is_some() {
+                Kernels {
+                    point: false,
+                    beam: false,
+                    ray: false,
+                }
             } else {
-                estimators(def.estimator, medium.is_some(), sigma_t_r)
+                estimators(def.estimator, medium.is_some(), sigma_t_r, ray_fit)
             };
             let forward = (def.forward_cone_deg > 0.0)
                 .then(|| Cone::from_half_angle_deg(def.forward_cone_deg));
@@ -416,8 +437,9 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 start_region: body.parent,
                 face: body.face_base + def.face.local as u32,
                 estimators: EstimatorSet {
-                    point,
-                    beam,
+                    point: kernels.point,
+                    beam: kernels.beam,
+                    ray: kernels.ray,
                     forward,
                     column,
                 },
@@ -432,7 +454,12 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
             .iter()
             .map(|m| m.at(LAMBDA_REF).sigma_t)
             .fold(0.0, f64::max);
-        let (point, beam) = estimators(cam.estimator, scene.has_media(), sigma * cam.radius_mm);
+        let kernels = estimators(
+            cam.estimator,
+            scene.has_media(),
+            sigma * cam.radius_mm,
+            ray_fit,
+        );
         out.push(MapGeom {
             view: View::Camera(Pinhole {
                 position: cam.position,
@@ -451,8 +478,9 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
             start_region: scene.region_of_point(cam.position),
             face: u32::MAX,
             estimators: EstimatorSet {
-                point,
-                beam,
+                point: kernels.point,
+                beam: kernels.beam,
+                ray: kernels.ray,
                 forward: None,
                 column: None,
             },

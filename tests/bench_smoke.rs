@@ -48,8 +48,8 @@ fn bench_smoke_size_runs_and_is_consistent() {
             rmse.is_finite() && se.is_finite() && ref_se.is_finite(),
             "{line}"
         );
-        // Against the column estimator's long run (kernel-free): point and
-        // beam are consistent estimators, within 4 joint SE (+2 % for the
+        // Against the column estimator's long run (kernel-free): point, beam
+        // and ray are consistent estimators, within 4 joint SE (+2 % for the
         // progressive radius's remaining bias), the column estimator within
         // 4 SE of its own reference plus 2 %. The forward-only estimate
         // averages over a 10° cone: 5 % more.
@@ -62,8 +62,8 @@ fn bench_smoke_size_runs_and_is_consistent() {
     }
     assert_eq!(
         rows,
-        2 * 4 * 2,
-        "2 concentrations × 4 estimators × 2 ladder steps"
+        2 * 5 * 2,
+        "2 concentrations × 5 estimators × 2 ladder steps"
     );
     // Skips that change nothing physical: equal within 4 SE.
     for s in rep.summary["skips"].as_array().unwrap() {

@@ -1,4 +1,4 @@
-//! Error against time for the four luminance estimators (docs/method.md §3) on
+//! Error against time for the five luminance estimators (docs/method.md §3) on
 //! the edge-lit benchmark slab (100 × 60 × 4 mm, n 1.49, σ_a 0.001/mm, HG
 //! g 0.7, a Lambertian emitter over one 60 × 4 mm edge 0.1 mm away; the
 //! luminance of the top face along its normal) over a concentration sweep.
@@ -22,11 +22,12 @@ use crate::scene::Scene;
 use crate::tally::Estimator;
 use crate::tally::Unit;
 
-pub const ESTIMATORS: [(&str, Estimator); 4] = [
+pub const ESTIMATORS: [(&str, Estimator); 5] = [
     ("point", Estimator::Point),
     ("beam", Estimator::Beam),
     ("forward", Estimator::Forward),
     ("column", Estimator::Column),
+    ("ray", Estimator::Ray),
 ];
 
 pub const SIGMA_A: f64 = 0.001;
@@ -161,11 +162,14 @@ fn auto_pick(sigma_s: f64, p: &Params) -> Result<&'static str, Error> {
     if g.estimators.column.is_some() {
         return Ok("column");
     }
-    Ok(match (g.estimators.point, g.estimators.beam) {
-        (true, true) => "both",
-        (false, true) => "beam",
-        _ => "point",
-    })
+    Ok(
+        match (g.estimators.point, g.estimators.beam, g.estimators.ray) {
+            (_, _, true) => "ray",
+            (true, true, _) => "both",
+            (false, true, _) => "beam",
+            _ => "point",
+        },
+    )
 }
 
 /// The estimators compared at one concentration (summary.json `crossover`).
@@ -180,8 +184,11 @@ pub struct Crossover {
     /// The kernel-free column estimator (its RMSE is against the reference
     /// of point–point or point–beam: an independent method).
     pub efficiency_column: f64,
+    /// The ray estimator (the observer's rays as queries, eq. 3b).
+    pub efficiency_ray: f64,
     pub beam_over_point_time_efficiency: f64,
-    /// Column against the faster of point and beam, 1/(SE² t) each.
+    pub ray_over_point_time_efficiency: f64,
+    /// Column against the fastest of point, beam and ray, 1/(SE² t) each.
     pub column_over_best_time_efficiency: f64,
     pub faster: &'static str,
     pub auto_picks: &'static str,
@@ -241,7 +248,11 @@ fn concentration(
             .find(|x| x.0 == k && x.1 == top)
             .map_or(0.0, |x| 1.0 / (x.4 * x.4 * x.2).max(1e-300))
     };
-    let best = if eff(1) > eff(0) { 1 } else { 0 };
+    // The fastest kernel estimator: point, beam or ray.
+    let best = [0, 1, 4]
+        .into_iter()
+        .max_by(|&a, &b| eff(a).total_cmp(&eff(b)))
+        .unwrap_or(0);
     // The reference: the column estimator, kernel-free (tests/column.rs checks
     // it against point–beam and docs/method.md against forward-only), so the
     // kernel estimators' RMSE shows their smoothing bias too.
@@ -278,7 +289,7 @@ fn concentration(
         })
         .collect();
     let auto = auto_pick(sigma_s, p)?;
-    let e = [eff(0), eff(1), eff(2), eff(3)];
+    let e = [eff(0), eff(1), eff(2), eff(3), eff(4)];
     let cross = Crossover {
         sigma_s,
         sigma_t_r,
@@ -286,9 +297,11 @@ fn concentration(
         efficiency_beam: e[1],
         efficiency_forward: e[2],
         efficiency_column: e[3],
+        efficiency_ray: e[4],
         beam_over_point_time_efficiency: e[1] / e[0],
+        ray_over_point_time_efficiency: e[4] / e[0],
         column_over_best_time_efficiency: e[3] / e[best],
-        faster: if best == 1 { "beam" } else { "point" },
+        faster: ESTIMATORS[best].0,
         auto_picks: auto,
         auto_agrees: auto == "column" || auto == ESTIMATORS[best].0,
         reference: Reference {
@@ -342,7 +355,7 @@ pub fn run(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study, Erro
 /// RMSE and time at the top of the ladder, their efficiencies, what `auto` picks.
 fn crossover_tables(p: &Params, rows: &[Row], cross: &[Crossover]) -> (Vec<u8>, String) {
     let mut ccsv = String::from(
-        "sigma_s_per_mm,sigma_t_r,efficiency_point,efficiency_beam,efficiency_forward,efficiency_column,faster,auto_picks\n",
+        "sigma_s_per_mm,sigma_t_r,efficiency_point,efficiency_beam,efficiency_forward,efficiency_column,efficiency_ray,faster,auto_picks\n",
     );
     let mut md = format!(
         "## Estimators against concentration\n\n\
@@ -351,8 +364,8 @@ fn crossover_tables(p: &Params, rows: &[Row], cross: &[Crossover]) -> (Vec<u8>, 
          the reference is {} batches (another seed) of the kernel-free column estimator. \
          Efficiency = 1/(SE²·t) at the top of the ladder (SE from the batch spread, so bias is not in it; \
          RMSE against the reference shows bias — see estimators.csv and the plots).\n\n\
-         | σ_s (1/mm) | σ_t·R | point: RMSE, t | beam: RMSE, t | forward-only: RMSE, t | column: RMSE, t | beam/point variance per ray | beam/point efficiency | column/faster efficiency | faster | auto picks | reference (SE) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
+         | σ_s (1/mm) | σ_t·R | point: RMSE, t | beam: RMSE, t | forward-only: RMSE, t | column: RMSE, t | ray: RMSE, t | beam/point variance per ray | beam/point efficiency | ray/point efficiency | column/fastest efficiency | fastest kernel | auto picks | reference (SE) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         p.cells[0], p.cells[1], p.queries, p.batch_rays, p.ladder, p.ref_batches
     );
     let top = *p.ladder.last().unwrap_or(&1);
@@ -372,24 +385,27 @@ fn crossover_tables(p: &Params, rows: &[Row], cross: &[Crossover]) -> (Vec<u8>, 
             _ => "-".into(),
         };
         ccsv.push_str(&format!(
-            "{},{:.5},{:.6e},{:.6e},{:.6e},{:.6e},{},{}\n",
+            "{},{:.5},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{}\n",
             s,
             c.sigma_t_r,
             c.efficiency_point,
             c.efficiency_beam,
             c.efficiency_forward,
             c.efficiency_column,
+            c.efficiency_ray,
             c.faster,
             c.auto_picks
         ));
         md.push_str(&format!(
-            "| {s} | {:.4} | {} | {} | {} | {} | {var_ratio} | {:.2} | {:.1} | {} | {}{} | {} {:.2} % |\n",
+            "| {s} | {:.4} | {} | {} | {} | {} | {} | {var_ratio} | {:.2} | {:.2} | {:.1} | {} | {}{} | {} {:.2} % |\n",
             c.sigma_t_r,
             cell("point"),
             cell("beam"),
             cell("forward"),
             cell("column"),
+            cell("ray"),
             c.beam_over_point_time_efficiency,
+            c.ray_over_point_time_efficiency,
             c.column_over_best_time_efficiency,
             c.faster,
             c.auto_picks,

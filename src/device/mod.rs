@@ -120,6 +120,9 @@ pub enum EstimatorChoice {
     /// The column estimator (kernel-free, face maps of a box with a medium):
     /// no backward pass for this map.
     Column,
+    /// The observer's rays as queries (eq. 3b): where every medium its rays
+    /// meet fills a box holding no other body.
+    Ray,
 }
 
 /// A luminance map of a box face: cells on the face rectangle spanned by
@@ -149,6 +152,8 @@ pub struct LuminanceMapDef {
 /// forward + (2(i+½)/w − 1)·tan(fov/2)·aspect·right + (1 − 2(j+½)/h)·tan(fov/2)·up.
 #[derive(Clone, Debug)]
 pub struct CameraDef {
+    /// Its JSON path (`observers[i]`), for messages about it.
+    pub path: String,
     pub name: String,
     pub position: DVec3,
     pub forward: DVec3,

@@ -512,6 +512,7 @@ pub enum RawEstimator {
     Both,
     Forward,
     Column,
+    Ray,
 }
 
 /// How absorption is traced: survival (Russian roulette on absorption) or weight.

@@ -2,7 +2,8 @@
 //! the signed area of disc ∩ triangle (centre, a, b), each a fan of straight
 //! pieces (inside the circle) and circular sectors (outside it). The surface
 //! estimator's kernel on a mesh (transport/kernel.rs) sums it over the
-//! triangles within R.
+//! triangles within R; the ray estimator's kernel (geometry/section.rs) the
+//! polygon a box's section makes.
 
 use glam::DVec2;
 
@@ -10,6 +11,16 @@ use glam::DVec2;
 /// inside the disc of radius r.
 pub fn triangle_in_disc(t: [DVec2; 3], r: f64) -> f64 {
     (edge_fan(t[0], t[1], r) + edge_fan(t[1], t[2], r) + edge_fan(t[2], t[0], r)).abs()
+}
+
+/// Area of a simple polygon (2-D, vertices in order, relative to the disc's
+/// centre) inside the disc of radius r: the same sum of edge fans.
+pub fn polygon_in_disc(poly: &[DVec2], r: f64) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|i| edge_fan(poly[i], poly[(i + 1) % n], r))
+        .sum::<f64>()
+        .abs()
 }
 
 /// Signed area of disc(0, r) ∩ triangle (0, p, q).

@@ -5,6 +5,7 @@ pub mod aabox;
 pub mod disc;
 pub mod frame;
 pub mod mesh;
+pub mod section;
 
 pub use aabox::{AaBox, BoxFace};
 pub use frame::Frame;

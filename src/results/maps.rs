@@ -92,6 +92,14 @@ pub fn error_bar(g: &MapGeom, e: Estimator) -> String {
              where the luminance turns with angle)",
             g.estimators.forward.map_or(0.0, |c| c.half_angle_deg)
         ),
+        Estimator::Ray => format!(
+            "{batches}; smoothing across the view only (a disc of radius R about each \
+             photon, perpendicular to the ray, cut to its box: no bias along the view, \
+             none from the box's faces); the transverse smoothing bias (∝ R²/8 times the \
+             luminance's curvature across the face, largest beside a bright edge) is not \
+             in it and fades as the radius shrinks (progressive, alpha {}; radius_schedule)",
+            g.progressive_alpha
+        ),
         Estimator::Column => format!(
             "{batches}; kernel-free: unbiased for the cell average (specular chains followed \
              until their weight is below 1e-7 of its start)"

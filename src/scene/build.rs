@@ -234,6 +234,7 @@ impl Scene {
             });
         }
         scene.check_column_maps(device).map_err(err)?;
+        scene.check_ray_observers(device).map_err(err)?;
         Ok(scene)
     }
     /// The region each copy of source `si` emits into: its whole emitting

@@ -21,6 +21,7 @@ mod cache;
 mod column;
 mod media;
 mod meshes;
+mod ray_fit;
 mod shapes;
 
 pub use media::build_media;

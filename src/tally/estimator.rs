@@ -20,15 +20,19 @@ pub enum Estimator {
     /// Column: forward collisions joined to the map face along the specular
     /// chain toward the observer (kernel-free, tally/scorers/column.rs).
     Column = 3,
+    /// Ray: forward collisions within R of the observer's rays, the ray as
+    /// the query (eq. 3b, tally/ray_queries.rs).
+    Ray = 4,
 }
 
 impl Estimator {
     /// Every estimator, in layout order.
-    pub const ALL: [Estimator; 4] = [
+    pub const ALL: [Estimator; 5] = [
         Estimator::Point,
         Estimator::Beam,
         Estimator::Forward,
         Estimator::Column,
+        Estimator::Ray,
     ];
 
     /// Its block among a map's estimator blocks.
@@ -44,6 +48,7 @@ impl Estimator {
             Estimator::Beam => "beam",
             Estimator::Forward => "forward",
             Estimator::Column => "column",
+            Estimator::Ray => "ray",
         }
     }
 }
@@ -75,6 +80,9 @@ impl Cone {
 pub struct EstimatorSet {
     pub point: bool,
     pub beam: bool,
+    /// Ray queries (eq. 3b): only where every medium the observer's rays
+    /// can meet fills a box holding no other body (`Scene::ray_unfit`).
+    pub ray: bool,
     /// The forward-only estimate and its cone (face maps only).
     pub forward: Option<Cone>,
     /// The column estimator and what it needs of the scene (face maps of a
@@ -89,6 +97,7 @@ impl EstimatorSet {
             Estimator::Beam => self.beam,
             Estimator::Forward => self.forward.is_some(),
             Estimator::Column => self.column.is_some(),
+            Estimator::Ray => self.ray,
         }
     }
 
@@ -99,15 +108,18 @@ impl EstimatorSet {
 
     /// Whether the backward pass must leave query points for this observer.
     pub fn needs_queries(&self) -> bool {
-        self.point || self.beam
+        self.point || self.beam || self.ray
     }
 
     /// The estimator whose map the uniformity figures use: the column
-    /// estimator when it runs (no kernel, no bias), else point–beam, else
-    /// point–point, else the forward-only estimate.
+    /// estimator when it runs (no kernel, no bias), else the ray estimator
+    /// (no smoothing along the view), else point–beam, else point–point,
+    /// else the forward-only estimate.
     pub fn primary(&self) -> Estimator {
         if self.column.is_some() {
             Estimator::Column
+        } else if self.ray {
+            Estimator::Ray
         } else if self.beam {
             Estimator::Beam
         } else if self.point {
@@ -133,6 +145,7 @@ mod tests {
         let set = EstimatorSet {
             point: true,
             beam: false,
+            ray: false,
             forward: Some(c),
             column: None,
         };

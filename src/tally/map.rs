@@ -159,6 +159,7 @@ mod tests {
             estimators: EstimatorSet {
                 point: true,
                 beam: true,
+                ray: false,
                 forward: None,
                 column: None,
             },

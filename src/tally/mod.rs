@@ -8,6 +8,7 @@ pub mod far_field;
 pub mod layout;
 pub mod map;
 pub mod ray;
+pub mod ray_queries;
 pub mod resample;
 pub mod sample_points;
 pub mod scorers;

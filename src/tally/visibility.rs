@@ -26,6 +26,7 @@ use obvhs::ray::Ray;
 
 use crate::polarization::ObserverRow;
 use crate::tally::map::Radii;
+use crate::tally::ray_queries::{RayQueries, RayQuery};
 
 /// Wavelength nodes of the backward throughput (the scene's
 /// `WavelengthNodes`: Chebyshev points over the sources' range).
@@ -68,6 +69,8 @@ pub struct QueryRecords {
     /// The first row of the Mueller chain from each polarized volume query
     /// to the observer (referred to a frame ⊥ its `wo`).
     pub rows: Vec<ObserverRow>,
+    /// Ray queries (the observer's rays as queries, tally/ray_queries.rs).
+    pub rays: Vec<RayQuery>,
 }
 
 /// The media's coefficients at one forward ray's wavelength (per medium k:
@@ -176,8 +179,11 @@ pub struct VisibilityMap {
     /// Per query record, `n_media` columns: the column M_k = ∫ m dt of each
     /// medium k along the backward path up to the query.
     pub columns: Vec<f64>,
-    /// Observer rows of polarized volume queries (`QueryPoint::row`).
+    /// Observer rows of polarized volume queries (`QueryPoint::row`,
+    /// `RayQuery::row`).
     pub rows: Vec<ObserverRow>,
+    /// Ray queries, at the area kernel's radius.
+    pub rays: RayQueries,
     pub n_media: usize,
     /// This batch's kernel radii: the volume kernel's (point–point) and the
     /// area kernels' (point–beam, surface queries).
@@ -212,6 +218,7 @@ impl VisibilityMap {
             surface,
             columns,
             rows,
+            rays,
         } = records;
         let radius = radii.max();
         let mut lo = DVec3::splat(f64::INFINITY);
@@ -242,6 +249,7 @@ impl VisibilityMap {
             surface,
             columns,
             rows,
+            rays: RayQueries::new(rays, radii.area),
             n_media,
             radii,
             center,
@@ -286,8 +294,8 @@ impl VisibilityMap {
 
     /// A volume query's observer row (None: an unpolarized detector).
     #[inline]
-    pub fn row(&self, q: &QueryPoint) -> Option<&ObserverRow> {
-        self.rows.get(q.row as usize)
+    pub fn row(&self, row: u32) -> Option<&ObserverRow> {
+        self.rows.get(row as usize)
     }
 
     /// Bytes of state per volume query point (the memory bound: O(queries)).

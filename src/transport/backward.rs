@@ -40,8 +40,9 @@ use crate::optics::fresnel::reflection_amplitudes;
 use crate::optics::{Finish, fresnel, refract};
 use crate::polarization::{ObserverRow, PlaneMueller};
 use crate::sampling::Rng;
-use crate::scene::{AMBIENT, Hit, Scene, Skip};
+use crate::scene::{AMBIENT, BodyShape, Hit, Scene, Skip};
 use crate::tally::map::{FaceGrid, MapGeom, Pinhole, Radii, View};
+use crate::tally::ray_queries::RayQuery;
 use crate::tally::visibility::{
     BETA_NODES, NO_ROW, QueryPoint, QueryRecords, SurfaceQuery, VisibilityMap,
 };
@@ -276,6 +277,17 @@ pub struct Queries {
 }
 
 impl Queries {
+    /// Store the path's observer row (NO_ROW: unpolarized).
+    fn push_row(&mut self, path: &Path) -> u32 {
+        match path.row {
+            Some(r) => {
+                self.rec.rows.push(r);
+                (self.rec.rows.len() - 1) as u32
+            }
+            None => NO_ROW,
+        }
+    }
+
     /// Store the path's columns (plus `extra` in medium k) as a new record.
     fn push_columns(&mut self, path: &Path, extra: Option<(usize, f64)>) -> u32 {
         let cols = &mut self.rec.columns;
@@ -380,13 +392,21 @@ fn follow(
             let s = h.t;
             let profile = m.profile.as_ref();
             let column = flight::column(profile, path.pos, path.d, s);
+            if g.estimators.ray {
+                ray_query(scene, out, path, cell, k, s);
+            }
             let s0 = flight::forced_density(
                 m.at(scene.lambda_ref).sigma_t,
                 column,
                 m.scatters_anywhere(),
             );
-            if let Some(f) = flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
-            {
+            let point_queries = g.estimators.point || g.estimators.beam;
+            let forced = if point_queries {
+                flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
+            } else {
+                None
+            };
+            if let Some(f) = forced {
                 let pos = path.pos + f.t * path.d;
                 // Weight β σ_s(λ) e^(−σ_t(λ) M)/q(M), σ_s and the transmittance
                 // evaluated per photon (VisibilityMap::weight); the profile's
@@ -397,13 +417,7 @@ fn follow(
                 }
                 let [v_point, v_beam] = query_volumes(scene, path.region, pos, out.radii);
                 let col = out.push_columns(path, Some((k, f.column)));
-                let row = match path.row {
-                    Some(r) => {
-                        out.rec.rows.push(r);
-                        (out.rec.rows.len() - 1) as u32
-                    }
-                    None => NO_ROW,
-                };
+                let row = out.push_row(path);
                 out.rec.volume.push(QueryPoint {
                     pos,
                     wo: -path.d,
@@ -498,6 +512,32 @@ fn follow(
             return;
         }
     }
+}
+
+/// A ray query along the path's stretch of length s through medium k
+/// (tally/ray_queries.rs): its weight and columns at the stretch's start.
+fn ray_query(scene: &Scene, out: &mut Queries, path: &Path, cell: u32, k: usize, s: f64) {
+    let region = &scene.regions[path.region as usize];
+    let Some(BodyShape::Box(bx)) = region.body.map(|b| &scene.bodies[b as usize].shape) else {
+        return; // Scene::ray_unfit keeps the ray estimator to boxes
+    };
+    if !(s > 0.0 && s.is_finite()) {
+        return;
+    }
+    let col = out.push_columns(path, None);
+    let row = out.push_row(path);
+    out.rec.rays.push(RayQuery {
+        origin: path.pos,
+        dir: path.d,
+        len: s,
+        bx: *bx,
+        cell,
+        region: path.region,
+        medium: k as u32,
+        beta: path.beta,
+        col,
+        row,
+    });
 }
 
 /// A surface query at the path's position with its weight times k.

@@ -62,12 +62,13 @@ impl Ctx {
             Some(RawEstimator::Point) => EstimatorChoice::Point,
             Some(RawEstimator::Beam) => EstimatorChoice::Beam,
             Some(RawEstimator::Both) => EstimatorChoice::Both,
+            Some(RawEstimator::Ray) => EstimatorChoice::Ray,
             Some(RawEstimator::Forward) if allow_forward => EstimatorChoice::Forward,
             Some(RawEstimator::Column) if allow_forward => EstimatorChoice::Column,
             Some(RawEstimator::Forward | RawEstimator::Column) => {
                 return self.err(
                     path,
-                    "\"forward\" and \"column\" are for face maps only; valid here: auto, point, beam, both",
+                    "\"forward\" and \"column\" are for face maps only; valid here: auto, point, beam, both, ray",
                 );
             }
         })
@@ -176,6 +177,7 @@ impl Ctx {
             self.estimator_choice(&format!("{path}.estimator"), estimator.as_deref(), false)?;
         let surface_depth = self.surface_depth(&format!("{path}.surface_depth"), *surface_depth)?;
         Ok(CameraDef {
+            path: path.to_string(),
             name: name.clone(),
             position,
             forward,

@@ -6,6 +6,7 @@ mod beam;
 pub mod column;
 mod forward_cone;
 mod point;
+mod ray;
 mod surface;
 
 use glam::DVec3;
@@ -80,7 +81,7 @@ pub struct Scorers<'a> {
     /// then builds its chain's Mueller row).
     polarized: bool,
     /// Whether any map scores segments (point–beam) or collisions
-    /// (point–point, column).
+    /// (point–point, ray, column).
     beam: bool,
     point: bool,
 }
@@ -104,7 +105,7 @@ impl<'a> Scorers<'a> {
             beam: maps.iter().any(|g| g.estimators.beam),
             point: maps
                 .iter()
-                .any(|g| g.estimators.point || g.estimators.column.is_some()),
+                .any(|g| g.estimators.point || g.estimators.ray || g.estimators.column.is_some()),
         }
     }
 
@@ -138,12 +139,15 @@ impl<'a> Scorers<'a> {
         }
     }
 
-    /// Point–point and column deposits at a collision.
+    /// Point–point, ray and column deposits at a collision.
     #[inline]
     pub fn collision(&self, t: &mut RayTally, e: &Collision, phase: impl Phase) {
         for (m, g) in self.maps.iter().enumerate() {
             if g.estimators.point {
                 point::score(self.layout, m, &self.vis[m], t, e, &phase);
+            }
+            if g.estimators.ray {
+                ray::score(self.layout, m, &self.vis[m], self.scene, t, e, &phase);
             }
             if let Some(cv) = &g.estimators.column {
                 column::score(

@@ -17,8 +17,9 @@ pub(super) fn score(
 ) {
     let cells = l.map_cells[m];
     vis.for_point(e.pos, e.region, |q, inv_v| {
-        let c = vis.weight(&q.beta, q.col, q.medium, e.at) * phase(q.wo, vis.row(q)) * e.w * inv_v
-            / e.sigma_t;
+        let c =
+            vis.weight(&q.beta, q.col, q.medium, e.at) * phase(q.wo, vis.row(q.row)) * e.w * inv_v
+                / e.sigma_t;
         t.add(
             l.map(m, Estimator::Point, Unit::W, q.cell as usize),
             cells,

@@ -25,6 +25,7 @@ pub(super) fn score(
         for (on, est) in [
             (g.estimators.point, Estimator::Point),
             (g.estimators.beam, Estimator::Beam),
+            (g.estimators.ray, Estimator::Ray),
         ] {
             if on {
                 t.add(l.map(m, est, Unit::W, q.cell as usize), cells, c);
