@@ -206,6 +206,7 @@ impl Plan {
         if device.emitting_face.is_none() {
             notes.push("no emitting_face given: efficiency is not computed".into());
         }
+        let ray_unfit = scene.ray_unfit();
         let luminance_maps: Vec<String> = map_geometry(device, scene)
             .iter()
             .map(|g| {
@@ -215,12 +216,28 @@ impl Plan {
                         .map(|k| scene.media[k].at(LAMBDA_REF).sigma_t),
                     None => scene.media.iter().map(|m| m.at(LAMBDA_REF).sigma_t).reduce(f64::max),
                 };
-                let est = match (g.estimators.point, g.estimators.beam) {
-                    (true, true) => "point–point and point–beam",
-                    (true, false) => "point–point",
-                    (false, true) => "point–beam",
-                    (false, false) => "forward-only (no backward pass)",
+                let e = &g.estimators;
+                let mut names: Vec<&str> = Vec::new();
+                for (on, name) in [
+                    (e.column.is_some(), "column (kernel-free, no backward pass)"),
+                    (e.ray, "ray"),
+                    (e.point, "point–point"),
+                    (e.beam, "point–beam"),
+                ] {
+                    if on {
+                        names.push(name);
+                    }
+                }
+                let mut est = if names.is_empty() {
+                    "forward-only (no backward pass)".to_string()
+                } else {
+                    names.join(" and ")
                 };
+                if (e.point || e.beam) && sigma.is_some() {
+                    if let Some(why) = &ray_unfit {
+                        est.push_str(&format!(" (not ray: it {why})"));
+                    }
+                }
                 format!(
                     "{} {} ({}×{} {}, {} queries each per batch, R = {:.4} mm, σ_t·R = {}): {est}{}",
                     if g.face_grid().is_some() { "map" } else { "camera" },
@@ -239,7 +256,7 @@ impl Plan {
             })
             .collect();
         if !luminance_maps.is_empty() {
-            notes.push("luminance maps and cameras: progressive radius R^d(b+1) = R^d(b)(b + α)/(b + 1) over batches, d = 3 point–point, 2 point–beam and surface (α = 1: fixed); R above is the first batch's".into());
+            notes.push("luminance maps and cameras: progressive radius R^d(b+1) = R^d(b)(b + α)/(b + 1) over batches, d = 3 point–point, 2 ray, point–beam and surface (α = 1: fixed); R above is the first batch's".into());
         }
         Plan {
             forward_pass: true,

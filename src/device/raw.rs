@@ -384,7 +384,7 @@ pub enum RawObserver {
         radius_mm: Option<f64>,
         #[serde(default)]
         queries_per_pixel: Option<u32>,
-        /// Progressive radius: R^d_{b+1} = R^d_b (b + α)/(b + 1) over batches, d = 3 point–point, 2 point–beam and surface (default 0.7; 1 = fixed).
+        /// Progressive radius: R^d_{b+1} = R^d_b (b + α)/(b + 1) over batches, d = 3 point–point, 2 ray, point–beam and surface (default 0.7; 1 = fixed).
         #[serde(default)]
         progressive_alpha: Option<f64>,
         #[serde(default)]
@@ -410,7 +410,7 @@ pub enum RawObserver {
         /// Backward rays per cell per batch (default 4).
         #[serde(default)]
         queries_per_cell: Option<u32>,
-        /// Progressive radius: R^d_{b+1} = R^d_b (b + α)/(b + 1) over batches, d = 3 point–point, 2 point–beam and surface (default 0.7; 1 = fixed).
+        /// Progressive radius: R^d_{b+1} = R^d_b (b + α)/(b + 1) over batches, d = 3 point–point, 2 ray, point–beam and surface (default 0.7; 1 = fixed).
         #[serde(default)]
         progressive_alpha: Option<f64>,
         /// "auto", "point", "beam", "both", "forward" or "column".

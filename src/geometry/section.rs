@@ -12,8 +12,9 @@ use super::frame::Frame;
 impl AaBox {
     /// Area of the disc of radius r about c, perpendicular to the unit vector
     /// n, inside the box (c inside it): πr² when the disc's extent along each
-    /// axis (r √(1 − n_a²)) stays inside, else exactly, the box's section by
-    /// the disc's plane (a convex polygon) cut by the disc.
+    /// axis (r √(1 − n_a²)) stays inside; the disc less its circular segments
+    /// where the faces of one axis only cut it; else exactly, the box's
+    /// section by the disc's plane (a convex polygon) cut by the disc.
     pub fn disc_area(&self, c: DVec3, n: DVec3, r: f64) -> f64 {
         let full = std::f64::consts::PI * r * r;
         let reach = (DVec3::ONE - n * n)
@@ -27,6 +28,32 @@ impl AaBox {
         if inside {
             return full;
         }
+        // The face planes that cut the disc: x_a = bound meets the disc's
+        // plane in a chord at distance h = |bound − c_a| / √(1 − n_a²) from c.
+        // Chords of one axis are parallel and never overlap inside the disc
+        // (c lies between them): the disc less their circular segments.
+        let mut cut_axes = 0;
+        let mut less = 0.0;
+        for a in 0..3 {
+            let e = r * reach[a];
+            let mut cut = false;
+            for d in [c[a] - self.min[a], self.max[a] - c[a]] {
+                if d < e {
+                    let h = d.max(0.0) / reach[a];
+                    less += r * r * (h / r).min(1.0).acos() - h * (r * r - h * h).max(0.0).sqrt();
+                    cut = true;
+                }
+            }
+            cut_axes += usize::from(cut);
+        }
+        if cut_axes == 1 {
+            return (full - less).max(0.0);
+        }
+        self.polygon_disc_area(c, n, r)
+    }
+
+    /// The disc's area inside the box by its section polygon, exactly.
+    fn polygon_disc_area(&self, c: DVec3, n: DVec3, r: f64) -> f64 {
         let frame = Frame::from_normal(n);
         let poly: Vec<DVec2> = self
             .section(c, n)
@@ -39,7 +66,7 @@ impl AaBox {
         if poly.len() < 3 {
             return 0.0;
         }
-        polygon_in_disc(&poly, r).min(full)
+        polygon_in_disc(&poly, r).min(std::f64::consts::PI * r * r)
     }
 
     /// The polygon where the plane through c with normal n cuts the box:
@@ -129,6 +156,26 @@ mod tests {
         // The +z face 1.5 from the centre cuts a segment; the −z face is 2.5 away.
         let want = pi * 6.25 - seg(1.5);
         assert!((a - want).abs() < 1e-9, "{a} {want}");
+    }
+
+    /// Cut by the two z faces only: the segments' formula is the polygon's.
+    #[test]
+    fn parallel_chords_take_the_segments_formula() {
+        let bx = slab();
+        for (c, n, r) in [
+            (DVec3::new(0.0, 0.0, 0.5), DVec3::new(0.6, 0.3, 0.74), 3.0),
+            (
+                DVec3::new(10.0, -5.0, -1.9),
+                DVec3::new(-0.2, 0.5, 0.3),
+                2.0,
+            ),
+            (DVec3::new(0.0, 0.0, 1.99), DVec3::new(0.0, 1.0, 0.0), 2.5),
+        ] {
+            let n = n.normalize();
+            let (a, p) = (bx.disc_area(c, n, r), bx.polygon_disc_area(c, n, r));
+            assert!((a - p).abs() < 1e-9 * p, "{c} {n}: {a} vs {p}");
+            assert!(a < std::f64::consts::PI * r * r);
+        }
     }
 
     #[test]

@@ -335,7 +335,7 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
     ));
     let _ = write!(
         h,
-        "<p class=\"small\">{e} estimator; circles: the 9 points, squares: the 4 more of the 13 (each reads its cell). {} queries per cell per batch; kernel radius {:.3} → {:.3} mm (point–point, volume rule), {:.3} → {:.3} mm (point–beam and surface, area rule).</p>",
+        "<p class=\"small\">{e} estimator; circles: the 9 points, squares: the 4 more of the 13 (each reads its cell). {} queries per cell per batch; kernel radius {:.3} → {:.3} mm (point–point, volume rule), {:.3} → {:.3} mm (ray, point–beam and surface, area rule).</p>",
         m.queries_per_cell_per_batch,
         m.radius_schedule.volume_kernel.first_batch_mm,
         m.radius_schedule.volume_kernel.last_batch_mm,

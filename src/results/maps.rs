@@ -20,7 +20,7 @@ pub struct RadiusSchedule {
     pub alpha: f64,
     /// The point–point kernel (a sphere's volume, R³).
     pub volume_kernel: KernelRadii,
-    /// The point–beam and surface kernels (an area, R²).
+    /// The ray, point–beam and surface kernels (an area, R²).
     pub area_kernel: KernelRadii,
 }
 
@@ -43,7 +43,7 @@ impl RadiusSchedule {
         };
         RadiusSchedule {
             rule: "R^d(b+1) = R^d(b) (b + alpha)/(b + 1) over batches b: d = 3 for the \
-                   volume kernel (point), 2 for the area kernels (beam, surface)"
+                   volume kernel (point), 2 for the area kernels (ray, beam, surface)"
                 .into(),
             alpha: g.progressive_alpha,
             volume_kernel: kernel(Kernel::Volume),
