@@ -301,6 +301,17 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
                 }
             }
         }
+        for m in crate::results::illuminance::illuminance_summaries(&r, &[]) {
+            for (key, x) in [
+                ("mean_illuminance_lx", m.mean_illuminance_lx),
+                ("min_over_max", m.min_over_max),
+                ("min_over_avg", m.min_over_avg),
+                ("cv", m.cv),
+                ("vesa_9_point", m.vesa_9_point),
+            ] {
+                row.push((format!("{}_{key}", m.name), (x.mean, x.std_err)));
+            }
+        }
         if k == 0 {
             columns = row
                 .iter()

@@ -35,6 +35,7 @@ const DEVICE: &str = r#"{
     { "type": "luminance_map", "name": "top", "face": "slab.+z", "cells": [12, 8], "queries_per_cell": 2 },
     { "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 },
     { "type": "far_field", "name": "top_view", "face": "slab.+z", "theta_step_deg": 10, "phi_step_deg": 30 },
+    { "type": "illuminance_map", "name": "above", "rectangle": { "center": [0, 0, 3], "size": [60, 40], "normal": [0, 0, -1] }, "cells": [6, 4] },
     { "type": "camera", "name": "cam", "position": [0, -80, 80], "look_at": [0, 0, 0], "fov_deg": 40, "resolution": [48, 32] } ],
   "emitting_face": "slab.+z",
   "simulation": { "rays": 100000, "batches": 10, "seed": 5 }
@@ -69,6 +70,8 @@ fn report_is_self_contained_and_renders_in_chromium() {
         "largest Δu′v′ from the mean colour",
         "luminance against viewing angle",
         "Half-luminance angles",
+        "Illuminance map “above”",
+        "mean illuminance (lx)",
         "balance residual",
         "Run plan",
         "data:image/png;base64,",

@@ -148,6 +148,27 @@ pub struct LuminanceMapDef {
     pub progressive_alpha: f64,
 }
 
+/// An illuminance map (docs/method.md §3, "Illuminance"): the flux of the
+/// forward rays arriving at a rectangle, per cell and area — the light
+/// arriving at a box face from outside it, or crossing a free rectangle
+/// toward −normal. Cell (i, j) covers origin + [i, i+1]/cells[0]·u +
+/// [j, j+1]/cells[1]·v.
+#[derive(Clone, Debug)]
+pub struct IlluminanceMapDef {
+    /// Its JSON path (`observers[i]`), for messages about it.
+    pub path: String,
+    pub name: String,
+    /// The box face it lies on (None: a free rectangle).
+    pub face: Option<FaceRef>,
+    pub origin: DVec3,
+    /// The rectangle's axes scaled to its extent (mm).
+    pub u: DVec3,
+    pub v: DVec3,
+    /// Unit normal of the side light arrives at (a face's outward normal).
+    pub normal: DVec3,
+    pub cells: [usize; 2],
+}
+
 /// A perspective pinhole camera: pixel (i, j) (j = 0 at the top) looks along
 /// forward + (2(i+½)/w − 1)·tan(fov/2)·aspect·right + (1 − 2(j+½)/h)·tan(fov/2)·up.
 #[derive(Clone, Debug)]
@@ -187,6 +208,7 @@ pub struct Device {
     pub far_fields: Vec<FarFieldDef>,
     pub luminance_maps: Vec<LuminanceMapDef>,
     pub cameras: Vec<CameraDef>,
+    pub illuminance_maps: Vec<IlluminanceMapDef>,
     pub emitting_face: Option<FaceRef>,
     pub simulation: Simulation,
     /// Printed-dot coverage of the faces whose finish is `Dots`.

@@ -424,6 +424,19 @@ pub enum RawObserver {
         #[serde(default)]
         surface_depth: Option<u32>,
     },
+    /// Illuminance and irradiance on a rectangle, from the light arriving
+    /// at it (forward rays crossing it: kernel-free).
+    IlluminanceMap {
+        name: String,
+        /// "<body>.<face>" of a box: the light arriving at the face from outside.
+        #[serde(default)]
+        face: Option<String>,
+        /// Or a free rectangle anywhere: the light crossing it toward −normal.
+        #[serde(default)]
+        rectangle: Option<RawRectangle>,
+        /// Cells along the rectangle's first (u) and second axis.
+        cells: [u32; 2],
+    },
     FarField {
         name: String,
         #[serde(default)]
@@ -502,6 +515,19 @@ pub struct RawCoverageGrid {
 /// The closed choices of the device file, as serde enums: the schema lists
 /// their values, and a wrong one is refused by the parser naming the field.
 ///
+/// A free rectangle: centre, size along u and v (mm), the normal of its lit
+/// side, and its first axis (default: x, or y where the normal is along x,
+/// projected into the plane).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawRectangle {
+    pub center: Vec3,
+    pub size: [f64; 2],
+    pub normal: Vec3,
+    #[serde(default)]
+    pub u_axis: Option<Vec3>,
+}
+
 /// A luminance map's or camera's estimator (`forward`: face maps only).
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
 #[serde(rename_all = "snake_case")]

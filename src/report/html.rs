@@ -13,6 +13,7 @@ use super::svg::{Series, esc, heatmap, line_chart, sketch};
 use crate::Error;
 use crate::results::Summary;
 use crate::results::colour::MapColour;
+use crate::results::illuminance::IlluminanceSummary;
 use crate::results::maps::MapSummary;
 use crate::results::summary::FarFieldSummary;
 use crate::results::viewing::{PlaneCurve, ViewingAngle};
@@ -118,6 +119,9 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
     }
     for ff in &s.far_field {
         far_field_section(&mut h, dir, ff)?;
+    }
+    for m in &s.illuminance_maps {
+        illuminance_section(&mut h, dir, m)?;
     }
     for c in &s.cameras {
         let _ = write!(h, "<h2>Camera “{}”</h2>", esc(&c.name));
@@ -533,6 +537,66 @@ fn far_field_section(h: &mut String, dir: &Path, ff: &FarFieldSummary) -> Result
 }
 
 /// A face's luminance and colour shift against viewing angle.
+/// An illuminance map: its figures (raw and bias-corrected) and picture.
+fn illuminance_section(h: &mut String, dir: &Path, m: &IlluminanceSummary) -> Result<(), Error> {
+    let _ = write!(
+        h,
+        "<h2>Illuminance map “{}”</h2><p class=\"small\">{} ({:.1} × {:.1} mm, {}×{} cells): the light arriving at it{}; {}.</p>",
+        esc(&m.name),
+        esc(&m.surface),
+        m.size_mm[0],
+        m.size_mm[1],
+        m.cells[0],
+        m.cells[1],
+        if m.surface == "rectangle" {
+            " on the side its normal faces"
+        } else {
+            " from outside the body"
+        },
+        esc(&m.error_bar)
+    );
+    let bc = &m.bias_corrected;
+    let _ = write!(
+        h,
+        "<table><tr><th>figure</th><th>value ± SE</th><th>bias-corrected ± SE</th></tr>\
+         <tr><td>mean illuminance (lx)</td><td>{}</td><td></td></tr>\
+         <tr><td>mean irradiance (W/m²)</td><td>{}</td><td></td></tr>\
+         <tr><td>flux arriving (lm)</td><td>{}</td><td></td></tr>",
+        est(m.mean_illuminance_lx),
+        est(m.mean_irradiance_w_m2),
+        est(m.flux_lm)
+    );
+    for (name, raw, c) in [
+        (
+            "E<sub>min</sub>/E<sub>max</sub>",
+            m.min_over_max,
+            bc.min_over_max,
+        ),
+        (
+            "E<sub>min</sub>/E<sub>avg</sub>",
+            m.min_over_avg,
+            bc.min_over_avg,
+        ),
+        ("CV", m.cv, bc.cv),
+        ("9-point min/max", m.vesa_9_point, bc.vesa_9_point),
+        ("13-point min/max", m.vesa_13_point, bc.vesa_13_point),
+    ] {
+        let _ = write!(
+            h,
+            "<tr><td>{name}</td><td>{}</td><td>{}</td></tr>",
+            est(raw),
+            est(c)
+        );
+    }
+    h.push_str("</table>");
+    h.push_str(&img(
+        dir,
+        &m.image,
+        &format!("illuminance on {} (lx)", m.name),
+    )?);
+    Ok(())
+}
+
 fn viewing_section(h: &mut String, v: &ViewingAngle) {
     let _ = write!(h, "<h3>Viewing angle of face {}</h3>", esc(&v.face));
     let plane = |c: &PlaneCurve, colour_shift: bool| -> Vec<(f64, f64, f64)> {

@@ -8,6 +8,7 @@ pub mod design;
 pub mod files;
 pub mod goniometric;
 pub mod html;
+pub mod illuminance;
 pub mod luminance;
 pub mod media;
 pub mod photometric;
@@ -126,6 +127,12 @@ pub fn write_all(
             outputs.push((format!("camera-{}.png", g.name), camera::png(&img)?));
             outputs.push((format!("camera-{}.exr", g.name), camera::exr(&img)?));
         }
+    }
+    for k in 0..result.illuminance.len() {
+        let (csv, png) =
+            crate::results::illuminance::illuminance_files(&result.illuminance[k].name);
+        outputs.push((csv, illuminance::csv(result, k)?));
+        outputs.push((png, illuminance::png(&device.name, result, k)?));
     }
     files::replace_run_outputs(dir, &outputs)?;
     Ok(Written {

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use super::illuminance::IlluminanceSummary;
 use super::maps::{CameraSummary, MapSummary};
 use crate::tally::Estimate;
 use crate::tally::stats::nan_if_null;
@@ -42,6 +43,9 @@ pub struct Summary {
     pub geometry: Geometry,
     pub luminance_maps: Vec<MapSummary>,
     pub cameras: Vec<CameraSummary>,
+    /// Illuminance maps (absent where a device has none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub illuminance_maps: Vec<IlluminanceSummary>,
     pub colour: ColourSummary,
 }
 

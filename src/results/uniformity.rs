@@ -171,8 +171,9 @@ impl Figures {
 }
 
 /// The six figures of the batches' mean map (each batch a map in lm/(mm² sr)
-/// per cell) with jackknife SEs, and the five non-linear ones bias-corrected.
-fn figures_with_errors(
+/// per cell, or lm/mm² for an illuminance map: ×1e6 to cd/m² or lx) with
+/// jackknife SEs, and the five non-linear ones bias-corrected.
+pub(crate) fn figures_with_errors(
     batches: &[Vec<f64>],
     nu: usize,
     nv: usize,

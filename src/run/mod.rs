@@ -15,6 +15,7 @@ use crate::checkpoint::{BatchRecord, Checkpoint};
 use crate::device::Device;
 use crate::plan::Plan;
 use crate::scene::Scene;
+use crate::tally::illuminance::IlluminanceTarget;
 use crate::tally::map::MapGeom;
 use crate::tally::{BatchStats, FarFieldBins, Layout};
 use crate::transport::{Counters, Forward};
@@ -104,6 +105,12 @@ pub struct RunResult {
     /// Per far field of one face, per batch: X, Y (lm), Z of every bin, as
     /// [X of each bin | Y | Z] (results/viewing.rs); empty for the others.
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
+    /// Illuminance maps (tally/illuminance.rs).
+    pub illuminance: Vec<IlluminanceTarget>,
+    /// Per illuminance map, per batch: the flux arriving in each cell, as
+    /// [lm of each cell | W of each cell], kept for the errors of its total
+    /// (cells share rays) and of its uniformity figures.
+    pub illuminance_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
     /// What this process traced (resumed runs skip the checkpointed batches,
@@ -131,6 +138,7 @@ pub struct Setup {
     pub plan: Plan,
     pub far_fields: Vec<FarFieldBins>,
     pub maps: Vec<MapGeom>,
+    pub illuminance: Vec<IlluminanceTarget>,
     pub layout: Layout,
     pub emitting_face: Option<usize>,
     pub rays: u64,
@@ -160,6 +168,16 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
         })
         .collect();
     let maps = crate::plan::map_geometry(device, scene);
+    let illuminance: Vec<IlluminanceTarget> = device
+        .illuminance_maps
+        .iter()
+        .map(|def| {
+            let face = def
+                .face
+                .map(|f| scene.bodies[f.body].face_base + f.local as u32);
+            IlluminanceTarget::new(def, face)
+        })
+        .collect();
     let layout = Layout::with_maps(
         scene.faces.len(),
         scene.bodies.len(),
@@ -168,6 +186,7 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
             .map(|f| (f.len(), f.n_theta, f.analysers.len()))
             .collect(),
         maps.iter().map(|g| g.cells[0] * g.cells[1]).collect(),
+        illuminance.iter().map(|t| t.n_cells()).collect(),
     );
     let emitting_face = device
         .emitting_face
@@ -176,6 +195,7 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
         plan,
         far_fields,
         maps,
+        illuminance,
         layout,
         emitting_face,
         rays,
@@ -192,6 +212,7 @@ pub struct Accumulator {
     pub map_batches: Vec<Vec<Vec<f64>>>,
     pub map_colour_batches: Vec<Vec<Vec<f64>>>,
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
+    pub illuminance_batches: Vec<Vec<Vec<f64>>>,
     pub rays: u64,
     pub batches: u32,
 }
@@ -204,6 +225,7 @@ impl Accumulator {
             map_batches: vec![Vec::new(); s.maps.len()],
             map_colour_batches: vec![Vec::new(); s.maps.len()],
             far_field_batches: vec![Vec::new(); s.far_fields.len()],
+            illuminance_batches: vec![Vec::new(); s.illuminance.len()],
             rays: 0,
             batches: 0,
         }
@@ -238,6 +260,14 @@ impl Accumulator {
                 self.far_field_batches[k].push(xyz);
             }
         }
+        for (k, target) in s.illuminance.iter().enumerate() {
+            let cells = |u| (0..target.n_cells()).map(move |c| s.layout.illuminance(k, u, c));
+            let lm_w = cells(crate::tally::Unit::Lm)
+                .chain(cells(crate::tally::Unit::W))
+                .map(|i| v[i])
+                .collect();
+            self.illuminance_batches[k].push(lm_w);
+        }
         self.stats.push(&s.layout.derive(v, s.emitting_face));
         self.rays += c.rays;
         self.batches += 1;
@@ -262,6 +292,8 @@ impl Accumulator {
             map_batches: self.map_batches,
             map_colour_batches: self.map_colour_batches,
             far_field_batches: self.far_field_batches,
+            illuminance: s.illuminance,
+            illuminance_batches: self.illuminance_batches,
             stop_reason,
             traced: Counters::default(),
             records: Vec::new(),
@@ -332,6 +364,7 @@ pub fn simulate_with(
         &setup.layout,
         &setup.far_fields,
         &setup.maps,
+        &setup.illuminance,
         sim.max_events,
         sim.absorption,
         setup.plan.polarized(),

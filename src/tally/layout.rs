@@ -30,6 +30,9 @@ pub struct Layout {
     /// Cells of each luminance map.
     pub map_cells: Vec<usize>,
     map_base: Vec<usize>,
+    /// Cells of each illuminance map.
+    pub illuminance_cells: Vec<usize>,
+    illuminance_base: Vec<usize>,
     per_unit: usize,
     len: usize,
 }
@@ -46,16 +49,18 @@ impl Layout {
     /// A far-field block holds the four units, then Stokes Q, U, V (W, in each
     /// bin's e∥ = e_θ frame), then the flux passed by each analyser (W).
     pub fn new(n_faces: usize, n_bodies: usize, far_fields: Vec<(usize, usize, usize)>) -> Layout {
-        Self::with_maps(n_faces, n_bodies, far_fields, Vec::new())
+        Self::with_maps(n_faces, n_bodies, far_fields, Vec::new(), Vec::new())
     }
 
-    /// As `new`, plus luminance maps (cells of each): per map three estimator
-    /// blocks (point–point, point–beam, forward-only), each in the four units.
+    /// As `new`, plus luminance maps (cells of each): per map one block per
+    /// estimator (`Estimator::ALL`), each in the four units; and illuminance
+    /// maps (cells of each): one block in the four units.
     pub fn with_maps(
         n_faces: usize,
         n_bodies: usize,
         far_fields: Vec<(usize, usize, usize)>,
         maps: Vec<usize>,
+        illuminance: Vec<usize>,
     ) -> Layout {
         let far_field_bins: Vec<usize> = far_fields.iter().map(|f| f.0).collect();
         let n_theta: Vec<usize> = far_fields.iter().map(|f| f.1).collect();
@@ -72,6 +77,11 @@ impl Layout {
             map_base.push(len);
             len += Estimator::ALL.len() * UNITS * c;
         }
+        let mut illuminance_base = Vec::new();
+        for &c in &illuminance {
+            illuminance_base.push(len);
+            len += UNITS * c;
+        }
         Layout {
             n_faces,
             n_bodies,
@@ -81,6 +91,8 @@ impl Layout {
             n_analysers,
             map_cells: maps,
             map_base,
+            illuminance_cells: illuminance,
+            illuminance_base,
             per_unit,
             len,
         }
@@ -161,6 +173,13 @@ impl Layout {
     #[inline]
     pub fn map(&self, m: usize, estimator: Estimator, u: Unit, cell: usize) -> usize {
         self.map_base[m] + (estimator.slot() * UNITS + u as usize) * self.map_cells[m] + cell
+    }
+
+    /// Flux arriving in cell `cell` of illuminance map k (W in unit W, lm in
+    /// Lm); the units of one cell lie `illuminance_cells[k]` apart.
+    #[inline]
+    pub fn illuminance(&self, k: usize, u: Unit, cell: usize) -> usize {
+        self.illuminance_base[k] + u as usize * self.illuminance_cells[k] + cell
     }
 
     /// Stokes component k (0: Q, 1: U, 2: V) of a far-field bin, in W.

@@ -5,6 +5,7 @@
 
 pub mod estimator;
 pub mod far_field;
+pub mod illuminance;
 pub mod layout;
 pub mod map;
 pub mod ray;

@@ -22,6 +22,7 @@ use crate::polarization::{ObserverRow, Stokes};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, RegionAt, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
+use crate::tally::illuminance::IlluminanceTarget;
 use crate::tally::map::MapGeom;
 use crate::tally::ray::RayTally as Tally;
 use crate::tally::scorers::{Arrival, Collision, Escape, Scorers, Segment};
@@ -61,6 +62,8 @@ pub struct Forward<'a> {
     pub far_fields: &'a [FarFieldBins],
     /// Luminance maps and cameras (bidirectional estimators, docs/method.md §3).
     pub maps: &'a [MapGeom],
+    /// Illuminance maps (kernel-free arrival tallies, tally/illuminance.rs).
+    pub illuminance: &'a [IlluminanceTarget],
     pub max_events: u32,
     pub absorption: AbsorptionMode,
     /// Trace Stokes vectors (the plan's decision).
@@ -97,6 +100,7 @@ impl<'a> Forward<'a> {
         layout: &'a Layout,
         far_fields: &'a [FarFieldBins],
         maps: &'a [MapGeom],
+        illuminance: &'a [IlluminanceTarget],
         max_events: u32,
         absorption: AbsorptionMode,
         polarized: bool,
@@ -121,6 +125,7 @@ impl<'a> Forward<'a> {
             layout,
             far_fields,
             maps,
+            illuminance,
             max_events,
             absorption,
             polarized,
@@ -158,6 +163,7 @@ impl<'a> Forward<'a> {
             self.maps,
             vis,
             self.far_fields,
+            self.illuminance,
             self.scene,
             P::POLARIZED,
         );
@@ -279,6 +285,9 @@ impl<'a> Forward<'a> {
                     sc.segment(&mut t, &seg, phase);
                 }
                 if collides {
+                    if sc.has_free_rectangles() {
+                        sc.crossings(&mut t, ray.pos, ray.dir, t_free, ray.w);
+                    }
                     ray.pos += t_free * ray.dir;
                     events += 1;
                     if sc.scores_collisions() {
@@ -302,6 +311,10 @@ impl<'a> Forward<'a> {
                     ray.skip = Skip::NONE;
                     continue;
                 }
+            }
+            if sc.has_free_rectangles() {
+                let len = hit.map_or(f64::INFINITY, |h| h.t);
+                sc.crossings(&mut t, ray.pos, ray.dir, len, ray.w);
             }
             let Some(h) = hit else {
                 self.escape(&ray, &mut t, c, sc);
@@ -367,6 +380,9 @@ impl<'a> Forward<'a> {
             at,
             w: ray.w,
         };
+        if !h.exiting {
+            sc.face_arrival(t, site.face, ray.pos, ray.w);
+        }
         let mut finish = site.finish;
         let mut scored = false;
         if let Some(d) = site.dots(self.scene, ray.pos) {

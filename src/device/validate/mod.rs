@@ -14,7 +14,9 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
-use crate::device::{CameraDef, EstimatorChoice, LuminanceMapDef, PolarizationMode};
+use crate::device::{
+    CameraDef, EstimatorChoice, IlluminanceMapDef, LuminanceMapDef, PolarizationMode,
+};
 
 use super::raw::*;
 use super::{
@@ -279,8 +281,12 @@ impl Ctx {
 
         let sources = self.sources(&raw.sources)?;
 
-        let (far_fields, luminance_maps, cameras) =
-            self.observers(&raw.observers, &bodies, emitting_face)?;
+        let observers::Observers {
+            far_fields,
+            luminance_maps,
+            cameras,
+            illuminance_maps,
+        } = self.observers(&raw.observers, &bodies, emitting_face)?;
 
         let media = self.media(&raw, &sources, &material, &medium_names)?;
 
@@ -296,6 +302,7 @@ impl Ctx {
             far_fields,
             luminance_maps,
             cameras,
+            illuminance_maps,
             emitting_face,
             simulation,
             patterns,

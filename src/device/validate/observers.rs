@@ -110,14 +110,14 @@ impl Ctx {
         }
     }
 
-    /// Far fields, luminance maps and cameras, names unique; a far field's
-    /// axis defaults to the emitting face's outward normal.
+    /// Far fields, luminance maps, cameras and illuminance maps, names
+    /// unique; a far field's axis defaults to the emitting face's outward normal.
     pub(super) fn observers(
         &self,
         raw: &[RawObserver],
         bodies: &[BodyDef],
         emitting_face: Option<FaceRef>,
-    ) -> R<(Vec<FarFieldDef>, Vec<LuminanceMapDef>, Vec<CameraDef>)> {
+    ) -> R<Observers> {
         let default_axis = emitting_face
             .and_then(|f| match bodies[f.body].shape {
                 Shape::Box(_) => Some(BoxFace::ALL[f.local].normal()),
@@ -128,6 +128,7 @@ impl Ctx {
         let mut far_fields = Vec::new();
         let mut luminance_maps = Vec::new();
         let mut cameras = Vec::new();
+        let mut illuminance_maps = Vec::new();
         for (i, o) in raw.iter().enumerate() {
             let path = format!("observers[{i}]");
             match o {
@@ -138,9 +139,84 @@ impl Ctx {
                 RawObserver::FarField { .. } => {
                     far_fields.push(self.far_field(&path, o, default_axis, bodies, &mut seen)?)
                 }
+                RawObserver::IlluminanceMap { .. } => {
+                    illuminance_maps.push(self.illuminance_map(&path, o, bodies, &mut seen)?)
+                }
             }
         }
-        Ok((far_fields, luminance_maps, cameras))
+        Ok(Observers {
+            far_fields,
+            luminance_maps,
+            cameras,
+            illuminance_maps,
+        })
+    }
+
+    fn illuminance_map(
+        &self,
+        path: &str,
+        o: &RawObserver,
+        bodies: &[BodyDef],
+        seen: &mut HashSet<String>,
+    ) -> R<IlluminanceMapDef> {
+        let RawObserver::IlluminanceMap {
+            name,
+            face,
+            rectangle,
+            cells,
+        } = o
+        else {
+            return self.err(path, "internal: not an illuminance map");
+        };
+        self.unique_observer(seen, path, name)?;
+        let cells = [cells[0] as usize, cells[1] as usize];
+        if cells[0] == 0 || cells[1] == 0 || cells[0] * cells[1] > 4_000_000 {
+            return self.err(format!("{path}.cells"), "need 1..4e6 cells in all");
+        }
+        let (face, origin, u, v, normal) = match (face, rectangle) {
+            (Some(f), None) => {
+                let (f, [origin, u, v, normal, _]) = self.map_face(path, f, None, bodies)?;
+                (Some(f), origin, u, v, normal)
+            }
+            (None, Some(r)) => {
+                let at = format!("{path}.rectangle");
+                let center = self.vec3(&format!("{at}.center"), r.center)?;
+                let normal = self.unit(&format!("{at}.normal"), r.normal)?;
+                let size = [
+                    self.positive(&format!("{at}.size[0]"), r.size[0])?,
+                    self.positive(&format!("{at}.size[1]"), r.size[1])?,
+                ];
+                let guess = match r.u_axis {
+                    Some(a) => self.unit(&format!("{at}.u_axis"), a)?,
+                    None if normal.x.abs() > 0.9 => DVec3::Y,
+                    None => DVec3::X,
+                };
+                let along = guess - guess.dot(normal) * normal;
+                if along.length() < 1e-3 {
+                    return self.err(format!("{at}.u_axis"), "must not be along the normal");
+                }
+                let u_hat = along.normalize();
+                let v_hat = normal.cross(u_hat);
+                let (u, v) = (size[0] * u_hat, size[1] * v_hat);
+                (None, center - 0.5 * (u + v), u, v, normal)
+            }
+            _ => {
+                return self.err(
+                    path,
+                    "give either \"face\" (a box face) or \"rectangle\" (a free one), not both",
+                );
+            }
+        };
+        Ok(IlluminanceMapDef {
+            path: path.to_string(),
+            name: name.clone(),
+            face,
+            origin,
+            u,
+            v,
+            normal,
+            cells,
+        })
     }
 
     fn camera(&self, path: &str, o: &RawObserver, seen: &mut HashSet<String>) -> R<CameraDef> {
@@ -474,4 +550,12 @@ impl Ctx {
         }
         Ok(v)
     }
+}
+
+/// The observers of a device file, by kind.
+pub(super) struct Observers {
+    pub far_fields: Vec<FarFieldDef>,
+    pub luminance_maps: Vec<LuminanceMapDef>,
+    pub cameras: Vec<CameraDef>,
+    pub illuminance_maps: Vec<IlluminanceMapDef>,
 }

@@ -5,12 +5,14 @@
 mod beam;
 pub mod column;
 mod forward_cone;
+mod illuminance;
 mod point;
 mod ray;
 mod surface;
 
 use glam::DVec3;
 
+use super::illuminance::IlluminanceTarget;
 use super::map::MapGeom;
 use super::ray::RayTally;
 use super::visibility::{AtLambda, VisibilityMap};
@@ -76,6 +78,11 @@ pub struct Scorers<'a> {
     /// Query points of each map (the backward pass of this batch).
     vis: &'a [VisibilityMap],
     far_fields: &'a [FarFieldBins],
+    illuminance: &'a [IlluminanceTarget],
+    /// Whether any illuminance map is a free rectangle (every path piece
+    /// is then tested against it) or lies on a face.
+    free_rectangles: bool,
+    on_faces: bool,
     scene: &'a Scene,
     /// Whether the forward state is a Stokes vector (the column estimator
     /// then builds its chain's Mueller row).
@@ -92,6 +99,7 @@ impl<'a> Scorers<'a> {
         maps: &'a [MapGeom],
         vis: &'a [VisibilityMap],
         far_fields: &'a [FarFieldBins],
+        illuminance: &'a [IlluminanceTarget],
         scene: &'a Scene,
         polarized: bool,
     ) -> Scorers<'a> {
@@ -100,6 +108,9 @@ impl<'a> Scorers<'a> {
             maps,
             vis,
             far_fields,
+            illuminance,
+            free_rectangles: illuminance.iter().any(|t| t.face.is_none()),
+            on_faces: illuminance.iter().any(|t| t.face.is_some()),
             scene,
             polarized,
             beam: maps.iter().any(|g| g.estimators.beam),
@@ -170,6 +181,36 @@ impl<'a> Scorers<'a> {
     pub fn arrival(&self, t: &mut RayTally, e: &Arrival) {
         for (m, g) in self.maps.iter().enumerate() {
             surface::score(self.layout, m, g, &self.vis[m], t, e);
+        }
+    }
+
+    /// Whether path pieces must be tested against free rectangles.
+    #[inline]
+    pub fn has_free_rectangles(&self) -> bool {
+        self.free_rectangles
+    }
+
+    /// Illuminance deposits where the path pos + s·dir, s ∈ (0, len],
+    /// crosses a free rectangle onto its lit side.
+    #[inline]
+    pub fn crossings(&self, t: &mut RayTally, pos: DVec3, dir: DVec3, len: f64, w: f64) {
+        for (k, target) in self.illuminance.iter().enumerate() {
+            if target.face.is_none() {
+                illuminance::crossing(self.layout, k, target, t, pos, dir, len, w);
+            }
+        }
+    }
+
+    /// Illuminance deposits where a ray meets `face` from outside its body.
+    #[inline]
+    pub fn face_arrival(&self, t: &mut RayTally, face: u32, pos: DVec3, w: f64) {
+        if !self.on_faces {
+            return;
+        }
+        for (k, target) in self.illuminance.iter().enumerate() {
+            if target.face == Some(face) {
+                illuminance::arrival(self.layout, k, target, t, pos, w);
+            }
         }
     }
 
