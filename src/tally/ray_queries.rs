@@ -65,6 +65,26 @@ pub struct RayQuery {
 }
 
 impl RayQuery {
+    /// 1/(πR²) if every photon it can count — in the box, within R of the
+    /// stretch — has its disc (extent R √(1 − d_a²) along axis a) inside
+    /// the box; else 0.
+    fn inv_area_if_clear(&self, r: f64) -> f64 {
+        let end = self.origin + self.len * self.dir;
+        let (lo, hi) = (self.origin.min(end), self.origin.max(end));
+        for a in 0..3 {
+            let reach = r * (1.0 - self.dir[a] * self.dir[a]).max(0.0).sqrt();
+            if reach == 0.0 {
+                continue;
+            }
+            let y_lo = (lo[a] - r).max(self.bx.min[a]);
+            let y_hi = (hi[a] + r).min(self.bx.max[a]);
+            if y_lo - reach < self.bx.min[a] || y_hi + reach > self.bx.max[a] {
+                return 0.0;
+            }
+        }
+        1.0 / (std::f64::consts::PI * r * r)
+    }
+
     /// Direction toward the observer.
     #[inline]
     pub fn wo(&self) -> DVec3 {
@@ -84,6 +104,9 @@ struct Piece {
 #[derive(Default)]
 pub struct RayQueries {
     pub queries: Vec<RayQuery>,
+    /// Per query, 1/(πR²) where no photon it can count has a disc cut by
+    /// its box (0: compute A(y) per photon).
+    inv_area_clear: Vec<f64>,
     pieces: Vec<Piece>,
     radius: f64,
     center: DVec3,
@@ -110,10 +133,15 @@ impl RayQueries {
                 });
             }
         }
+        let inv_area_clear = queries
+            .iter()
+            .map(|q| q.inv_area_if_clear(radius))
+            .collect();
         if pieces.is_empty() {
             return RayQueries {
                 queries,
                 radius,
+                inv_area_clear,
                 ..Default::default()
             };
         }
@@ -143,6 +171,7 @@ impl RayQueries {
         );
         RayQueries {
             queries,
+            inv_area_clear,
             pieces,
             radius,
             center,
@@ -175,7 +204,13 @@ impl RayQueries {
                     if (d - t * q.dir).length_squared() >= r2 {
                         continue;
                     }
-                    f(q, t, 1.0 / q.bx.disc_area(y, q.dir, self.radius));
+                    let clear = self.inv_area_clear[p.q as usize];
+                    let inv_a = if clear > 0.0 {
+                        clear
+                    } else {
+                        1.0 / q.bx.disc_area(y, q.dir, self.radius)
+                    };
+                    f(q, t, inv_a);
                 }
                 true
             });
@@ -240,5 +275,25 @@ mod tests {
         qs.for_point(DVec3::new(0.5, 0.2, 0.5), 2, |_, _, _| n += 1);
         qs.for_point(DVec3::new(1.6, 0.0, -1.0), 1, |_, _, _| n += 1);
         assert_eq!(n, 0);
+    }
+
+    /// The shortcut 1/(πR²) only where no countable photon's disc is cut.
+    #[test]
+    fn the_clear_shortcut_holds_only_away_from_the_walls() {
+        let down = DVec3::NEG_Z;
+        let inner = query(DVec3::new(0.0, 0.0, 2.0), down, 4.0);
+        let by_wall = query(DVec3::new(-48.5, 0.0, 2.0), down, 4.0);
+        let tilted = query(
+            DVec3::new(0.0, 0.0, 2.0),
+            DVec3::new(0.3, 0.0, -1.0).normalize(),
+            4.0,
+        );
+        assert!((inner.inv_area_if_clear(1.0) * std::f64::consts::PI - 1.0).abs() < 1e-15);
+        assert_eq!(by_wall.inv_area_if_clear(1.0), 0.0);
+        // Tilted in a 4 mm slab with R = 1: its discs reach the top and bottom.
+        assert_eq!(tilted.inv_area_if_clear(1.0), 0.0);
+        // Where it claims clear, the exact area agrees at points it can count.
+        let p = DVec3::new(0.7, -0.5, 1.9);
+        assert!((inner.bx.disc_area(p, down, 1.0) - std::f64::consts::PI).abs() < 1e-12);
     }
 }
