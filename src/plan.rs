@@ -417,8 +417,8 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 scene.media[k].at(LAMBDA_REF).sigma_t * def.radius_mm
             });
             // `auto` takes the column estimator wherever it can see the map
-            // (kernel-free; 1.7–18× the efficiency of the faster of point
-            // and beam on the benchmark slab, reports/bench).
+            // (kernel-free; 1.3–6.3× the efficiency of the fastest of point,
+            // beam and ray on the benchmark slab, reports/bench).
             let column = match def.estimator {
                 EstimatorChoice::Column | EstimatorChoice::Auto => column_view(scene, def),
                 _ => None,

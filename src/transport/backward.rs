@@ -16,7 +16,9 @@
 //!   because L = ∫_0^s e^(−σ_t t) σ_s ∫p L dω dt + e^(−σ_t s) L_beyond;
 //!   the ray then continues with the segment's column added (β e^(−σ_t(λ) s)
 //!   at the photon's λ; diffuse depth 0: every medium segment yields one
-//!   query, none scatters);
+//!   query, none scatters); for the ray estimator the segment itself is the
+//!   query (tally/ray_queries.rs: its start's weight and columns, no forced
+//!   point), the photons read the transmittance to their own depth on it;
 //! - mirrors reflect (β ×= ρ); a Lambertian surface continues the ray into
 //!   its cosine lobe (β ×= ρ) `surface_depth` times (default 0), then leaves
 //!   a surface query (eq. 2, β ρ/(π · πR²)) and ends the ray; absorbers end it.
