@@ -5,7 +5,6 @@
 use super::luminance::{GridMarks, grid_png};
 use crate::Error;
 use crate::results::colour::CellColour;
-use crate::results::uniformity::sample_points;
 use crate::tally::map::MapGeom;
 
 pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, Error> {
@@ -82,10 +81,6 @@ pub fn png(device_name: &str, g: &MapGeom, cells: &[CellColour]) -> Result<Vec<u
         [def.u.length(), def.v.length()],
         g.cells,
         &vals,
-        &GridMarks {
-            axes: ["u (mm, face coordinates)", "v (mm)"],
-            points9: sample_points(9),
-            points13: sample_points(13)[9..].to_vec(),
-        },
+        &GridMarks::sampled("u (mm, face coordinates)"),
     )
 }

@@ -4,7 +4,6 @@
 use super::luminance::{GridMarks, grid_png};
 use crate::Error;
 use crate::results::illuminance::lux;
-use crate::results::sample_points;
 use crate::run::RunResult;
 use crate::tally::Unit;
 
@@ -74,10 +73,6 @@ pub fn png(device_name: &str, r: &RunResult, k: usize) -> Result<Vec<u8>, Error>
         t.size,
         t.cells,
         &vals,
-        &GridMarks {
-            axes: ["u (mm, rectangle coordinates)", "v (mm)"],
-            points9: sample_points(9),
-            points13: sample_points(13)[9..].to_vec(),
-        },
+        &GridMarks::sampled("u (mm, rectangle coordinates)"),
     )
 }

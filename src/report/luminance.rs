@@ -127,11 +127,7 @@ pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Ve
         [lu, lv],
         [nu, nv],
         &vals,
-        &GridMarks {
-            axes: ["u (mm, face coordinates)", "v (mm)"],
-            points9: sample_points(9),
-            points13: sample_points(13)[9..].to_vec(),
-        },
+        &GridMarks::sampled("u (mm, face coordinates)"),
     )
 }
 
@@ -144,6 +140,15 @@ pub struct GridMarks {
 }
 
 impl GridMarks {
+    /// Axes u (named `u_axis`) and v in mm, with the 9 and 13 measuring points.
+    pub fn sampled(u_axis: &'static str) -> GridMarks {
+        GridMarks {
+            axes: [u_axis, "v (mm)"],
+            points9: sample_points(9),
+            points13: sample_points(13)[9..].to_vec(),
+        }
+    }
+
     /// Plain mm axes, no points.
     pub fn mm() -> GridMarks {
         GridMarks {
