@@ -452,7 +452,7 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 queries: def.queries_per_cell,
                 surface_depth: def.surface_depth,
                 start_region: body.parent,
-                face: body.face_base + def.face.local as u32,
+                face: scene.face_id(def.face),
                 estimators: EstimatorSet {
                     point: kernels.point,
                     beam: kernels.beam,

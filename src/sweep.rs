@@ -301,7 +301,7 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
                 }
             }
         }
-        for m in crate::results::illuminance::illuminance_summaries(&r, &[]) {
+        for m in crate::results::illuminance::illuminance_summaries(&r) {
             for (key, x) in [
                 ("mean_illuminance_lx", m.mean_illuminance_lx),
                 ("min_over_max", m.min_over_max),

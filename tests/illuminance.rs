@@ -80,7 +80,7 @@ fn illuminance_follows_the_lambertian_emitter_on_a_face_and_a_free_rectangle() {
     }
     // The summary's mean illuminance is the flux over the area, in lx
     // (683 lm/W at 555 nm).
-    let s = lightguide::results::illuminance::illuminance_summaries(r, &[]);
+    let s = lightguide::results::illuminance::illuminance_summaries(r);
     let want_lx = (0..64).map(|c| cell_mean(c % 8, c / 8, H)).sum::<f64>() / 64.0
         * 1e6
         * lightguide::spectral::KM_LM_PER_W

@@ -197,20 +197,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
         geometry: geometry(device, scene),
         luminance_maps: map_summaries(r),
         cameras: camera_summaries(r),
-        illuminance_maps: super::illuminance::illuminance_summaries(
-            r,
-            &device
-                .illuminance_maps
-                .iter()
-                .map(|d| {
-                    d.face.map_or("rectangle".into(), |f| {
-                        scene.faces[(scene.bodies[f.body].face_base as usize) + f.local]
-                            .name
-                            .clone()
-                    })
-                })
-                .collect::<Vec<String>>(),
-        ),
+        illuminance_maps: super::illuminance::illuminance_summaries(r),
         colour: ColourSummary {
             emitted: colour(r, l.emitted(Unit::W), l.emitted_xy()),
             emitting_face: r

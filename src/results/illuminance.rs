@@ -9,6 +9,7 @@ use super::uniformity::{BiasCorrected, PER_MM2_TO_PER_M2, figures_with_errors};
 use crate::run::RunResult;
 use crate::sampling::Rng;
 use crate::tally::Estimate;
+use crate::tally::resample::over_batches;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IlluminanceSummary {
@@ -44,18 +45,23 @@ pub fn illuminance_files(name: &str) -> (String, String) {
     )
 }
 
-/// One summary per illuminance map; `surface` names where each lies.
-pub fn illuminance_summaries(r: &RunResult, surfaces: &[String]) -> Vec<IlluminanceSummary> {
+/// One summary per illuminance map.
+pub fn illuminance_summaries(r: &RunResult) -> Vec<IlluminanceSummary> {
     r.illuminance
         .iter()
         .enumerate()
         .map(|(k, t)| {
             let n = t.n_cells();
             let batches = &r.illuminance_batches[k];
-            // The totals' SE from the batch sums: the cells of one batch
-            // share rays (a ray may arrive twice), so their variances do not add.
-            let flux_lm = over_sum(batches, 0..n);
-            let flux_w = over_sum(batches, n..2 * n);
+            // The totals' SE from the batch sums (over_batches of a sum: the
+            // batches' spread), not the cells' variances added: the cells of
+            // one batch share rays (a ray may arrive twice).
+            let totals = over_batches(
+                batches,
+                |v| vec![v[..n].iter().sum(), v[n..].iter().sum()],
+                None,
+            );
+            let (flux_lm, flux_w) = (totals.raw(0), totals.raw(1));
             let area_m2 = t.size[0] * t.size[1] * 1e-6;
             let scale = |e: Estimate, k: f64| Estimate {
                 mean: e.mean * k,
@@ -71,10 +77,7 @@ pub fn illuminance_summaries(r: &RunResult, surfaces: &[String]) -> Vec<Illumina
             let (csv, image) = illuminance_files(&t.name);
             IlluminanceSummary {
                 name: t.name.clone(),
-                surface: surfaces
-                    .get(k)
-                    .cloned()
-                    .unwrap_or_else(|| "rectangle".into()),
+                surface: t.surface.clone(),
                 normal: t.normal.to_array(),
                 size_mm: t.size,
                 cells: t.cells,
@@ -97,26 +100,6 @@ pub fn illuminance_summaries(r: &RunResult, surfaces: &[String]) -> Vec<Illumina
             }
         })
         .collect()
-}
-
-/// Mean and SE over batches of each batch's sum over `range` (SE NaN with
-/// fewer than two batches).
-fn over_sum(batches: &[Vec<f64>], range: std::ops::Range<usize>) -> Estimate {
-    let b = batches.len();
-    let sums: Vec<f64> = batches
-        .iter()
-        .map(|v| v[range.clone()].iter().sum())
-        .collect();
-    let mean = sums.iter().sum::<f64>() / b.max(1) as f64;
-    let var = sums.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (b as f64 - 1.0);
-    Estimate {
-        mean,
-        std_err: if b >= 2 {
-            (var / b as f64).sqrt()
-        } else {
-            f64::NAN
-        },
-    }
 }
 
 /// lx of a cell's mean flux (lm) over its area (mm²).

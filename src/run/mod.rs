@@ -160,22 +160,16 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
     let far_fields: Vec<FarFieldBins> = device
         .far_fields
         .iter()
-        .map(|def| {
-            let face = def
-                .face
-                .map(|(f, _)| scene.bodies[f.body].face_base + f.local as u32);
-            FarFieldBins::new(def, face)
-        })
+        .map(|def| FarFieldBins::new(def, def.face.map(|(f, _)| scene.face_id(f))))
         .collect();
     let maps = crate::plan::map_geometry(device, scene);
     let illuminance: Vec<IlluminanceTarget> = device
         .illuminance_maps
         .iter()
         .map(|def| {
-            let face = def
-                .face
-                .map(|f| scene.bodies[f.body].face_base + f.local as u32);
-            IlluminanceTarget::new(def, face)
+            let face = def.face.map(|f| scene.face_id(f));
+            let surface = face.map_or("rectangle".into(), |f| scene.faces[f as usize].name.clone());
+            IlluminanceTarget::new(def, face, surface)
         })
         .collect();
     let layout = Layout::with_maps(
@@ -188,9 +182,7 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
         maps.iter().map(|g| g.cells[0] * g.cells[1]).collect(),
         illuminance.iter().map(|t| t.n_cells()).collect(),
     );
-    let emitting_face = device
-        .emitting_face
-        .map(|f| scene.bodies[f.body].face_base as usize + f.local);
+    let emitting_face = device.emitting_face.map(|f| scene.face_id(f) as usize);
     Setup {
         plan,
         far_fields,

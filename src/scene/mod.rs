@@ -147,6 +147,11 @@ impl Skip {
 }
 
 impl Scene {
+    /// The global id of a device face (a box's local face, a mesh's one).
+    pub fn face_id(&self, f: crate::device::FaceRef) -> u32 {
+        self.bodies[f.body].face_base + f.local as u32
+    }
+
     /// Innermost region containing p (load time only). A point exactly on a
     /// surface counts as inside that body.
     pub fn region_of_point(&self, p: DVec3) -> u32 {

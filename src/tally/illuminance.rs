@@ -26,12 +26,15 @@ pub struct IlluminanceTarget {
     pub normal: DVec3,
     /// Global face id where the rectangle is a box face (None: free).
     pub face: Option<u32>,
+    /// Where it lies, for the outputs: the face's name, or "rectangle".
+    pub surface: String,
     pub cells: [usize; 2],
 }
 
 impl IlluminanceTarget {
-    /// `face`: the global id of the box face the map lies on, if it does.
-    pub fn new(def: &IlluminanceMapDef, face: Option<u32>) -> IlluminanceTarget {
+    /// `face`: the global id of the box face the map lies on, if it does,
+    /// and `surface` its name ("rectangle" for a free one).
+    pub fn new(def: &IlluminanceMapDef, face: Option<u32>, surface: String) -> IlluminanceTarget {
         let size = [def.u.length(), def.v.length()];
         IlluminanceTarget {
             name: def.name.clone(),
@@ -41,6 +44,7 @@ impl IlluminanceTarget {
             size,
             normal: def.normal,
             face,
+            surface,
             cells: def.cells,
         }
     }
@@ -100,6 +104,7 @@ mod tests {
             size: [20.0, 10.0],
             normal: DVec3::Z,
             face: None,
+            surface: "rectangle".into(),
             cells: [4, 2],
         }
     }

@@ -215,14 +215,6 @@ impl RayQueries {
                 true
             });
     }
-
-    pub fn len(&self) -> usize {
-        self.queries.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.queries.is_empty()
-    }
 }
 
 #[cfg(test)]
