@@ -167,6 +167,11 @@ impl Plan {
                 needs.push(format!("polarized source {:?}", s.name));
             }
         }
+        for st in &scene.stacks {
+            if st.polarizes() {
+                needs.push(format!("polarizing films over {}", st.face_name));
+            }
+        }
         for f in &device.far_fields {
             if !f.analysers.is_empty() {
                 needs.push(format!("analysers on far field {:?}", f.name));

@@ -46,6 +46,15 @@ pub struct BodyDef {
     pub medium: Option<usize>,
     /// One finish per face: 6 for a box (BoxFace order), 1 for a mesh.
     pub finishes: Vec<Finish>,
+    /// Film stacks over faces of a box, in face order.
+    pub films: Vec<FaceFilms>,
+}
+
+/// The films over one box face (BoxFace index), from the face outward.
+#[derive(Clone, Debug)]
+pub struct FaceFilms {
+    pub face: usize,
+    pub films: Vec<crate::optics::film::Film>,
 }
 
 impl BodyDef {

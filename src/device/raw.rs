@@ -188,6 +188,48 @@ pub struct RawBody {
     /// Per-face finishes of a box: keys "+x", "-x", "+y", "-y", "+z", "-z".
     #[serde(default)]
     pub faces: BTreeMap<String, RawFinish>,
+    /// Film stacks over box faces (same keys), each listed from the face
+    /// outward; the face keeps its own finish (fresnel) underneath.
+    #[serde(default)]
+    pub films: BTreeMap<String, Vec<RawFilm>>,
+}
+
+/// One film of a stack. Films are separated by thin gaps of the ambient.
+#[derive(Debug, Deserialize, Clone, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RawFilm {
+    /// A diffuser sheet: Henyey–Greenstein scatterers in a layer of its own
+    /// index (a material name, default "pc").
+    Diffuser {
+        thickness_mm: f64,
+        sigma_s: f64,
+        #[serde(default)]
+        sigma_a: Option<f64>,
+        g: f64,
+        #[serde(default)]
+        material: Option<String>,
+    },
+    /// Transmits the field along `axis_deg` (from the face's u axis toward
+    /// v), reflects the one across it (a DBEF). Defaults: r_pass = 1 −
+    /// t_pass, t_block = 1 − r_block.
+    ReflectivePolarizer {
+        axis_deg: f64,
+        t_pass: f64,
+        r_block: f64,
+        #[serde(default)]
+        r_pass: Option<f64>,
+        #[serde(default)]
+        t_block: Option<f64>,
+    },
+    /// Transmits the field along `axis_deg`, absorbs the one across it (the
+    /// LCD's rear polarizer). Defaults: t_pass 1, t_block 0.
+    AbsorbingPolarizer {
+        axis_deg: f64,
+        #[serde(default)]
+        t_pass: Option<f64>,
+        #[serde(default)]
+        t_block: Option<f64>,
+    },
 }
 
 #[derive(Debug, Deserialize, JsonSchema)]

@@ -1,7 +1,9 @@
 //! Surface optics: Fresnel coefficients at smooth dielectric interfaces and
-//! the surface finishes (mirror, Lambertian, absorber, printed dots).
+//! the surface finishes (mirror, Lambertian, absorber, printed dots), and
+//! the films stacked over a face.
 
 pub mod coverage;
+pub mod film;
 pub mod finish;
 pub mod fresnel;
 pub mod index;

@@ -181,7 +181,8 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
             .collect(),
         maps.iter().map(|g| g.cells[0] * g.cells[1]).collect(),
         illuminance.iter().map(|t| t.n_cells()).collect(),
-    );
+    )
+    .with_stacks(scene.stacks.iter().map(|s| s.films.len()).collect());
     let emitting_face = device.emitting_face.map(|f| scene.face_id(f) as usize);
     Setup {
         plan,

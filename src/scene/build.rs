@@ -6,6 +6,8 @@ use glam::DVec3;
 use super::shapes::{contains_body, mesh_contact, partially_overlap, shape_volume};
 use super::{AMBIENT, Body, BodyShape, Face, Region, Scene, SceneSource, media, meshes};
 use crate::device::{BodyDef, Device, DeviceError, Shape};
+use crate::geometry::BoxFace;
+use crate::optics::film::FilmStack;
 use crate::sources::{Emitter, Source};
 use crate::spectral::LAMBDA_REF;
 use crate::spectral::nodes::WavelengthNodes;
@@ -72,9 +74,10 @@ pub(super) type Refusal = (String, String);
 
 /// The bodies (each its own region, parent still the ambient, meshes read)
 /// and their faces.
-fn bodies_and_faces(device: &Device) -> Result<(Vec<Body>, Vec<Face>), Refusal> {
+fn bodies_and_faces(device: &Device) -> Result<(Vec<Body>, Vec<Face>, Vec<FilmStack>), Refusal> {
     let mut bodies = Vec::new();
     let mut faces = Vec::new();
+    let mut stacks = Vec::new();
     for (i, b) in device.bodies.iter().enumerate() {
         let BodyDef {
             name,
@@ -94,7 +97,23 @@ fn bodies_and_faces(device: &Device) -> Result<(Vec<Body>, Vec<Face>), Refusal> 
                 name: b.face_name(k),
                 body: i as u32,
                 finish: *f,
+                stack: None,
             });
+        }
+        if let BodyShape::Box(bx) = &shape {
+            for ff in &b.films {
+                let (_, u, v) = bx.face_frame(ff.face);
+                let face = face_base + ff.face as u32;
+                faces[face as usize].stack = Some(stacks.len() as u32);
+                stacks.push(FilmStack::new(
+                    b.face_name(ff.face),
+                    face,
+                    ff.films.clone(),
+                    BoxFace::ALL[ff.face].normal(),
+                    u.normalize(),
+                    v.normalize(),
+                ));
+            }
         }
         bodies.push(Body {
             name: name.clone(),
@@ -104,7 +123,59 @@ fn bodies_and_faces(device: &Device) -> Result<(Vec<Body>, Vec<Face>), Refusal> 
             face_base,
         });
     }
-    Ok((bodies, faces))
+    Ok((bodies, faces, stacks))
+}
+
+/// A stack's gaps are the ambient: its face must lie on a body in the ambient.
+fn check_stacks(device: &Device, bodies: &[Body]) -> Result<(), Refusal> {
+    for (i, (d, b)) in device.bodies.iter().zip(bodies).enumerate() {
+        if !d.films.is_empty() && b.parent != AMBIENT {
+            return Err((
+                format!("bodies[{i}].films"),
+                "film stacks lie over faces that border the ambient (their gaps are the ambient); this body is inside another body".into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl Scene {
+    /// The backward pass does not cross film stacks: refuse the observers
+    /// that would see a face through one (or the face under one).
+    fn check_film_observers(&self, device: &Device) -> Result<(), Refusal> {
+        let Some(st) = self.stacks.first() else {
+            return Ok(());
+        };
+        let mut backward = device
+            .luminance_maps
+            .iter()
+            .map(|m| m.path.clone())
+            .chain(device.cameras.iter().map(|c| c.path.clone()));
+        if let Some(path) = backward.next() {
+            return Err((
+                path,
+                format!(
+                    "luminance maps and cameras are traced backward, and the backward pass does not cross film stacks yet (films over {}); use the far field's viewing-angle luminance, or an illuminance map on a rectangle above the stack",
+                    st.face_name
+                ),
+            ));
+        }
+        for m in &device.illuminance_maps {
+            if let Some(f) = m.face {
+                let id = self.face_id(f);
+                if self.faces[id as usize].stack.is_some() {
+                    return Err((
+                        m.path.clone(),
+                        format!(
+                            "{} lies under a film stack: put the map on a rectangle above the stack",
+                            self.faces[id as usize].name
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A mesh must lie wholly inside or wholly apart from every other body.
@@ -205,10 +276,11 @@ impl Scene {
             location,
             message,
         };
-        let (mut bodies, faces) = bodies_and_faces(device).map_err(err)?;
+        let (mut bodies, faces, stacks) = bodies_and_faces(device).map_err(err)?;
         check_resolution(device, &bodies).map_err(err)?;
         check_mesh_contacts(&bodies).map_err(err)?;
         nest(&mut bodies).map_err(err)?;
+        check_stacks(device, &bodies).map_err(err)?;
         let regions = regions(device, &bodies).map_err(err)?;
         let (lo, hi) = spectral_range(&device.sources);
         let dispersive = regions
@@ -223,6 +295,7 @@ impl Scene {
             total_power_w: 0.0,
             nodes: WavelengthNodes::new(lo, hi, dispersive),
             lambda_ref: LAMBDA_REF.clamp(lo, hi),
+            stacks,
             patterns: device.patterns.clone(),
         };
         for (si, s) in device.sources.iter().enumerate() {
@@ -235,6 +308,7 @@ impl Scene {
         }
         scene.check_column_maps(device).map_err(err)?;
         scene.check_ray_observers(device).map_err(err)?;
+        scene.check_film_observers(device).map_err(err)?;
         Ok(scene)
     }
     /// The region each copy of source `si` emits into: its whole emitting

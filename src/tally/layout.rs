@@ -16,6 +16,29 @@ pub enum Unit {
 /// Number of units each score is kept in.
 pub const UNITS: usize = 4;
 
+/// The flows counted through a film stack (each in the four units).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StackFlow {
+    /// Into the stack from its face (every entry).
+    Entered = 0,
+    /// Out of the top: what the stack passes (usable light).
+    Top = 1,
+    /// Out of the bottom, back toward the face (every time).
+    Returned = 2,
+    /// Out of the bottom for the first time in the ray's life.
+    ReturnedFirst = 3,
+    /// Out of the top after having been returned at least once.
+    TopRecycled = 4,
+    /// Into the analysed film (the rear polarizer) from below.
+    Analysed = 5,
+    /// Into the stack from the ambient above.
+    FromAbove = 6,
+}
+
+impl StackFlow {
+    pub const COUNT: usize = 7;
+}
+
 #[derive(Clone, Debug)]
 pub struct Layout {
     pub n_faces: usize,
@@ -33,6 +56,9 @@ pub struct Layout {
     /// Cells of each illuminance map.
     pub illuminance_cells: Vec<usize>,
     illuminance_base: Vec<usize>,
+    /// Films of each film stack.
+    pub stack_films: Vec<usize>,
+    stack_base: Vec<usize>,
     per_unit: usize,
     len: usize,
 }
@@ -50,6 +76,18 @@ impl Layout {
     /// bin's e∥ = e_θ frame), then the flux passed by each analyser (W).
     pub fn new(n_faces: usize, n_bodies: usize, far_fields: Vec<(usize, usize, usize)>) -> Layout {
         Self::with_maps(n_faces, n_bodies, far_fields, Vec::new(), Vec::new())
+    }
+
+    /// As it is, plus film stacks (films of each): per stack the flows of
+    /// `StackFlow` and each film's absorption in the four units, then the
+    /// Stokes Q, U, V (W) of the light entering its analysed film.
+    pub fn with_stacks(mut self, films: Vec<usize>) -> Layout {
+        for &n in &films {
+            self.stack_base.push(self.len);
+            self.len += UNITS * (StackFlow::COUNT + n) + 3;
+        }
+        self.stack_films = films;
+        self
     }
 
     /// As `new`, plus luminance maps (cells of each): per map one block per
@@ -93,6 +131,8 @@ impl Layout {
             map_base,
             illuminance_cells: illuminance,
             illuminance_base,
+            stack_films: Vec::new(),
+            stack_base: Vec::new(),
             per_unit,
             len,
         }
@@ -180,6 +220,31 @@ impl Layout {
     #[inline]
     pub fn illuminance(&self, k: usize, u: Unit, cell: usize) -> usize {
         self.illuminance_base[k] + u as usize * self.illuminance_cells[k] + cell
+    }
+
+    /// Distance between the units of one score of stack k.
+    #[inline]
+    pub fn stack_stride(&self, k: usize) -> usize {
+        StackFlow::COUNT + self.stack_films[k]
+    }
+
+    /// A flow through stack k (W index; the other units `stack_stride` apart).
+    #[inline]
+    pub fn stack_flow(&self, k: usize, u: Unit, flow: StackFlow) -> usize {
+        self.stack_base[k] + u as usize * self.stack_stride(k) + flow as usize
+    }
+
+    /// Flux absorbed in film f of stack k.
+    #[inline]
+    pub fn stack_absorbed(&self, k: usize, u: Unit, film: usize) -> usize {
+        self.stack_base[k] + u as usize * self.stack_stride(k) + StackFlow::COUNT + film
+    }
+
+    /// Stokes component c (0: Q, 1: U, 2: V), W, of the light entering
+    /// stack k's analysed film, referred to the stack's u axis projected ⊥ d.
+    #[inline]
+    pub fn stack_stokes(&self, k: usize, c: usize) -> usize {
+        self.stack_base[k] + UNITS * self.stack_stride(k) + c
     }
 
     /// Stokes component k (0: Q, 1: U, 2: V) of a far-field bin, in W.
@@ -369,6 +434,11 @@ impl Layout {
         }
         for b in 0..self.n_bodies {
             out += v[self.absorbed_volume(u, b)] + v[self.absorbed_surface(u, b)];
+        }
+        for (k, &n) in self.stack_films.iter().enumerate() {
+            for f in 0..n {
+                out += v[self.stack_absorbed(k, u, f)];
+            }
         }
         v[self.emitted(u)] - out
     }

@@ -18,5 +18,5 @@ pub mod visibility;
 
 pub use estimator::{Estimator, EstimatorSet};
 pub use far_field::FarFieldBins;
-pub use layout::{Layout, Unit};
+pub use layout::{Layout, StackFlow, Unit};
 pub use stats::{BatchStats, Estimate};

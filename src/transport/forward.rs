@@ -73,25 +73,31 @@ pub struct Forward<'a> {
 }
 
 /// A forward ray's state between events.
-struct Ray<P> {
-    pos: DVec3,
-    dir: DVec3,
-    pol: P,
-    lambda: f64,
+pub(super) struct Ray<P> {
+    pub(super) pos: DVec3,
+    pub(super) dir: DVec3,
+    pub(super) pol: P,
+    pub(super) lambda: f64,
     /// Flux carried, W.
-    w: f64,
-    region: u32,
-    here: RegionAt,
-    skip: Skip,
+    pub(super) w: f64,
+    pub(super) region: u32,
+    pub(super) here: RegionAt,
+    pub(super) skip: Skip,
     /// The face of the last surface event (an escape's face).
-    last_face: Option<u32>,
+    pub(super) last_face: Option<u32>,
+    /// Sent back by a film stack at least once (transport/films.rs).
+    pub(super) returned: bool,
+    /// Russian roulette starts below this weight (weight mode).
+    pub(super) roulette_w: f64,
 }
 
 /// Whether a ray goes on after an event.
 #[derive(PartialEq)]
-enum Next {
+pub(super) enum Next {
     Continue,
     End,
+    /// Ended by the event bound inside a film stack (tallied as truncated).
+    Truncated,
 }
 
 impl<'a> Forward<'a> {
@@ -211,6 +217,8 @@ impl<'a> Forward<'a> {
                 here: self.scene.region_at(region, lambda),
                 skip: Skip::NONE,
                 last_face: None,
+                returned: false,
+                roulette_w: 0.0,
             };
             self.trace(ray, &mut rng, &mut v, &mut c, &scorers, &at);
         }
@@ -243,6 +251,7 @@ impl<'a> Forward<'a> {
         let st = l.stride();
         t.add(l.emitted(Unit::W), st, ray.w);
         let roulette_weight = ray.w * ROULETTE_FRACTION;
+        ray.roulette_w = roulette_weight;
         let mut events = 0u32;
         loop {
             if events >= self.max_events {
@@ -304,7 +313,15 @@ impl<'a> Forward<'a> {
                         sc.collision(&mut t, &col, phase);
                     }
                     let absorbed = l.absorbed_volume(Unit::W, (ray.region - 1) as usize);
-                    if !self.absorb(m.albedo, absorbed, &mut ray.w, rng, &mut t, roulette_weight) {
+                    if !self.absorb(
+                        m.albedo,
+                        absorbed,
+                        st,
+                        &mut ray.w,
+                        rng,
+                        &mut t,
+                        roulette_weight,
+                    ) {
                         return;
                     }
                     ray.dir = ray.pol.scatter(&medium.phase, ray.lambda, ray.dir, rng);
@@ -322,8 +339,13 @@ impl<'a> Forward<'a> {
             };
             events += 1;
             ray.pos += h.t * ray.dir;
-            if self.surface(&mut ray, h, rng, &mut t, sc, at, roulette_weight) == Next::End {
-                return;
+            match self.surface(&mut ray, h, rng, &mut t, sc, at, roulette_weight) {
+                Next::Continue => {}
+                Next::End => return,
+                Next::Truncated => {
+                    c.truncated_rays += 1;
+                    return;
+                }
             }
         }
     }
@@ -383,6 +405,9 @@ impl<'a> Forward<'a> {
         if !h.exiting {
             sc.face_arrival(t, site.face, ray.pos, ray.w);
         }
+        if let Some(k) = self.scene.faces[site.face as usize].stack {
+            return self.filmed_surface(ray, &site, k as usize, rng, t);
+        }
         let mut finish = site.finish;
         let mut scored = false;
         if let Some(d) = site.dots(self.scene, ray.pos) {
@@ -423,7 +448,15 @@ impl<'a> Forward<'a> {
                     sc.arrival(t, &arrival(ray));
                 }
                 let absorbed = l.absorbed_surface(Unit::W, bi);
-                if !self.absorb(reflectance, absorbed, &mut ray.w, rng, t, roulette_weight) {
+                if !self.absorb(
+                    reflectance,
+                    absorbed,
+                    l.stride(),
+                    &mut ray.w,
+                    rng,
+                    t,
+                    roulette_weight,
+                ) {
                     return Next::End;
                 }
                 if lambertian {
@@ -452,10 +485,12 @@ impl<'a> Forward<'a> {
     /// weight (w × keep, then Russian roulette below the threshold, its net
     /// gain or loss tallied). Returns false if the ray ended.
     #[inline(always)]
-    fn absorb(
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn absorb(
         &self,
         keep: f64,
         absorbed: usize,
+        absorbed_stride: usize,
         w: &mut f64,
         rng: &mut Rng,
         t: &mut Tally,
@@ -466,14 +501,14 @@ impl<'a> Forward<'a> {
         match self.absorption {
             AbsorptionMode::Survival => {
                 if rng.uniform() >= keep {
-                    t.add(absorbed, st, *w);
+                    t.add(absorbed, absorbed_stride, *w);
                     return false;
                 }
                 true
             }
             AbsorptionMode::Weight => {
                 let lost = *w * (1.0 - keep);
-                t.add(absorbed, st, lost);
+                t.add(absorbed, absorbed_stride, lost);
                 *w -= lost;
                 if *w < roulette_weight {
                     let after = if rng.uniform() * roulette_weight < *w {

@@ -3,6 +3,7 @@
 //! code they share. A batch is the unit of parallel work: `trace_batch`.
 
 pub mod backward;
+mod films;
 pub mod flight;
 pub mod forward;
 pub mod kernel;

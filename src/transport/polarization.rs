@@ -11,6 +11,7 @@ use glam::DVec3;
 
 use crate::media::Phase;
 use crate::optics::Fresnel;
+use crate::optics::film::Sheet;
 use crate::optics::fresnel::reflection_amplitudes;
 use crate::polarization::stokes::perpendicular;
 use crate::polarization::{ObserverRow, PlaneMueller, Stokes};
@@ -43,6 +44,13 @@ pub trait PolState: Copy {
     /// Ideal mirror (r_p = 1, r_s = −1: M = diag(1, 1, −1, −1) in the incidence plane).
     fn mirror(&mut self, d: DVec3, n_facing: DVec3, d_new: DVec3);
     fn depolarize(&mut self, d_new: DVec3);
+    /// A polarizing sheet (optics/film.rs) with pass axis `axis` in its
+    /// plane: the intensities (per unit I) of this ray's transmitted and
+    /// reflected parts; refers the state to e_pass, the axis projected ⊥ d.
+    fn sheet_split(&mut self, d: DVec3, axis: DVec3, s: &Sheet) -> (f64, f64);
+    /// Take the transmitted part (direction unchanged) or the reflected one
+    /// (the mirror image about the sheet's normal n); after `sheet_split`.
+    fn sheet_apply(&mut self, s: &Sheet, reflected: bool, n: DVec3);
     fn scatter(&mut self, phase: &Phase, lambda: f64, d: DVec3, rng: &mut Rng) -> DVec3;
     fn stokes(&self) -> Option<&Stokes>;
     /// What reaches the observer, per unit flux, of this ray scattered
@@ -89,6 +97,12 @@ impl PolState for Scalar {
     #[inline]
     fn depolarize(&mut self, _: DVec3) {}
     #[inline]
+    fn sheet_split(&mut self, _: DVec3, _: DVec3, s: &Sheet) -> (f64, f64) {
+        s.unpolarized()
+    }
+    #[inline]
+    fn sheet_apply(&mut self, _: &Sheet, _: bool, _: DVec3) {}
+    #[inline]
     fn scatter(&mut self, phase: &Phase, lambda: f64, d: DVec3, rng: &mut Rng) -> DVec3 {
         phase.sample(d, lambda, rng)
     }
@@ -107,6 +121,16 @@ impl PolState for Scalar {
     ) -> f64 {
         phase.eval(lambda, d.dot(wo))
     }
+}
+
+/// A sheet's transmission and reflection matrices in the frame e∥ = e_pass.
+#[inline]
+fn sheet_mueller(s: &Sheet) -> (PlaneMueller, PlaneMueller) {
+    let amp = |x: f64| num_complex::Complex64::new(x.sqrt(), 0.0);
+    (
+        PlaneMueller::from_amplitudes(amp(s.t_pass), amp(s.t_block)),
+        PlaneMueller::from_amplitudes(amp(s.r_pass), -amp(s.r_block)),
+    )
 }
 
 /// e⊥ of the plane containing d and n; at normal incidence any e⊥ ⊥ d will do.
@@ -174,6 +198,27 @@ impl PolState for Stokes {
     #[inline]
     fn depolarize(&mut self, d_new: DVec3) {
         *self = Stokes::unpolarized(d_new);
+    }
+    #[inline]
+    fn sheet_split(&mut self, d: DVec3, axis: DVec3, s: &Sheet) -> (f64, f64) {
+        self.rotate_to(perpendicular(d, axis), d);
+        let (t, r) = sheet_mueller(s);
+        (t.intensity(self.s), r.intensity(self.s))
+    }
+    /// In the frame e∥ = e_pass: a diattenuator with amplitudes (√T_pass,
+    /// √T_block) in transmission; in reflection (√R_pass, −√R_block) from
+    /// e_pass to its mirror image R e_pass, the sign because the image of
+    /// e⊥ = e∥ × d is −(R e∥ × R d) (a mirror reverses handedness; the ideal
+    /// mirror's r_p = 1, r_s = −1 is the case R = 1).
+    #[inline]
+    fn sheet_apply(&mut self, s: &Sheet, reflected: bool, n: DVec3) {
+        let (t, r) = sheet_mueller(s);
+        if reflected {
+            let par = self.par - 2.0 * self.par.dot(n) * n;
+            self.apply(&r, par);
+        } else {
+            self.apply(&t, self.par);
+        }
     }
     /// θ from S11 (the unpolarized phase function, exactly), then the
     /// azimuth of the scattering plane from its conditional density
@@ -318,6 +363,94 @@ mod tests {
         );
     }
 
+    fn ideal_dbef() -> Sheet {
+        Sheet {
+            axis_deg: 0.0,
+            t_pass: 1.0,
+            r_pass: 0.0,
+            t_block: 0.0,
+            r_block: 1.0,
+        }
+    }
+
+    #[test]
+    fn an_ideal_reflective_polarizer_splits_unpolarized_light_in_half_by_axis() {
+        let d = DVec3::new(0.3, -0.4, 0.8).normalize();
+        let s = ideal_dbef();
+        let mut st = unpolarized(d);
+        let (t, r) = st.sheet_split(d, DVec3::X, &s);
+        assert!((t - 0.5).abs() < 1e-15 && (r - 0.5).abs() < 1e-15);
+        let mut tr = st;
+        tr.sheet_apply(&s, false, DVec3::Z);
+        assert!((tr.dolp() - 1.0).abs() < 1e-12);
+        let pass = perpendicular(d, DVec3::X);
+        assert!(
+            (tr.analyser_pass(pass, d) - 1.0).abs() < 1e-12,
+            "along the projected axis"
+        );
+        // The reflected half is polarized across the axis: a second ideal
+        // sheet passes none of it, seen along the reflected direction.
+        let d_r = crate::geometry::frame::reflect(d, DVec3::Z);
+        st.sheet_apply(&s, true, DVec3::Z);
+        assert!((st.dolp() - 1.0).abs() < 1e-12);
+        let (t2, r2) = st.sheet_split(d_r, DVec3::X, &s);
+        assert!(t2.abs() < 1e-12 && (r2 - 1.0).abs() < 1e-12, "{t2} {r2}");
+    }
+
+    #[test]
+    fn a_polarization_preserving_mirror_returns_the_blocked_light_blocked() {
+        // Reflected by the sheet (normal z), then by a mirror parallel to it,
+        // at oblique incidence: the projected-axis model keeps it blocked, so
+        // such a recycler gives no gain.
+        let s = ideal_dbef();
+        for (k, d) in [
+            DVec3::new(0.3, -0.4, 0.8),
+            DVec3::new(0.7, 0.5, 0.2),
+            DVec3::new(-0.1, 0.9, 0.3),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let d = d.normalize();
+            let mut st = unpolarized(d);
+            st.sheet_split(d, DVec3::new(1.0, 1.0, 0.0).normalize(), &s);
+            st.sheet_apply(&s, true, DVec3::Z);
+            let down = crate::geometry::frame::reflect(d, DVec3::Z);
+            let up = crate::geometry::frame::reflect(down, DVec3::Z);
+            st.mirror(down, DVec3::Z, up);
+            let (t, r) = st.sheet_split(up, DVec3::new(1.0, 1.0, 0.0).normalize(), &s);
+            assert!(
+                t.abs() < 1e-12 && (r - 1.0).abs() < 1e-12,
+                "case {k}: {t} {r}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_absorbing_polarizer_follows_malus() {
+        let d = DVec3::Z;
+        let s = Sheet {
+            axis_deg: 0.0,
+            t_pass: 0.9,
+            r_pass: 0.0,
+            t_block: 0.01,
+            r_block: 0.0,
+        };
+        for deg in [0.0f64, 20.0, 45.0, 70.0, 90.0] {
+            let a = deg.to_radians();
+            let mut st = Stokes {
+                s: [1.0, 1.0, 0.0, 0.0],
+                par: DVec3::new(a.cos(), a.sin(), 0.0),
+            };
+            let (t, r) = st.sheet_split(d, DVec3::X, &s);
+            let want = 0.9 * a.cos().powi(2) + 0.01 * a.sin().powi(2);
+            assert!(
+                (t - want).abs() < 1e-14 && r == 0.0,
+                "{deg}°: {t} vs {want}"
+            );
+        }
+    }
+
     #[test]
     fn single_rayleigh_scattering_at_90_degrees_is_fully_polarized() {
         let [r12, r33, r34] = crate::media::phase::rayleigh::ratios(0.0);
@@ -334,6 +467,7 @@ mod tests {
     #[test]
     fn stokes_vectors_stay_physical_through_many_random_interactions() {
         use crate::media::Phase;
+        use crate::optics::film::Sheet;
         let mut rng = Rng::stream(77, 0, 0);
         let phases = [Phase::Rayleigh, Phase::HenyeyGreenstein { g: 0.5 }];
         let mut st = Stokes {

@@ -213,6 +213,35 @@ impl Ctx {
                     Some(k)
                 }
             };
+            let mut films = Vec::new();
+            for (key, stack) in &b.films {
+                let fpath = format!("{path}.films.{key}");
+                if !matches!(shape, Shape::Box(_)) {
+                    return self.err(
+                        format!("{path}.films"),
+                        "film stacks go over box faces; this body is a mesh",
+                    );
+                }
+                let Some(face) = BoxFace::from_name(key) else {
+                    return self.err(
+                        fpath,
+                        format!("unknown face {key:?}; valid: {}", names(BoxFace::NAMES)),
+                    );
+                };
+                if finishes[face as usize] != Finish::Fresnel {
+                    return self.err(
+                        fpath,
+                        format!(
+                            "films lie over a transmissive (fresnel) face; {key} is {}",
+                            finishes[face as usize].describe()
+                        ),
+                    );
+                }
+                films.push(crate::device::FaceFilms {
+                    face: face as usize,
+                    films: self.films(&fpath, stack, material)?,
+                });
+            }
             bodies.push(BodyDef {
                 name: b.name.clone(),
                 shape,
@@ -220,6 +249,7 @@ impl Ctx {
                 material: b.material.clone(),
                 medium,
                 finishes,
+                films,
             });
         }
         Ok((bodies, patterns))

@@ -4,6 +4,7 @@
 //! shared checks and assembles the sections.
 
 mod bodies;
+mod films;
 mod media;
 mod observers;
 mod simulation;

@@ -1,0 +1,130 @@
+//! Film stacks over box faces (optics/film.rs): each film's coefficients in
+//! range, and a polarizer's transmitted plus reflected fraction ≤ 1 for each
+//! polarization (energy conservation, named by field).
+
+use super::*;
+use crate::optics::film::{Film, Sheet};
+
+/// The most films one stack may hold.
+const MAX_FILMS: usize = 16;
+
+impl Ctx {
+    /// The films of one face, from the face outward.
+    pub(super) fn films(
+        &self,
+        path: &str,
+        raw: &[RawFilm],
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+    ) -> R<Vec<Film>> {
+        if raw.is_empty() || raw.len() > MAX_FILMS {
+            return self.err(
+                path,
+                format!("a film stack holds 1..{MAX_FILMS} films, got {}", raw.len()),
+            );
+        }
+        raw.iter()
+            .enumerate()
+            .map(|(i, f)| self.film(&format!("{path}[{i}]"), f, material))
+            .collect()
+    }
+
+    fn film(
+        &self,
+        path: &str,
+        f: &RawFilm,
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+    ) -> R<Film> {
+        let fraction = |name: &str, v: f64| -> R<f64> {
+            if v.is_finite() && (0.0..=1.0).contains(&v) {
+                Ok(v)
+            } else {
+                self.err(
+                    format!("{path}.{name}"),
+                    format!("must be in [0, 1], got {v}"),
+                )
+            }
+        };
+        let axis = |v: f64| self.finite(&format!("{path}.axis_deg"), v);
+        Ok(match f {
+            RawFilm::Diffuser {
+                thickness_mm,
+                sigma_s,
+                sigma_a,
+                g,
+                material: m,
+            } => {
+                let thickness_mm = self.positive(&format!("{path}.thickness_mm"), *thickness_mm)?;
+                if thickness_mm > 10.0 {
+                    return self.err(
+                        format!("{path}.thickness_mm"),
+                        format!("a film is traced as a thin layer: ≤ 10 mm, got {thickness_mm}"),
+                    );
+                }
+                let sigma_s = self.non_negative(&format!("{path}.sigma_s"), *sigma_s)?;
+                let sigma_a =
+                    self.non_negative(&format!("{path}.sigma_a"), sigma_a.unwrap_or(0.0))?;
+                if !(g.is_finite() && g.abs() < 1.0) {
+                    return self.err(format!("{path}.g"), format!("must be in (−1, 1), got {g}"));
+                }
+                let name = m.clone().unwrap_or_else(|| "pc".into());
+                let index = material(&format!("{path}.material"), &name)?;
+                Film::Diffuser {
+                    thickness_mm,
+                    sigma_s,
+                    sigma_a,
+                    g: *g,
+                    material: name,
+                    index,
+                }
+            }
+            RawFilm::ReflectivePolarizer {
+                axis_deg,
+                t_pass,
+                r_block,
+                r_pass,
+                t_block,
+            } => {
+                let t_pass = fraction("t_pass", *t_pass)?;
+                let r_block = fraction("r_block", *r_block)?;
+                let r_pass = fraction("r_pass", r_pass.unwrap_or(1.0 - t_pass))?;
+                let t_block = fraction("t_block", t_block.unwrap_or(1.0 - r_block))?;
+                let s = Sheet {
+                    axis_deg: axis(*axis_deg)?,
+                    t_pass,
+                    r_pass,
+                    t_block,
+                    r_block,
+                };
+                self.conserves(path, &s)?;
+                Film::ReflectivePolarizer(s)
+            }
+            RawFilm::AbsorbingPolarizer {
+                axis_deg,
+                t_pass,
+                t_block,
+            } => Film::AbsorbingPolarizer(Sheet {
+                axis_deg: axis(*axis_deg)?,
+                t_pass: fraction("t_pass", t_pass.unwrap_or(1.0))?,
+                r_pass: 0.0,
+                t_block: fraction("t_block", t_block.unwrap_or(0.0))?,
+                r_block: 0.0,
+            }),
+        })
+    }
+
+    /// T + R ≤ 1 for each polarization.
+    fn conserves(&self, path: &str, s: &Sheet) -> R<()> {
+        for (t, r, tn, rn) in [
+            (s.t_pass, s.r_pass, "t_pass", "r_pass"),
+            (s.t_block, s.r_block, "t_block", "r_block"),
+        ] {
+            if t + r > 1.0 + 1e-12 {
+                return self.err(
+                    format!("{path}.{rn}"),
+                    format!("{tn} + {rn} = {} > 1: the sheet would create light", t + r),
+                );
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,159 @@
+//! Films stacked over a box face (an LCD backlight's diffuser sheet,
+//! reflective polarizer, rear absorbing polarizer), listed from the face
+//! outward and separated by thin gaps of the ambient. A stack is traced as
+//! a layered system at the face's position (transport/films.rs): the films'
+//! thicknesses and the gaps (≲ 1 mm) are neglected against the device's
+//! size, so a ray leaves the stack where it entered it, with its new
+//! direction and polarization.
+//!
+//! Polarizers are sheets with an axis in the film plane. Angular model (the
+//! "projected axis" of a wire grid or a stretched film): a ray along d is
+//! split into the field along e_pass, the projection of the axis onto the
+//! plane ⊥ d, and along e_block = e_pass × d; each part is transmitted and
+//! reflected with the sheet's intensity coefficients for that part,
+//! independent of the angle of incidence. A reflected part leaves as the
+//! mirror image of the incident field (e → e − 2(e·n)n). The coefficients
+//! include the sheet's own surfaces; what is neither transmitted nor
+//! reflected is absorbed in the sheet.
+
+use super::IndexModel;
+
+/// The intensity coefficients of a polarizing sheet, for the field along its
+/// pass axis and across it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sheet {
+    /// The pass axis, degrees from the face's u axis toward v.
+    pub axis_deg: f64,
+    pub t_pass: f64,
+    pub r_pass: f64,
+    pub t_block: f64,
+    pub r_block: f64,
+}
+
+impl Sheet {
+    /// Transmitted and reflected fractions of unpolarized light.
+    pub fn unpolarized(&self) -> (f64, f64) {
+        (
+            0.5 * (self.t_pass + self.t_block),
+            0.5 * (self.r_pass + self.r_block),
+        )
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Film {
+    /// A diffuser sheet: a layer of its own index (flat surfaces, Fresnel on
+    /// both) holding Henyey–Greenstein scatterers, which depolarize.
+    Diffuser {
+        thickness_mm: f64,
+        sigma_s: f64,
+        sigma_a: f64,
+        g: f64,
+        material: String,
+        index: IndexModel,
+    },
+    /// Transmits the pass polarization, reflects the block one (a DBEF).
+    ReflectivePolarizer(Sheet),
+    /// Transmits the pass polarization, absorbs the block one (the LCD's
+    /// rear polarizer): r_pass = r_block = 0.
+    AbsorbingPolarizer(Sheet),
+}
+
+impl Film {
+    pub fn sheet(&self) -> Option<&Sheet> {
+        match self {
+            Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => Some(s),
+            Film::Diffuser { .. } => None,
+        }
+    }
+
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Film::Diffuser { .. } => "diffuser",
+            Film::ReflectivePolarizer(_) => "reflective_polarizer",
+            Film::AbsorbingPolarizer(_) => "absorbing_polarizer",
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        match self {
+            Film::Diffuser {
+                thickness_mm,
+                sigma_s,
+                sigma_a,
+                g,
+                material,
+                ..
+            } => format!(
+                "diffuser ({material}, {thickness_mm} mm, σ_s {sigma_s} /mm, σ_a {sigma_a} /mm, HG g {g})"
+            ),
+            Film::ReflectivePolarizer(s) => format!(
+                "reflective polarizer (axis {}°, T_pass {}, R_block {})",
+                s.axis_deg, s.t_pass, s.r_block
+            ),
+            Film::AbsorbingPolarizer(s) => format!(
+                "absorbing polarizer (axis {}°, T_pass {}, T_block {})",
+                s.axis_deg, s.t_pass, s.t_block
+            ),
+        }
+    }
+}
+
+/// A stack as the tracer sees it: the films from the face outward, the
+/// face's outward normal and in-plane axes, each polarizer's axis as a
+/// vector.
+#[derive(Clone, Debug)]
+pub struct FilmStack {
+    /// The face's name ("guide.+z").
+    pub face_name: String,
+    /// Global face id.
+    pub face: u32,
+    pub films: Vec<Film>,
+    /// Outward normal of the face (the stack's "up").
+    pub normal: glam::DVec3,
+    pub u: glam::DVec3,
+    /// One per film: the pass axis in the film plane (ZERO for a diffuser).
+    pub axes: Vec<glam::DVec3>,
+    /// The film whose entering light's polarization is reported: the last
+    /// absorbing polarizer (the LCD's rear polarizer), if any.
+    pub analysed: Option<usize>,
+}
+
+impl FilmStack {
+    pub fn new(
+        face_name: String,
+        face: u32,
+        films: Vec<Film>,
+        normal: glam::DVec3,
+        u: glam::DVec3,
+        v: glam::DVec3,
+    ) -> FilmStack {
+        let axes = films
+            .iter()
+            .map(|f| match f.sheet() {
+                Some(s) => {
+                    let a = s.axis_deg.to_radians();
+                    a.cos() * u + a.sin() * v
+                }
+                None => glam::DVec3::ZERO,
+            })
+            .collect();
+        let analysed = films
+            .iter()
+            .rposition(|f| matches!(f, Film::AbsorbingPolarizer(_)));
+        FilmStack {
+            face_name,
+            face,
+            films,
+            normal,
+            u,
+            axes,
+            analysed,
+        }
+    }
+
+    /// Whether any film acts on polarization.
+    pub fn polarizes(&self) -> bool {
+        self.films.iter().any(|f| f.sheet().is_some())
+    }
+}
