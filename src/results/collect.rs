@@ -198,6 +198,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
         luminance_maps: map_summaries(r),
         cameras: camera_summaries(r),
         illuminance_maps: super::illuminance::illuminance_summaries(r),
+        film_stacks: super::films::stack_summaries(&scene.stacks, r),
         colour: ColourSummary {
             emitted: colour(r, l.emitted(Unit::W), l.emitted_xy()),
             emitting_face: r

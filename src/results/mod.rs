@@ -5,6 +5,7 @@
 pub mod collect;
 pub mod colour;
 pub mod design;
+pub mod films;
 pub mod illuminance;
 pub mod image;
 pub mod maps;

@@ -46,6 +46,9 @@ pub struct Summary {
     /// Illuminance maps (absent where a device has none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub illuminance_maps: Vec<IlluminanceSummary>,
+    /// Film stacks (absent where a device has none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub film_stacks: Vec<super::films::StackSummary>,
     pub colour: ColourSummary,
 }
 

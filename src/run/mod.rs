@@ -111,6 +111,8 @@ pub struct RunResult {
     /// [lm of each cell | W of each cell], kept for the errors of its total
     /// (cells share rays) and of its uniformity figures.
     pub illuminance_batches: Vec<Vec<Vec<f64>>>,
+    /// Per film stack, per batch: its block of the tally (Layout::stack_block).
+    pub stack_batches: Vec<Vec<Vec<f64>>>,
     /// Why the run stopped: "rays", "time" or "target error".
     pub stop_reason: String,
     /// What this process traced (resumed runs skip the checkpointed batches,
@@ -206,6 +208,7 @@ pub struct Accumulator {
     pub map_colour_batches: Vec<Vec<Vec<f64>>>,
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
     pub illuminance_batches: Vec<Vec<Vec<f64>>>,
+    pub stack_batches: Vec<Vec<Vec<f64>>>,
     pub rays: u64,
     pub batches: u32,
 }
@@ -219,6 +222,7 @@ impl Accumulator {
             map_colour_batches: vec![Vec::new(); s.maps.len()],
             far_field_batches: vec![Vec::new(); s.far_fields.len()],
             illuminance_batches: vec![Vec::new(); s.illuminance.len()],
+            stack_batches: vec![Vec::new(); s.layout.stack_films.len()],
             rays: 0,
             batches: 0,
         }
@@ -261,6 +265,9 @@ impl Accumulator {
                 .collect();
             self.illuminance_batches[k].push(lm_w);
         }
+        for (k, b) in self.stack_batches.iter_mut().enumerate() {
+            b.push(v[s.layout.stack_block(k)].to_vec());
+        }
         self.stats.push(&s.layout.derive(v, s.emitting_face));
         self.rays += c.rays;
         self.batches += 1;
@@ -287,6 +294,7 @@ impl Accumulator {
             far_field_batches: self.far_field_batches,
             illuminance: s.illuminance,
             illuminance_batches: self.illuminance_batches,
+            stack_batches: self.stack_batches,
             stop_reason,
             traced: Counters::default(),
             records: Vec::new(),

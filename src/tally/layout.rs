@@ -33,10 +33,12 @@ pub enum StackFlow {
     Analysed = 5,
     /// Into the stack from the ambient above.
     FromAbove = 6,
+    /// Through the analysed film, upward.
+    AnalysedPassed = 7,
 }
 
 impl StackFlow {
-    pub const COUNT: usize = 7;
+    pub const COUNT: usize = 8;
 }
 
 #[derive(Clone, Debug)]
@@ -240,8 +242,15 @@ impl Layout {
         self.stack_base[k] + u as usize * self.stack_stride(k) + StackFlow::COUNT + film
     }
 
+    /// The whole block of stack k: per unit (`stack_stride` apart) the
+    /// flows then each film's absorption, then the three Stokes sums.
+    pub fn stack_block(&self, k: usize) -> std::ops::Range<usize> {
+        let b = self.stack_base[k];
+        b..b + UNITS * self.stack_stride(k) + 3
+    }
+
     /// Stokes component c (0: Q, 1: U, 2: V), W, of the light entering
-    /// stack k's analysed film, referred to the stack's u axis projected ⊥ d.
+    /// stack k's analysed film, referred to its pass axis projected ⊥ d.
     #[inline]
     pub fn stack_stokes(&self, k: usize, c: usize) -> usize {
         self.stack_base[k] + UNITS * self.stack_stride(k) + c

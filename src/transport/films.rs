@@ -164,11 +164,15 @@ impl Forward<'_> {
                 return Exit::Down;
             }
             let f = if up { gap } else { gap - 1 };
-            if up && st.analysed == Some(f) {
+            let analysed = up && st.analysed == Some(f);
+            if analysed {
                 self.analysed(ray, st, k, t);
             }
             match self.film(ray, st, k, f, n_gap, rng, t) {
                 Exit::Up => {
+                    if analysed {
+                        t.add(flow(StackFlow::AnalysedPassed), stride, ray.w);
+                    }
                     up = true;
                     gap = f + 1;
                 }
@@ -184,7 +188,8 @@ impl Forward<'_> {
     }
 
     /// The light entering the analysed film from below: its flux, and its
-    /// Stokes vector referred to the stack's u axis projected ⊥ d.
+    /// Stokes vector referred to the film's own pass axis projected ⊥ d
+    /// (the frame in which the film acts on it, whatever its direction).
     fn analysed<P: PolState>(&self, ray: &Ray<P>, st: &FilmStack, k: usize, t: &mut Tally) {
         let l = self.layout;
         t.add(
@@ -194,7 +199,8 @@ impl Forward<'_> {
         );
         if let Some(s) = ray.pol.stokes() {
             let mut s = *s;
-            s.rotate_to(perpendicular(ray.dir, st.u), ray.dir);
+            let f = st.analysed.expect("an analysed film");
+            s.rotate_to(perpendicular(ray.dir, st.axes[f]), ray.dir);
             for c in 0..3 {
                 t.v[l.stack_stokes(k, c)] += ray.w * s.s[c + 1];
             }

@@ -467,7 +467,6 @@ mod tests {
     #[test]
     fn stokes_vectors_stay_physical_through_many_random_interactions() {
         use crate::media::Phase;
-        use crate::optics::film::Sheet;
         let mut rng = Rng::stream(77, 0, 0);
         let phases = [Phase::Rayleigh, Phase::HenyeyGreenstein { g: 0.5 }];
         let mut st = Stokes {
