@@ -30,6 +30,9 @@ pub struct Plan {
     pub far_fields: Vec<String>,
     /// Luminance maps: estimators, radius, σ_t·R.
     pub luminance_maps: Vec<String>,
+    /// Film stacks: the face and its films (absent in summary.json where none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub film_stacks: Vec<String>,
     pub notes: Vec<String>,
 }
 
@@ -275,6 +278,18 @@ impl Plan {
             absorption: device.simulation.absorption,
             max_events: device.simulation.max_events,
             far_fields: device.far_fields.iter().map(|f| f.name.clone()).collect(),
+            film_stacks: scene
+                .stacks
+                .iter()
+                .map(|st| {
+                    let films: Vec<String> = st.films.iter().map(|f| f.describe()).collect();
+                    format!(
+                        "over {}: {} (layers at the face, forward pass)",
+                        st.face_name,
+                        films.join(" | ")
+                    )
+                })
+                .collect(),
             notes,
         }
     }
@@ -318,6 +333,9 @@ impl std::fmt::Display for Plan {
                 ""
             }
         )?;
+        for st in &self.film_stacks {
+            writeln!(f, "  film stack        {st}")?;
+        }
         if self.mesh_bvh.is_empty() {
             writeln!(f, "  mesh BVH          skipped (boxes only)")?;
         } else {

@@ -278,6 +278,17 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
                 format!("far_field_{}_lm", ff.name),
                 (flux.mean, flux.std_err),
             ));
+            // The face-averaged luminance along the normal (the cap bin).
+            if let Some(v) = crate::results::viewing::viewing_angle(&device, &r, k) {
+                let c = &v.horizontal;
+                if let Some(j) = c.theta_deg.iter().position(|t| *t == 0.0) {
+                    let l = c.luminance_cd_m2[j];
+                    row.push((
+                        format!("far_field_{}_normal_cd_m2", ff.name),
+                        (l.mean, l.std_err),
+                    ));
+                }
+            }
         }
         for (m, g) in r.maps.iter().enumerate() {
             if g.face_grid().is_none() {
@@ -310,6 +321,22 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
                 ("vesa_9_point", m.vesa_9_point),
             ] {
                 row.push((format!("{}_{key}", m.name), (x.mean, x.std_err)));
+            }
+        }
+        for st in crate::results::films::stack_summaries(&scene.stacks, &r) {
+            let face = st.face.replace('.', "_");
+            row.push((
+                format!("films_{face}_usable_lm"),
+                (st.usable_lm.mean, st.usable_lm.std_err),
+            ));
+            for (key, x) in [
+                ("recycled_fraction", st.recycled_fraction),
+                ("recycling_gain", st.recycling_gain),
+            ] {
+                row.push((format!("films_{face}_{key}"), (x.mean, x.std_err)));
+            }
+            if let Some(d) = st.rear_polarizer.and_then(|p| p.dolp) {
+                row.push((format!("films_{face}_rear_dolp"), (d.mean, d.std_err)));
             }
         }
         if k == 0 {

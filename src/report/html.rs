@@ -123,6 +123,9 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
     for m in &s.illuminance_maps {
         illuminance_section(&mut h, dir, m)?;
     }
+    for st in &s.film_stacks {
+        super::films::film_section(&mut h, st);
+    }
     for c in &s.cameras {
         let _ = write!(h, "<h2>Camera “{}”</h2>", esc(&c.name));
         h.push_str(&img(

@@ -6,6 +6,7 @@ pub mod camera;
 pub mod colour;
 pub mod design;
 pub mod files;
+pub mod films;
 pub mod goniometric;
 pub mod html;
 pub mod illuminance;
