@@ -209,6 +209,19 @@ pub enum RawFilm {
         #[serde(default)]
         material: Option<String>,
     },
+    /// A prism film (BEF): straight prisms of apex `apex_deg` at pitch
+    /// `pitch_um`, pointing away from the face, grooves along `groove_deg`
+    /// (from the face's u axis toward v), on a flat substrate (default
+    /// 0.125 mm) of the same material (default "pc").
+    Prism {
+        apex_deg: f64,
+        pitch_um: f64,
+        groove_deg: f64,
+        #[serde(default)]
+        substrate_mm: Option<f64>,
+        #[serde(default)]
+        material: Option<String>,
+    },
     /// Transmits the field along `axis_deg` (from the face's u axis toward
     /// v), reflects the one across it (a DBEF). Defaults: r_pass = 1 −
     /// t_pass, t_block = 1 − r_block.

@@ -52,6 +52,10 @@ pub enum Film {
         material: String,
         index: IndexModel,
     },
+    /// A prism film (BEF): a flat substrate under a periodic array of
+    /// straight prisms pointing away from the face, one index throughout,
+    /// traced as exact geometry in one period (transport/prism.rs).
+    Prism(Prisms),
     /// Transmits the pass polarization, reflects the block one (a DBEF).
     ReflectivePolarizer(Sheet),
     /// Transmits the pass polarization, absorbs the block one (the LCD's
@@ -59,17 +63,38 @@ pub enum Film {
     AbsorbingPolarizer(Sheet),
 }
 
+/// A prism film's geometry: apex angle, pitch, the grooves' direction in
+/// the face plane, the flat substrate's thickness, and its index.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prisms {
+    pub apex_deg: f64,
+    pub pitch_mm: f64,
+    /// The grooves' direction, degrees from the face's u axis toward v.
+    pub groove_deg: f64,
+    pub substrate_mm: f64,
+    pub material: String,
+    pub index: IndexModel,
+}
+
+impl Prisms {
+    /// The prisms' height above the substrate: (p/2) / tan(apex/2).
+    pub fn height_mm(&self) -> f64 {
+        0.5 * self.pitch_mm / (0.5 * self.apex_deg.to_radians()).tan()
+    }
+}
+
 impl Film {
     pub fn sheet(&self) -> Option<&Sheet> {
         match self {
             Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => Some(s),
-            Film::Diffuser { .. } => None,
+            Film::Diffuser { .. } | Film::Prism(_) => None,
         }
     }
 
     pub fn kind(&self) -> &'static str {
         match self {
             Film::Diffuser { .. } => "diffuser",
+            Film::Prism(_) => "prism",
             Film::ReflectivePolarizer(_) => "reflective_polarizer",
             Film::AbsorbingPolarizer(_) => "absorbing_polarizer",
         }
@@ -86,6 +111,13 @@ impl Film {
                 ..
             } => format!(
                 "diffuser ({material}, {thickness_mm} mm, σ_s {sigma_s} /mm, σ_a {sigma_a} /mm, HG g {g})"
+            ),
+            Film::Prism(p) => format!(
+                "prism film ({}, apex {}°, pitch {} µm, grooves at {}°)",
+                p.material,
+                p.apex_deg,
+                p.pitch_mm * 1000.0,
+                p.groove_deg
             ),
             Film::ReflectivePolarizer(s) => format!(
                 "reflective polarizer (axis {}°, T_pass {}, R_block {})",
@@ -112,7 +144,8 @@ pub struct FilmStack {
     /// Outward normal of the face (the stack's "up").
     pub normal: glam::DVec3,
     pub u: glam::DVec3,
-    /// One per film: the pass axis in the film plane (ZERO for a diffuser).
+    /// One per film: a polarizer's pass axis, a prism film's direction
+    /// across its grooves, in the film plane (ZERO for a diffuser).
     pub axes: Vec<glam::DVec3>,
     /// The film whose entering light's polarization is reported: the last
     /// absorbing polarizer (the LCD's rear polarizer), if any.
@@ -130,12 +163,16 @@ impl FilmStack {
     ) -> FilmStack {
         let axes = films
             .iter()
-            .map(|f| match f.sheet() {
-                Some(s) => {
-                    let a = s.axis_deg.to_radians();
+            .map(|f| {
+                let at = |deg: f64| {
+                    let a = deg.to_radians();
                     a.cos() * u + a.sin() * v
+                };
+                match f {
+                    Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => at(s.axis_deg),
+                    Film::Prism(p) => at(p.groove_deg + 90.0),
+                    Film::Diffuser { .. } => glam::DVec3::ZERO,
                 }
-                None => glam::DVec3::ZERO,
             })
             .collect();
         let analysed = films

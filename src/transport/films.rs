@@ -29,7 +29,7 @@ use crate::tally::ray::RayTally as Tally;
 use crate::tally::{StackFlow, Unit};
 
 /// Where a ray leaves a film or the stack.
-enum Exit {
+pub(super) enum Exit {
     /// Above it, going up.
     Up,
     /// Below it, going down.
@@ -41,7 +41,7 @@ enum Exit {
 /// One dielectric interface with facing normal `n_facing` (d·n_facing < 0):
 /// reflect or refract with the ray's own Fresnel probability; true if reflected.
 #[inline]
-fn interface<P: PolState>(
+pub(super) fn interface<P: PolState>(
     ray: &mut Ray<P>,
     n_facing: DVec3,
     n1: f64,
@@ -240,6 +240,14 @@ impl Forward<'_> {
                     Exit::Down
                 }
             }
+            Film::Prism(pr) => match self.prism_film(ray, pr, st.axes[f], st.normal, n_gap, rng) {
+                Exit::Truncated => {
+                    let l = self.layout;
+                    t.add(l.truncated(Unit::W), l.stride(), ray.w);
+                    Exit::Truncated
+                }
+                e => e,
+            },
             Film::Diffuser {
                 thickness_mm,
                 sigma_s,

@@ -8,6 +8,7 @@ pub mod flight;
 pub mod forward;
 pub mod kernel;
 pub mod polarization;
+mod prism;
 pub mod surface;
 
 pub use forward::{Counters, Forward};

@@ -3,7 +3,7 @@
 //! polarization (energy conservation, named by field).
 
 use super::*;
-use crate::optics::film::{Film, Sheet};
+use crate::optics::film::{Film, Prisms, Sheet};
 
 /// The most films one stack may hold.
 const MAX_FILMS: usize = 16;
@@ -76,6 +76,47 @@ impl Ctx {
                     material: name,
                     index,
                 }
+            }
+            RawFilm::Prism {
+                apex_deg,
+                pitch_um,
+                groove_deg,
+                substrate_mm,
+                material: m,
+            } => {
+                let apex_deg = self.finite(&format!("{path}.apex_deg"), *apex_deg)?;
+                if !(20.0..=160.0).contains(&apex_deg) {
+                    return self.err(
+                        format!("{path}.apex_deg"),
+                        format!("must lie in 20..160°, got {apex_deg}"),
+                    );
+                }
+                let pitch_um = self.positive(&format!("{path}.pitch_um"), *pitch_um)?;
+                if !(1.0..=10_000.0).contains(&pitch_um) {
+                    return self.err(
+                        format!("{path}.pitch_um"),
+                        format!("must lie in 1..10000 µm, got {pitch_um}"),
+                    );
+                }
+                let substrate_mm = self.non_negative(
+                    &format!("{path}.substrate_mm"),
+                    substrate_mm.unwrap_or(0.125),
+                )?;
+                if substrate_mm > 10.0 {
+                    return self.err(
+                        format!("{path}.substrate_mm"),
+                        format!("a film is traced as a thin layer: ≤ 10 mm, got {substrate_mm}"),
+                    );
+                }
+                let name = m.clone().unwrap_or_else(|| "pc".into());
+                Film::Prism(Prisms {
+                    apex_deg,
+                    pitch_mm: pitch_um * 1e-3,
+                    groove_deg: self.finite(&format!("{path}.groove_deg"), *groove_deg)?,
+                    substrate_mm,
+                    index: material(&format!("{path}.material"), &name)?,
+                    material: name,
+                })
             }
             RawFilm::ReflectivePolarizer {
                 axis_deg,
