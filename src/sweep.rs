@@ -339,17 +339,24 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
                 row.push((format!("films_{face}_rear_dolp"), (d.mean, d.std_err)));
             }
         }
-        if k == 0 {
-            columns = row
-                .iter()
-                .map(|(n, _)| Column {
-                    name: n.clone(),
-                    values: Vec::new(),
-                })
-                .collect();
+        // Points may differ in what they report (a film switched off, a
+        // stack gone): columns by name, in order of first appearance, a
+        // point without one reading NaN (written empty).
+        for (name, v) in row {
+            let c = match columns.iter().position(|c| c.name == name) {
+                Some(c) => c,
+                None => {
+                    columns.push(Column {
+                        name,
+                        values: vec![(f64::NAN, f64::NAN); k],
+                    });
+                    columns.len() - 1
+                }
+            };
+            columns[c].values.push(v);
         }
-        for (c, (_, v)) in columns.iter_mut().zip(row) {
-            c.values.push(v);
+        for c in &mut columns {
+            c.values.resize(k + 1, (f64::NAN, f64::NAN));
         }
     }
     Ok(SweepResult {
@@ -379,9 +386,16 @@ impl SweepResult {
                     o => o.to_string(),
                 })
                 .collect();
+            let num = |x: f64, digits: usize| {
+                if x.is_finite() {
+                    format!("{x:.digits$e}")
+                } else {
+                    String::new()
+                }
+            };
             for c in &self.columns {
-                row.push(format!("{:.6e}", c.values[k].0));
-                row.push(format!("{:.3e}", c.values[k].1));
+                row.push(num(c.values[k].0, 6));
+                row.push(num(c.values[k].1, 3));
             }
             row.push(format!("{:.3}", self.wall_s[k]));
             s.push_str(&row.join(","));

@@ -194,6 +194,19 @@ pub struct RawBody {
     pub films: BTreeMap<String, Vec<RawFilm>>,
 }
 
+impl RawFilm {
+    /// Whether the film is in the stack (`enabled`, default true).
+    pub fn enabled(&self) -> bool {
+        let e = match self {
+            RawFilm::Diffuser { enabled, .. }
+            | RawFilm::Prism { enabled, .. }
+            | RawFilm::ReflectivePolarizer { enabled, .. }
+            | RawFilm::AbsorbingPolarizer { enabled, .. } => enabled,
+        };
+        e.unwrap_or(true)
+    }
+}
+
 /// One film of a stack. Films are separated by thin gaps of the ambient.
 #[derive(Debug, Deserialize, Clone, JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
@@ -208,6 +221,9 @@ pub enum RawFilm {
         g: f64,
         #[serde(default)]
         material: Option<String>,
+        /// false: the film is left out (a sweep switches films off and on).
+        #[serde(default)]
+        enabled: Option<bool>,
     },
     /// A prism film (BEF): straight prisms of apex `apex_deg` at pitch
     /// `pitch_um`, pointing away from the face, grooves along `groove_deg`
@@ -221,6 +237,9 @@ pub enum RawFilm {
         substrate_mm: Option<f64>,
         #[serde(default)]
         material: Option<String>,
+        /// false: the film is left out (a sweep switches films off and on).
+        #[serde(default)]
+        enabled: Option<bool>,
     },
     /// Transmits the field along `axis_deg` (from the face's u axis toward
     /// v), reflects the one across it (a DBEF). Defaults: r_pass = 1 −
@@ -233,6 +252,9 @@ pub enum RawFilm {
         r_pass: Option<f64>,
         #[serde(default)]
         t_block: Option<f64>,
+        /// false: the film is left out (a sweep switches films off and on).
+        #[serde(default)]
+        enabled: Option<bool>,
     },
     /// Transmits the field along `axis_deg`, absorbs the one across it (the
     /// LCD's rear polarizer). Defaults: t_pass 1, t_block 0.
@@ -242,6 +264,9 @@ pub enum RawFilm {
         t_pass: Option<f64>,
         #[serde(default)]
         t_block: Option<f64>,
+        /// false: the film is left out (a sweep switches films off and on).
+        #[serde(default)]
+        enabled: Option<bool>,
     },
 }
 

@@ -237,10 +237,13 @@ impl Ctx {
                         ),
                     );
                 }
-                films.push(crate::device::FaceFilms {
-                    face: face as usize,
-                    films: self.films(&fpath, stack, material)?,
-                });
+                let stack = self.films(&fpath, stack, material)?;
+                if !stack.is_empty() {
+                    films.push(crate::device::FaceFilms {
+                        face: face as usize,
+                        films: stack,
+                    });
+                }
             }
             bodies.push(BodyDef {
                 name: b.name.clone(),

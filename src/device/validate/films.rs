@@ -9,7 +9,8 @@ use crate::optics::film::{Film, Prisms, Sheet};
 const MAX_FILMS: usize = 16;
 
 impl Ctx {
-    /// The films of one face, from the face outward.
+    /// The films of one face, from the face outward, less those switched
+    /// off (`enabled: false`; checked all the same).
     pub(super) fn films(
         &self,
         path: &str,
@@ -22,10 +23,14 @@ impl Ctx {
                 format!("a film stack holds 1..{MAX_FILMS} films, got {}", raw.len()),
             );
         }
-        raw.iter()
-            .enumerate()
-            .map(|(i, f)| self.film(&format!("{path}[{i}]"), f, material))
-            .collect()
+        let mut films = Vec::new();
+        for (i, f) in raw.iter().enumerate() {
+            let film = self.film(&format!("{path}[{i}]"), f, material)?;
+            if f.enabled() {
+                films.push(film);
+            }
+        }
+        Ok(films)
     }
 
     fn film(
@@ -52,6 +57,7 @@ impl Ctx {
                 sigma_a,
                 g,
                 material: m,
+                ..
             } => {
                 let thickness_mm = self.positive(&format!("{path}.thickness_mm"), *thickness_mm)?;
                 if thickness_mm > 10.0 {
@@ -83,6 +89,7 @@ impl Ctx {
                 groove_deg,
                 substrate_mm,
                 material: m,
+                ..
             } => {
                 let apex_deg = self.finite(&format!("{path}.apex_deg"), *apex_deg)?;
                 if !(20.0..=160.0).contains(&apex_deg) {
@@ -124,6 +131,7 @@ impl Ctx {
                 r_block,
                 r_pass,
                 t_block,
+                ..
             } => {
                 let t_pass = fraction("t_pass", *t_pass)?;
                 let r_block = fraction("r_block", *r_block)?;
@@ -143,6 +151,7 @@ impl Ctx {
                 axis_deg,
                 t_pass,
                 t_block,
+                ..
             } => Film::AbsorbingPolarizer(Sheet {
                 axis_deg: axis(*axis_deg)?,
                 t_pass: fraction("t_pass", t_pass.unwrap_or(1.0))?,
