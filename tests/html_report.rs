@@ -174,3 +174,48 @@ fn report_is_self_contained_and_renders_in_chromium() {
     );
     assert!(!out.join(".report.pdf.tmp").exists());
 }
+
+/// A device with a film stack: its section (flows, recycling, the rear
+/// polarizer's light) is in the report.
+#[test]
+fn report_shows_film_stacks() {
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("d.json");
+    std::fs::write(
+        &dev,
+        r#"{ "name": "stack", "ambient": "air",
+  "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 20, 2] }, "material": "pmma",
+      "faces": { "-z": { "type": "lambertian", "reflectance": 0.9 } },
+      "films": { "+z": [ { "type": "prism", "apex_deg": 90, "pitch_um": 50, "groove_deg": 0 },
+                         { "type": "reflective_polarizer", "axis_deg": 0, "t_pass": 0.9, "r_block": 0.95 },
+                         { "type": "absorbing_polarizer", "axis_deg": 0, "t_pass": 0.9 } ] } } ],
+  "sources": [ { "type": "led", "name": "led", "position": [-10.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [2, 1],
+                 "pattern": { "type": "lambertian" }, "spectrum": { "type": "white_led", "variant": "neutral" }, "flux": { "lm": 10 } } ],
+  "observers": [ { "type": "far_field", "name": "top", "face": "guide.+z", "theta_step_deg": 10, "phi_step_deg": 30 } ],
+  "emitting_face": "guide.+z",
+  "simulation": { "rays": 20000, "batches": 10, "seed": 5 } }"#,
+    )
+    .unwrap();
+    let out = t.path().join("out");
+    let o = lg(&[
+        "simulate",
+        dev.to_str().unwrap(),
+        "-q",
+        "--report",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    for want in [
+        "Film stack over guide.+z",
+        "prism film (pc, apex 90°, pitch 50 µm",
+        "recycling gain",
+        "of the flux sent back, returned usable",
+        "entering the rear polarizer (film 3)",
+        "degree of linear polarization",
+        "luminance against viewing angle",
+    ] {
+        assert!(html.contains(want), "report lacks {want:?}");
+    }
+}
