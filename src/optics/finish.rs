@@ -6,6 +6,8 @@
 //! dots: a ray meets a dot with the local coverage (`CoveragePattern`,
 //! `pattern` indexes the scene's patterns) and is then reflected like
 //! `Lambertian` on its side; elsewhere the face is the bare interface.
+//! `Filmed` is a Fresnel face under a film stack (`stack` indexes the
+//! scene's stacks, optics/film.rs); the forward pass walks the stack there.
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Finish {
@@ -14,6 +16,7 @@ pub enum Finish {
     Lambertian { reflectance: f64 },
     Absorber,
     Dots { reflectance: f64, pattern: u32 },
+    Filmed { stack: u32 },
 }
 
 impl Finish {
@@ -29,7 +32,10 @@ impl Finish {
     }
 
     pub fn is_opaque(&self) -> bool {
-        !matches!(self, Finish::Fresnel | Finish::Dots { .. })
+        !matches!(
+            self,
+            Finish::Fresnel | Finish::Dots { .. } | Finish::Filmed { .. }
+        )
     }
 
     pub fn describe(&self) -> String {
@@ -41,6 +47,7 @@ impl Finish {
             Finish::Dots { reflectance, .. } => {
                 format!("printed dots (R = {reflectance}) on fresnel")
             }
+            Finish::Filmed { .. } => "fresnel under a film stack".into(),
         }
     }
 }

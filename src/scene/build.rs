@@ -7,6 +7,7 @@ use super::shapes::{contains_body, mesh_contact, partially_overlap, shape_volume
 use super::{AMBIENT, Body, BodyShape, Face, Region, Scene, SceneSource, media, meshes};
 use crate::device::{BodyDef, Device, DeviceError, Shape};
 use crate::geometry::BoxFace;
+use crate::optics::Finish;
 use crate::optics::film::FilmStack;
 use crate::sources::{Emitter, Source};
 use crate::spectral::LAMBDA_REF;
@@ -97,14 +98,15 @@ fn bodies_and_faces(device: &Device) -> Result<(Vec<Body>, Vec<Face>, Vec<FilmSt
                 name: b.face_name(k),
                 body: i as u32,
                 finish: *f,
-                stack: None,
             });
         }
         if let BodyShape::Box(bx) = &shape {
             for ff in &b.films {
                 let (_, u, v) = bx.face_frame(ff.face);
                 let face = face_base + ff.face as u32;
-                faces[face as usize].stack = Some(stacks.len() as u32);
+                faces[face as usize].finish = Finish::Filmed {
+                    stack: stacks.len() as u32,
+                };
                 stacks.push(FilmStack::new(
                     b.face_name(ff.face),
                     face,
@@ -163,7 +165,7 @@ impl Scene {
         for m in &device.illuminance_maps {
             if let Some(f) = m.face {
                 let id = self.face_id(f);
-                if self.faces[id as usize].stack.is_some() {
+                if matches!(self.faces[id as usize].finish, Finish::Filmed { .. }) {
                     return Err((
                         m.path.clone(),
                         format!(

@@ -62,8 +62,6 @@ pub struct Face {
     pub name: String,
     pub body: u32,
     pub finish: Finish,
-    /// The film stack over the face (an index into `Scene::stacks`).
-    pub stack: Option<u32>,
 }
 
 #[derive(Debug)]
@@ -88,7 +86,7 @@ pub struct Scene {
     /// densities, geometry): 555 nm, the peak of V(λ), clamped into the
     /// sources' range, so that a monochromatic scene is traced at its own λ.
     pub lambda_ref: f64,
-    /// Film stacks over faces (`Face::stack` indexes them).
+    /// Film stacks over faces (`Finish::Filmed` indexes them).
     pub stacks: Vec<crate::optics::film::FilmStack>,
     /// Printed-dot coverage patterns (`Finish::Dots` indexes them).
     pub patterns: Vec<crate::optics::CoveragePattern>,

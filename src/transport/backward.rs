@@ -508,6 +508,9 @@ fn follow(
             Finish::Dots { .. } => {
                 unreachable!("dots are resolved to a dot or the bare face above")
             }
+            // The scene refuses backward observers on devices with films
+            // (scene/build.rs): a path never meets a stack.
+            Finish::Filmed { .. } => return,
         }
         path.skip = site.skip(inside_after);
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {

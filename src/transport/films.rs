@@ -25,6 +25,7 @@ use crate::optics::film::{Film, FilmStack};
 use crate::optics::{fresnel, refract};
 use crate::polarization::stokes::perpendicular;
 use crate::sampling::Rng;
+use crate::scene::Hit;
 use crate::tally::ray::RayTally as Tally;
 use crate::tally::{StackFlow, Unit};
 
@@ -69,20 +70,38 @@ impl Forward<'_> {
     /// A ray from the ambient crosses the stack first; every ray then meets
     /// the face, and one that ends up outside crosses the stack from below,
     /// until it leaves the top, goes into the body, or ends.
+    #[cold]
+    #[inline(never)]
     pub(super) fn filmed_surface<P: PolState>(
         &self,
-        ray: &mut Ray<P>,
-        site: &Site,
+        mut ray: Ray<P>,
+        h: Hit,
         stack: usize,
         rng: &mut Rng,
         t: &mut Tally,
+        roulette_w: f64,
+    ) -> (Next, Ray<P>) {
+        let next = self.filmed_event(&mut ray, h, stack, rng, t, roulette_w);
+        (next, ray)
+    }
+
+    fn filmed_event<P: PolState>(
+        &self,
+        ray: &mut Ray<P>,
+        h: Hit,
+        stack: usize,
+        rng: &mut Rng,
+        t: &mut Tally,
+        roulette_w: f64,
     ) -> Next {
+        let site = Site::at(self.scene, h, ray.dir);
+        ray.last_face = Some(site.face);
         let st = &self.scene.stacks[stack];
         let inner = site.body.region;
         let outer = site.body.parent;
         let mut outside = !site.hit.exiting;
         if outside {
-            match self.cross_stack(ray, stack, false, rng, t) {
+            match self.cross_stack(ray, stack, false, rng, t, roulette_w) {
                 Exit::Up => {
                     ray.skip = site.skip(false);
                     return Next::Continue;
@@ -111,7 +130,7 @@ impl Forward<'_> {
                 return Next::Continue;
             }
             debug_assert_eq!(ray.region, outer, "{here}");
-            match self.cross_stack(ray, stack, true, rng, t) {
+            match self.cross_stack(ray, stack, true, rng, t, roulette_w) {
                 Exit::Up => {
                     ray.skip = site.skip(false);
                     return Next::Continue;
@@ -133,6 +152,7 @@ impl Forward<'_> {
         from_below: bool,
         rng: &mut Rng,
         t: &mut Tally,
+        roulette_w: f64,
     ) -> Exit {
         let l = self.layout;
         let st = &self.scene.stacks[k];
@@ -168,7 +188,7 @@ impl Forward<'_> {
             if analysed {
                 self.analysed(ray, st, k, t);
             }
-            match self.film(ray, st, k, f, n_gap, rng, t) {
+            match self.film(ray, st, k, f, n_gap, rng, t, roulette_w) {
                 Exit::Up => {
                     if analysed {
                         t.add(flow(StackFlow::AnalysedPassed), stride, ray.w);
@@ -218,6 +238,7 @@ impl Forward<'_> {
         n_gap: f64,
         rng: &mut Rng,
         t: &mut Tally,
+        roulette_w: f64,
     ) -> Exit {
         let absorbed = self.layout.stack_absorbed(k, Unit::W, f);
         let stride = self.layout.stack_stride(k);
@@ -226,7 +247,7 @@ impl Forward<'_> {
             Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => {
                 let (it, ir) = ray.pol.sheet_split(ray.dir, st.axes[f], s);
                 let keep = it + ir;
-                if !self.absorb(keep, absorbed, stride, &mut ray.w, rng, t, ray.roulette_w) {
+                if !self.absorb(keep, absorbed, stride, &mut ray.w, rng, t, roulette_w) {
                     return Exit::Absorbed;
                 }
                 let reflected = rng.uniform() * keep >= it;
@@ -286,15 +307,7 @@ impl Forward<'_> {
                     };
                     if s < to_surface {
                         z = (z + s * dz).clamp(0.0, *thickness_mm);
-                        if !self.absorb(
-                            albedo,
-                            absorbed,
-                            stride,
-                            &mut ray.w,
-                            rng,
-                            t,
-                            ray.roulette_w,
-                        ) {
+                        if !self.absorb(albedo, absorbed, stride, &mut ray.w, rng, t, roulette_w) {
                             return Exit::Absorbed;
                         }
                         ray.dir = ray.pol.scatter(&phase, ray.lambda, ray.dir, rng);

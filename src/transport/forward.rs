@@ -73,6 +73,7 @@ pub struct Forward<'a> {
 }
 
 /// A forward ray's state between events.
+#[derive(Clone, Copy)]
 pub(super) struct Ray<P> {
     pub(super) pos: DVec3,
     pub(super) dir: DVec3,
@@ -87,8 +88,6 @@ pub(super) struct Ray<P> {
     pub(super) last_face: Option<u32>,
     /// Sent back by a film stack at least once (transport/films.rs).
     pub(super) returned: bool,
-    /// Russian roulette starts below this weight (weight mode).
-    pub(super) roulette_w: f64,
 }
 
 /// Whether a ray goes on after an event.
@@ -218,7 +217,6 @@ impl<'a> Forward<'a> {
                 skip: Skip::NONE,
                 last_face: None,
                 returned: false,
-                roulette_w: 0.0,
             };
             self.trace(ray, &mut rng, &mut v, &mut c, &scorers, &at);
         }
@@ -251,7 +249,6 @@ impl<'a> Forward<'a> {
         let st = l.stride();
         t.add(l.emitted(Unit::W), st, ray.w);
         let roulette_weight = ray.w * ROULETTE_FRACTION;
-        ray.roulette_w = roulette_weight;
         let mut events = 0u32;
         loop {
             if events >= self.max_events {
@@ -405,9 +402,6 @@ impl<'a> Forward<'a> {
         if !h.exiting {
             sc.face_arrival(t, site.face, ray.pos, ray.w);
         }
-        if let Some(k) = self.scene.faces[site.face as usize].stack {
-            return self.filmed_surface(ray, &site, k as usize, rng, t);
-        }
         let mut finish = site.finish;
         let mut scored = false;
         if let Some(d) = site.dots(self.scene, ray.pos) {
@@ -474,6 +468,15 @@ impl<'a> Forward<'a> {
             }
             Finish::Dots { .. } => {
                 unreachable!("dots are resolved to a dot or the bare face above")
+            }
+            Finish::Filmed { stack } => {
+                // By value, and the site rebuilt there: a reference passed
+                // into the (not inlined) call would keep the ray and the
+                // site in memory on every path of the tracer's loop.
+                let (next, out) =
+                    self.filmed_surface(*ray, h, stack as usize, rng, t, roulette_weight);
+                *ray = out;
+                return next;
             }
         }
         ray.skip = site.skip(inside_after);
