@@ -66,11 +66,11 @@ pub(super) fn interface<P: PolState>(
 }
 
 impl Forward<'_> {
-    /// A surface event on a face under a film stack (its finish is Fresnel).
-    /// A ray from the ambient crosses the stack first; every ray then meets
-    /// the face, and one that ends up outside crosses the stack from below,
-    /// until it leaves the top, goes into the body, or ends.
-    #[cold]
+    /// A surface event on a face under a film stack (`Finish::Filmed`: a
+    /// Fresnel face beneath). A ray from the ambient crosses the stack first;
+    /// every ray then meets the face, and one that ends up outside crosses
+    /// the stack from below, until it leaves the top, goes into the body, or
+    /// ends. Takes and returns the ray by value (forward.rs says why).
     #[inline(never)]
     pub(super) fn filmed_surface<P: PolState>(
         &self,
@@ -112,11 +112,7 @@ impl Forward<'_> {
             }
         }
         for _ in 0..self.max_events {
-            let (here, there) = if outside {
-                (outer, inner)
-            } else {
-                (inner, outer)
-            };
+            let there = if outside { inner } else { outer };
             let n_facing = if outside { st.normal } else { -st.normal };
             let far = self.scene.region_at(there, ray.lambda);
             let reflected = interface(ray, n_facing, ray.here.n, far.n, rng);
@@ -129,7 +125,7 @@ impl Forward<'_> {
                 ray.skip = site.skip(true);
                 return Next::Continue;
             }
-            debug_assert_eq!(ray.region, outer, "{here}");
+            debug_assert_eq!(ray.region, outer);
             match self.cross_stack(ray, stack, true, rng, t, roulette_w) {
                 Exit::Up => {
                     ray.skip = site.skip(false);
@@ -186,7 +182,7 @@ impl Forward<'_> {
             let f = if up { gap } else { gap - 1 };
             let analysed = up && st.analysed == Some(f);
             if analysed {
-                self.analysed(ray, st, k, t);
+                self.analysed(ray, st, k, f, t);
             }
             match self.film(ray, st, k, f, n_gap, rng, t, roulette_w) {
                 Exit::Up => {
@@ -210,7 +206,14 @@ impl Forward<'_> {
     /// The light entering the analysed film from below: its flux, and its
     /// Stokes vector referred to the film's own pass axis projected ⊥ d
     /// (the frame in which the film acts on it, whatever its direction).
-    fn analysed<P: PolState>(&self, ray: &Ray<P>, st: &FilmStack, k: usize, t: &mut Tally) {
+    fn analysed<P: PolState>(
+        &self,
+        ray: &Ray<P>,
+        st: &FilmStack,
+        k: usize,
+        f: usize,
+        t: &mut Tally,
+    ) {
         let l = self.layout;
         t.add(
             l.stack_flow(k, Unit::W, StackFlow::Analysed),
@@ -219,7 +222,6 @@ impl Forward<'_> {
         );
         if let Some(s) = ray.pol.stokes() {
             let mut s = *s;
-            let f = st.analysed.expect("an analysed film");
             s.rotate_to(perpendicular(ray.dir, st.axes[f]), ray.dir);
             for c in 0..3 {
                 t.v[l.stack_stokes(k, c)] += ray.w * s.s[c + 1];
