@@ -248,3 +248,38 @@ fn narrow_spectra_are_exact() {
     let m = r.stats.means();
     assert!((r.layout.balance_residual(m, Unit::Lm) / m[r.layout.emitted(Unit::Lm)]).abs() < 1e-9);
 }
+
+/// Film stacks at their extremes (prisms of 20° and 160° apex, 1 µm and
+/// 10 mm pitch, a thick diffuser film of g ±0.99, a nearly index-matched
+/// and a dense material) lit by a grazing Lambertian emitter inside a
+/// mirror-walled cavity: no ray is truncated, nothing is NaN, and the
+/// flux balance closes.
+#[test]
+fn film_stacks_at_their_extremes_close_the_balance() {
+    let stacks = [
+        r#"{ "type": "prism", "apex_deg": 20, "pitch_um": 1, "groove_deg": 17, "substrate_mm": 0 }"#,
+        r#"{ "type": "prism", "apex_deg": 160, "pitch_um": 10000, "groove_deg": -33, "material": "n-bk7" }"#,
+        r#"{ "type": "diffuser", "thickness_mm": 5, "sigma_s": 50, "g": 0.99 }, { "type": "diffuser", "thickness_mm": 0.01, "sigma_s": 1000, "g": -0.99, "material": "pmma" }"#,
+        r#"{ "type": "prism", "apex_deg": 90, "pitch_um": 24, "groove_deg": 45 }, { "type": "reflective_polarizer", "axis_deg": 45, "t_pass": 1, "r_block": 1 }, { "type": "prism", "apex_deg": 100, "pitch_um": 31, "groove_deg": 0 }"#,
+    ];
+    for films in stacks {
+        let json = format!(
+            r#"{{ "name": "films-stress", "ambient": "air",
+  "materials": {{ "dense": {{ "type": "constant", "n": 2.4 }} }},
+  "bodies": [ {{ "name": "box", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [10, 10, 1] }}, "material": "dense",
+      "faces": {{ "-z": {{ "type": "lambertian", "reflectance": 0.9 }},
+                 "+x": {{ "type": "mirror", "reflectance": 0.99 }}, "-x": {{ "type": "mirror", "reflectance": 0.99 }},
+                 "+y": {{ "type": "mirror", "reflectance": 0.99 }}, "-y": {{ "type": "mirror", "reflectance": 0.99 }} }},
+      "films": {{ "+z": [ {films} ] }} }} ],
+  "sources": [ {{ "type": "led", "name": "led", "position": [0, 0, 0], "direction": [1, 0, 0.05], "up": [0, 0, 1], "size": [1, 0.5],
+       "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "white_led", "variant": "cool" }}, "flux": {{ "w": 1 }} }} ],
+  "observers": [ {{ "type": "far_field", "name": "ff", "face": "box.+z" }} ],
+  "simulation": {{ "rays": 20000, "batches": 10, "seed": 2 }} }}"#
+        );
+        let run = run_json(&json, 0);
+        sane(&run);
+        assert_eq!(run.result.counters.truncated_rays, 0, "{films}");
+        let (w, lm) = run.balance();
+        assert!(w.abs() < 1e-9 && lm.abs() < 1e-9, "{films}: {w} {lm}");
+    }
+}
