@@ -38,6 +38,10 @@ fn cavity(floor: &str, films: &str, source: Option<&str>, rays: u64, extra: &str
     )
 }
 
+fn run_cavity(floor: &str, films: &str, source: Option<&str>, rays: u64, extra: &str) -> Run {
+    run_json(&cavity(floor, films, source, rays, extra), 0)
+}
+
 fn stack(run: &Run) -> StackSummary {
     stack_summaries(&run.scene.stacks, &run.result).remove(0)
 }
@@ -59,7 +63,7 @@ fn a_reflective_polarizer_over_a_lambertian_recycler_follows_the_geometric_serie
             r#"[ {{ "type": "reflective_polarizer", "axis_deg": 30, "t_pass": {tp}, "r_pass": {rp}, "t_block": {tb}, "r_block": {rb} }} ]"#
         );
         let floor = format!(r#"{{ "type": "lambertian", "reflectance": {rho} }}"#);
-        let run = run_json(&cavity(&floor, &films, None, 400_000, ""), 0);
+        let run = run_cavity(&floor, &films, None, 400_000, "");
         let (t, r) = (0.5 * (tp + tb), 0.5 * (rp + rb));
         let usable = t / (1.0 - rho * r);
         let s = stack(&run);
@@ -78,29 +82,23 @@ fn a_reflective_polarizer_over_a_lambertian_recycler_follows_the_geometric_serie
 fn an_ideal_reflective_polarizer_over_a_polarization_preserving_mirror_gives_no_gain() {
     let films =
         r#"[ { "type": "reflective_polarizer", "axis_deg": 0, "t_pass": 1, "r_block": 1 } ]"#;
-    let mirror = run_json(
-        &cavity(
-            r#"{ "type": "mirror", "reflectance": 0.9 }"#,
-            films,
-            None,
-            400_000,
-            "",
-        ),
-        0,
+    let mirror = run_cavity(
+        r#"{ "type": "mirror", "reflectance": 0.9 }"#,
+        films,
+        None,
+        400_000,
+        "",
     );
     let s = stack(&mirror);
     within(s.usable_w, 0.5, 1e-9, "over a mirror");
     within(s.recycled_usable_w, 0.0, 1e-9, "nothing recycled");
     // The same sheet over the depolarizing floor: 1/2 / (1 − 0.45).
-    let lambertian = run_json(
-        &cavity(
-            r#"{ "type": "lambertian", "reflectance": 0.9 }"#,
-            films,
-            None,
-            400_000,
-            "",
-        ),
-        0,
+    let lambertian = run_cavity(
+        r#"{ "type": "lambertian", "reflectance": 0.9 }"#,
+        films,
+        None,
+        400_000,
+        "",
     );
     within(
         stack(&lambertian).usable_w,
@@ -120,15 +118,12 @@ fn malus_law_through_an_absorbing_polarizer() {
         let films = format!(
             r#"[ {{ "type": "absorbing_polarizer", "axis_deg": {psi}, "t_pass": 0.9, "t_block": 0.001 }} ]"#
         );
-        let run = run_json(
-            &cavity(
-                r#"{ "type": "absorber" }"#,
-                &films,
-                Some(&beam),
-                100_000,
-                "",
-            ),
-            0,
+        let run = run_cavity(
+            r#"{ "type": "absorber" }"#,
+            &films,
+            Some(&beam),
+            100_000,
+            "",
         );
         let c2 = (psi - chi).to_radians().cos().powi(2);
         let want = 0.9 * c2 + 0.001 * (1.0 - c2);
@@ -154,15 +149,12 @@ fn malus_law_through_an_absorbing_polarizer() {
 fn an_ideal_dbef_feeds_the_rear_polarizer_fully_polarized_along_its_axis() {
     let films = r#"[ { "type": "reflective_polarizer", "axis_deg": 90, "t_pass": 1, "r_block": 1 },
                      { "type": "absorbing_polarizer", "axis_deg": 90 } ]"#;
-    let run = run_json(
-        &cavity(
-            r#"{ "type": "lambertian", "reflectance": 0.9 }"#,
-            films,
-            None,
-            200_000,
-            "",
-        ),
-        0,
+    let run = run_cavity(
+        r#"{ "type": "lambertian", "reflectance": 0.9 }"#,
+        films,
+        None,
+        200_000,
+        "",
     );
     let s = stack(&run);
     within(s.usable_w, 0.5 / 0.55, 1e-9, "aligned");
@@ -178,10 +170,7 @@ fn a_clear_diffuser_sheet_passes_the_incoherent_slab_transmittance() {
     let beam = r#"{ "type": "beam", "name": "beam", "position": [0, 0, -0.5], "direction": [0, 0, 1], "radius": 1,
                     "spectrum": { "type": "monochromatic", "wavelength_nm": 550 }, "flux": { "w": 1 } }"#;
     let films = r#"[ { "type": "diffuser", "thickness_mm": 0.2, "sigma_s": 0, "g": 0, "material": "pc" } ]"#;
-    let run = run_json(
-        &cavity(r#"{ "type": "absorber" }"#, films, Some(beam), 200_000, ""),
-        0,
-    );
+    let run = run_cavity(r#"{ "type": "absorber" }"#, films, Some(beam), 200_000, "");
     let n = lightguide::device::materials::builtin("pc")
         .unwrap()
         .n(550.0);
@@ -200,15 +189,12 @@ fn a_scattering_diffuser_sheet_agrees_with_the_volume_tracer() {
         )
     };
     let film = r#"[ { "type": "diffuser", "thickness_mm": 0.3, "sigma_s": 8, "sigma_a": 0.2, "g": 0.6, "material": "pc" } ]"#;
-    let as_film = run_json(
-        &cavity(
-            r#"{ "type": "absorber" }"#,
-            film,
-            Some(&beam(-0.5)),
-            200_000,
-            "",
-        ),
-        0,
+    let as_film = run_cavity(
+        r#"{ "type": "absorber" }"#,
+        film,
+        Some(&beam(-0.5)),
+        200_000,
+        "",
     );
     let s = stack(&as_film);
     // The volume version: a 400 × 400 × 0.3 mm PC sheet in vacuum above a
@@ -258,15 +244,12 @@ fn the_balance_closes_with_every_film_present_in_both_absorption_modes() {
                      { "type": "reflective_polarizer", "axis_deg": 0, "t_pass": 0.9, "r_pass": 0.05, "r_block": 0.95, "t_block": 0.02 },
                      { "type": "absorbing_polarizer", "axis_deg": 0, "t_pass": 0.95, "t_block": 0.0005 } ]"#;
     for mode in ["survival", "weight"] {
-        let run = run_json(
-            &cavity(
-                r#"{ "type": "lambertian", "reflectance": 0.95 }"#,
-                films,
-                None,
-                50_000,
-                &format!(r#", "absorption": "{mode}""#),
-            ),
-            0,
+        let run = run_cavity(
+            r#"{ "type": "lambertian", "reflectance": 0.95 }"#,
+            films,
+            None,
+            50_000,
+            &format!(r#", "absorption": "{mode}""#),
         );
         let (w, lm) = run.balance();
         assert!(w.abs() < 1e-9 && lm.abs() < 1e-9, "{mode}: {w} {lm}");

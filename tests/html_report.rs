@@ -41,11 +41,12 @@ const DEVICE: &str = r#"{
   "simulation": { "rays": 100000, "batches": 10, "seed": 5 }
 }"#;
 
-#[test]
-fn report_is_self_contained_and_renders_in_chromium() {
+/// `simulate --report` of device JSON in a temporary folder: the folder,
+/// the output folder and the page.
+fn simulate_with_report(json: &str) -> (tempfile::TempDir, PathBuf, String) {
     let t = tempfile::tempdir().unwrap();
     let dev = t.path().join("d.json");
-    std::fs::write(&dev, DEVICE).unwrap();
+    std::fs::write(&dev, json).unwrap();
     let out = t.path().join("out");
     let o = lg(&[
         "simulate",
@@ -57,6 +58,12 @@ fn report_is_self_contained_and_renders_in_chromium() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    (t, out, html)
+}
+
+#[test]
+fn report_is_self_contained_and_renders_in_chromium() {
+    let (t, out, html) = simulate_with_report(DEVICE);
     for bad in ["src=\"http", "href=\"http", "<link", "url(http", "@import"] {
         assert!(!html.contains(bad), "report fetches something: {bad}");
     }
@@ -179,10 +186,7 @@ fn report_is_self_contained_and_renders_in_chromium() {
 /// polarizer's light) is in the report.
 #[test]
 fn report_shows_film_stacks() {
-    let t = tempfile::tempdir().unwrap();
-    let dev = t.path().join("d.json");
-    std::fs::write(
-        &dev,
+    let (_t, _out, html) = simulate_with_report(
         r#"{ "name": "stack", "ambient": "air",
   "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [20, 20, 2] }, "material": "pmma",
       "faces": { "-z": { "type": "lambertian", "reflectance": 0.9 } },
@@ -194,19 +198,7 @@ fn report_shows_film_stacks() {
   "observers": [ { "type": "far_field", "name": "top", "face": "guide.+z", "theta_step_deg": 10, "phi_step_deg": 30 } ],
   "emitting_face": "guide.+z",
   "simulation": { "rays": 20000, "batches": 10, "seed": 5 } }"#,
-    )
-    .unwrap();
-    let out = t.path().join("out");
-    let o = lg(&[
-        "simulate",
-        dev.to_str().unwrap(),
-        "-q",
-        "--report",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    );
     for want in [
         "Film stack over guide.+z",
         "prism film (pc, apex 90°, pitch 50 µm",

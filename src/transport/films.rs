@@ -65,6 +65,20 @@ pub(super) fn interface<P: PolState>(
     reflected
 }
 
+/// What leaving a stack means for the surface event: out of the top, the
+/// ray goes on outside the body; down, it meets the face (None).
+fn after_stack<P: PolState>(e: Exit, ray: &mut Ray<P>, site: &Site) -> Option<Next> {
+    match e {
+        Exit::Up => {
+            ray.skip = site.skip(false);
+            Some(Next::Continue)
+        }
+        Exit::Down => None,
+        Exit::Absorbed => Some(Next::End),
+        Exit::Truncated => Some(Next::Truncated),
+    }
+}
+
 impl Forward<'_> {
     /// A surface event on a face under a film stack (`Finish::Filmed`: a
     /// Fresnel face beneath). A ray from the ambient crosses the stack first;
@@ -101,14 +115,9 @@ impl Forward<'_> {
         let outer = site.body.parent;
         let mut outside = !site.hit.exiting;
         if outside {
-            match self.cross_stack(ray, stack, false, rng, t, roulette_w) {
-                Exit::Up => {
-                    ray.skip = site.skip(false);
-                    return Next::Continue;
-                }
-                Exit::Down => {}
-                Exit::Absorbed => return Next::End,
-                Exit::Truncated => return Next::Truncated,
+            let e = self.cross_stack(ray, stack, false, rng, t, roulette_w);
+            if let Some(next) = after_stack(e, ray, &site) {
+                return next;
             }
         }
         for _ in 0..self.max_events {
@@ -126,14 +135,9 @@ impl Forward<'_> {
                 return Next::Continue;
             }
             debug_assert_eq!(ray.region, outer);
-            match self.cross_stack(ray, stack, true, rng, t, roulette_w) {
-                Exit::Up => {
-                    ray.skip = site.skip(false);
-                    return Next::Continue;
-                }
-                Exit::Down => {}
-                Exit::Absorbed => return Next::End,
-                Exit::Truncated => return Next::Truncated,
+            let e = self.cross_stack(ray, stack, true, rng, t, roulette_w);
+            if let Some(next) = after_stack(e, ray, &site) {
+                return next;
             }
         }
         t.add(self.layout.truncated(Unit::W), self.layout.stride(), ray.w);
