@@ -321,3 +321,28 @@ fn film_mistakes_are_named_by_their_path() {
         "{e}"
     );
 }
+
+#[test]
+fn spectral_coefficients_are_read_at_each_rays_wavelength() {
+    let films = r#"[ { "type": "absorbing_polarizer", "axis_deg": 0,
+                       "t_pass": { "lambda_nm": [450, 650], "values": [0.2, 0.8] } } ]"#;
+    for (nm, want) in [(550.0, 0.5), (400.0, 0.2), (600.0, 0.65)] {
+        let beam = format!(
+            r#"{{ "type": "beam", "name": "beam", "position": [0, 0, -0.5], "direction": [0, 0, 1], "up": [0, 1, 0], "radius": 1,
+                 "spectrum": {{ "type": "monochromatic", "wavelength_nm": {nm} }}, "flux": {{ "w": 1 }}, "polarization": {{ "linear_deg": 0 }} }}"#
+        );
+        let run = run_cavity(r#"{ "type": "absorber" }"#, films, Some(&beam), 20_000, "");
+        within(stack(&run).usable_w, want, 1e-9, &format!("{nm} nm"));
+    }
+    // T + R > 1 at one tabulated wavelength only: refused, naming it.
+    let bad = r#"[ { "type": "reflective_polarizer", "axis_deg": 0, "t_pass": 0.9, "r_block": 0.9,
+                     "t_block": { "lambda_nm": [450, 650], "values": [0.1, 0.3] } } ]"#;
+    let json = cavity(r#"{ "type": "absorber" }"#, bad, None, 1000, "");
+    let e = lightguide::device::Device::from_json(&json, "test.json", std::path::Path::new("."))
+        .expect_err("creates light at 650 nm")
+        .to_string();
+    assert!(
+        e.contains("bodies[0].films.+z[0].r_block") && e.contains("650 nm"),
+        "{e}"
+    );
+}

@@ -194,6 +194,25 @@ pub struct RawBody {
     pub films: BTreeMap<String, Vec<RawFilm>>,
 }
 
+/// A fraction: a number, or {"lambda_nm": [...], "values": [...]} (linear
+/// between the wavelengths, held outside them).
+#[derive(Debug, Deserialize, Clone, JsonSchema)]
+#[serde(
+    untagged,
+    expecting = "expected a fraction: a number, or {\"lambda_nm\": [...], \"values\": [...]}"
+)]
+pub enum RawFraction {
+    Constant(f64),
+    Table(RawFractionTable),
+}
+
+#[derive(Debug, Deserialize, Clone, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawFractionTable {
+    pub lambda_nm: Vec<f64>,
+    pub values: Vec<f64>,
+}
+
 impl RawFilm {
     /// Whether the film is in the stack (`enabled`, default true).
     pub fn enabled(&self) -> bool {
@@ -246,12 +265,12 @@ pub enum RawFilm {
     /// t_pass, t_block = 1 − r_block.
     ReflectivePolarizer {
         axis_deg: f64,
-        t_pass: f64,
-        r_block: f64,
+        t_pass: RawFraction,
+        r_block: RawFraction,
         #[serde(default)]
-        r_pass: Option<f64>,
+        r_pass: Option<RawFraction>,
         #[serde(default)]
-        t_block: Option<f64>,
+        t_block: Option<RawFraction>,
         /// false: the film is left out (a sweep switches films off and on).
         #[serde(default)]
         enabled: Option<bool>,
@@ -261,9 +280,9 @@ pub enum RawFilm {
     AbsorbingPolarizer {
         axis_deg: f64,
         #[serde(default)]
-        t_pass: Option<f64>,
+        t_pass: Option<RawFraction>,
         #[serde(default)]
-        t_block: Option<f64>,
+        t_block: Option<RawFraction>,
         /// false: the film is left out (a sweep switches films off and on).
         #[serde(default)]
         enabled: Option<bool>,

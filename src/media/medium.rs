@@ -16,18 +16,7 @@ impl Coefficient {
     pub fn at(&self, lambda_nm: f64) -> f64 {
         match self {
             Coefficient::Constant(v) => *v,
-            Coefficient::Tabulated(t) => {
-                let i = t.partition_point(|&(l, _)| l <= lambda_nm);
-                if i == 0 {
-                    return t[0].1;
-                }
-                if i == t.len() {
-                    return t[t.len() - 1].1;
-                }
-                let (l0, v0) = t[i - 1];
-                let (l1, v1) = t[i];
-                v0 + (v1 - v0) * (lambda_nm - l0) / (l1 - l0)
-            }
+            Coefficient::Tabulated(t) => crate::spectral::table::interpolate(t, lambda_nm),
         }
     }
 

@@ -18,12 +18,76 @@
 
 use super::IndexModel;
 
-/// The intensity coefficients of a polarizing sheet, for the field along its
-/// pass axis and across it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sheet {
+/// A fraction that may vary with wavelength: a number, or a table over λ
+/// (nm, strictly increasing; linear between points, held outside them).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fraction {
+    Constant(f64),
+    Tabulated(Vec<(f64, f64)>),
+}
+
+impl Fraction {
+    pub fn at(&self, lambda_nm: f64) -> f64 {
+        match self {
+            Fraction::Constant(v) => *v,
+            Fraction::Tabulated(t) => crate::spectral::table::interpolate(t, lambda_nm),
+        }
+    }
+
+    /// 1 − this, point by point.
+    pub fn complement(&self) -> Fraction {
+        match self {
+            Fraction::Constant(v) => Fraction::Constant(1.0 - v),
+            Fraction::Tabulated(t) => {
+                Fraction::Tabulated(t.iter().map(|&(l, v)| (l, 1.0 - v)).collect())
+            }
+        }
+    }
+
+    /// The wavelengths where it changes slope (none for a constant).
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match self {
+            Fraction::Constant(_) => Vec::new(),
+            Fraction::Tabulated(t) => t.iter().map(|p| p.0).collect(),
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            Fraction::Constant(v) => format!("{v}"),
+            Fraction::Tabulated(t) => format!("tabulated over {} wavelengths", t.len()),
+        }
+    }
+}
+
+/// A polarizing sheet: its pass axis and the intensity coefficients, each
+/// possibly spectral, for the field along the axis and across it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polarizer {
     /// The pass axis, degrees from the face's u axis toward v.
     pub axis_deg: f64,
+    pub t_pass: Fraction,
+    pub r_pass: Fraction,
+    pub t_block: Fraction,
+    pub r_block: Fraction,
+}
+
+impl Polarizer {
+    /// The coefficients at one wavelength.
+    #[inline]
+    pub fn at(&self, lambda_nm: f64) -> Sheet {
+        Sheet {
+            t_pass: self.t_pass.at(lambda_nm),
+            r_pass: self.r_pass.at(lambda_nm),
+            t_block: self.t_block.at(lambda_nm),
+            r_block: self.r_block.at(lambda_nm),
+        }
+    }
+}
+
+/// A polarizing sheet's intensity coefficients at one wavelength.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sheet {
     pub t_pass: f64,
     pub r_pass: f64,
     pub t_block: f64,
@@ -57,10 +121,10 @@ pub enum Film {
     /// traced as exact geometry in one period (transport/prism.rs).
     Prism(Prisms),
     /// Transmits the pass polarization, reflects the block one (a DBEF).
-    ReflectivePolarizer(Sheet),
+    ReflectivePolarizer(Polarizer),
     /// Transmits the pass polarization, absorbs the block one (the LCD's
     /// rear polarizer): r_pass = r_block = 0.
-    AbsorbingPolarizer(Sheet),
+    AbsorbingPolarizer(Polarizer),
 }
 
 /// A prism film's geometry: apex angle, pitch, the grooves' direction in
@@ -84,7 +148,7 @@ impl Prisms {
 }
 
 impl Film {
-    pub fn sheet(&self) -> Option<&Sheet> {
+    pub fn polarizer(&self) -> Option<&Polarizer> {
         match self {
             Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => Some(s),
             Film::Diffuser { .. } | Film::Prism(_) => None,
@@ -121,11 +185,15 @@ impl Film {
             ),
             Film::ReflectivePolarizer(s) => format!(
                 "reflective polarizer (axis {}°, T_pass {}, R_block {})",
-                s.axis_deg, s.t_pass, s.r_block
+                s.axis_deg,
+                s.t_pass.describe(),
+                s.r_block.describe()
             ),
             Film::AbsorbingPolarizer(s) => format!(
                 "absorbing polarizer (axis {}°, T_pass {}, T_block {})",
-                s.axis_deg, s.t_pass, s.t_block
+                s.axis_deg,
+                s.t_pass.describe(),
+                s.t_block.describe()
             ),
         }
     }
@@ -191,6 +259,6 @@ impl FilmStack {
 
     /// Whether any film acts on polarization.
     pub fn polarizes(&self) -> bool {
-        self.films.iter().any(|f| f.sheet().is_some())
+        self.films.iter().any(|f| f.polarizer().is_some())
     }
 }

@@ -93,7 +93,7 @@ pub fn stack_summaries(stacks: &[FilmStack], r: &RunResult) -> Vec<StackSummary>
             let recycled = |v: &[f64]| at(v, Unit::W, StackFlow::TopRecycled);
             let first = |v: &[f64]| top(v) - recycled(v);
             let rear = st.analysed.map(|film| {
-                let axis_deg = st.films[film].sheet().map_or(0.0, |s| s.axis_deg);
+                let axis_deg = st.films[film].polarizer().map_or(0.0, |s| s.axis_deg);
                 let entering = |v: &[f64]| at(v, Unit::W, StackFlow::Analysed);
                 let stokes = |v: &[f64], c: usize| v[UNITS * stride + c];
                 let polarized = r.plan.polarization.is_stokes();

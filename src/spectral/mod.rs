@@ -5,6 +5,7 @@ pub mod cie;
 pub mod colour;
 pub mod nodes;
 pub mod spectrum;
+pub mod table;
 
 pub use cie::{KM_LM_PER_W, photopic_v, xyz_bar};
 pub use spectrum::{Spectrum, WhiteLed};

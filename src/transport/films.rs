@@ -250,7 +250,8 @@ impl Forward<'_> {
         let stride = self.layout.stack_stride(k);
         let up = ray.dir.dot(st.normal) > 0.0;
         match &st.films[f] {
-            Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => {
+            Film::ReflectivePolarizer(p) | Film::AbsorbingPolarizer(p) => {
+                let s = &p.at(ray.lambda);
                 let (it, ir) = ray.pol.sheet_split(ray.dir, st.axes[f], s);
                 let keep = it + ir;
                 if !self.absorb(keep, absorbed, stride, &mut ray.w, rng, t, roulette_w) {

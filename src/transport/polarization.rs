@@ -365,7 +365,6 @@ mod tests {
 
     fn ideal_dbef() -> Sheet {
         Sheet {
-            axis_deg: 0.0,
             t_pass: 1.0,
             r_pass: 0.0,
             t_block: 0.0,
@@ -430,7 +429,6 @@ mod tests {
     fn an_absorbing_polarizer_follows_malus() {
         let d = DVec3::Z;
         let s = Sheet {
-            axis_deg: 0.0,
             t_pass: 0.9,
             r_pass: 0.0,
             t_block: 0.01,

@@ -3,7 +3,7 @@
 //! polarization (energy conservation, named by field).
 
 use super::*;
-use crate::optics::film::{Film, Prisms, Sheet};
+use crate::optics::film::{Film, Fraction, Polarizer, Prisms};
 
 /// The most films one stack may hold.
 const MAX_FILMS: usize = 16;
@@ -39,16 +39,6 @@ impl Ctx {
         f: &RawFilm,
         material: &dyn Fn(&str, &str) -> R<IndexModel>,
     ) -> R<Film> {
-        let fraction = |name: &str, v: f64| -> R<f64> {
-            if v.is_finite() && (0.0..=1.0).contains(&v) {
-                Ok(v)
-            } else {
-                self.err(
-                    format!("{path}.{name}"),
-                    format!("must be in [0, 1], got {v}"),
-                )
-            }
-        };
         let axis = |v: f64| self.finite(&format!("{path}.axis_deg"), v);
         Ok(match f {
             RawFilm::Diffuser {
@@ -133,46 +123,110 @@ impl Ctx {
                 t_block,
                 ..
             } => {
-                let t_pass = fraction("t_pass", *t_pass)?;
-                let r_block = fraction("r_block", *r_block)?;
-                let r_pass = fraction("r_pass", r_pass.unwrap_or(1.0 - t_pass))?;
-                let t_block = fraction("t_block", t_block.unwrap_or(1.0 - r_block))?;
-                let s = Sheet {
+                let t_pass = self.fraction(&format!("{path}.t_pass"), t_pass)?;
+                let r_block = self.fraction(&format!("{path}.r_block"), r_block)?;
+                let r_pass = match r_pass {
+                    Some(f) => self.fraction(&format!("{path}.r_pass"), f)?,
+                    None => t_pass.complement(),
+                };
+                let t_block = match t_block {
+                    Some(f) => self.fraction(&format!("{path}.t_block"), f)?,
+                    None => r_block.complement(),
+                };
+                let p = Polarizer {
                     axis_deg: axis(*axis_deg)?,
                     t_pass,
                     r_pass,
                     t_block,
                     r_block,
                 };
-                self.conserves(path, &s)?;
-                Film::ReflectivePolarizer(s)
+                self.conserves(path, &p)?;
+                Film::ReflectivePolarizer(p)
             }
             RawFilm::AbsorbingPolarizer {
                 axis_deg,
                 t_pass,
                 t_block,
                 ..
-            } => Film::AbsorbingPolarizer(Sheet {
-                axis_deg: axis(*axis_deg)?,
-                t_pass: fraction("t_pass", t_pass.unwrap_or(1.0))?,
-                r_pass: 0.0,
-                t_block: fraction("t_block", t_block.unwrap_or(0.0))?,
-                r_block: 0.0,
-            }),
+            } => {
+                let opt = |name: &str, f: &Option<RawFraction>, default: f64| match f {
+                    Some(f) => self.fraction(&format!("{path}.{name}"), f),
+                    None => Ok(Fraction::Constant(default)),
+                };
+                Film::AbsorbingPolarizer(Polarizer {
+                    axis_deg: axis(*axis_deg)?,
+                    t_pass: opt("t_pass", t_pass, 1.0)?,
+                    r_pass: Fraction::Constant(0.0),
+                    t_block: opt("t_block", t_block, 0.0)?,
+                    r_block: Fraction::Constant(0.0),
+                })
+            }
         })
     }
 
-    /// T + R ≤ 1 for each polarization.
-    fn conserves(&self, path: &str, s: &Sheet) -> R<()> {
+    fn fraction_value(&self, path: &str, v: f64) -> R<f64> {
+        if v.is_finite() && (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            self.err(path, format!("must be in [0, 1], got {v}"))
+        }
+    }
+
+    /// A number in [0, 1], or a table of them over increasing wavelengths.
+    fn fraction(&self, path: &str, f: &RawFraction) -> R<Fraction> {
+        match f {
+            RawFraction::Constant(v) => Ok(Fraction::Constant(self.fraction_value(path, *v)?)),
+            RawFraction::Table(t) => {
+                if t.lambda_nm.len() < 2 || t.lambda_nm.len() != t.values.len() {
+                    return self.err(
+                        path,
+                        "lambda_nm and values need the same length, at least 2",
+                    );
+                }
+                let mut rows = Vec::new();
+                for (i, (&l, &v)) in t.lambda_nm.iter().zip(&t.values).enumerate() {
+                    let lp = format!("{path}.lambda_nm[{i}]");
+                    if !(l.is_finite() && WAVELENGTH_NM.contains(&l)) {
+                        return self.err(
+                            lp,
+                            format!(
+                                "{l} nm lies outside {}..{} nm",
+                                WAVELENGTH_NM.start(),
+                                WAVELENGTH_NM.end()
+                            ),
+                        );
+                    }
+                    if i > 0 && l <= t.lambda_nm[i - 1] {
+                        return self.err(lp, "wavelengths must be strictly increasing");
+                    }
+                    rows.push((l, self.fraction_value(&format!("{path}.values[{i}]"), v)?));
+                }
+                Ok(Fraction::Tabulated(rows))
+            }
+        }
+    }
+
+    /// T + R ≤ 1 for each polarization at every wavelength: both are
+    /// piecewise linear, so their breakpoints (and any one wavelength where
+    /// both are constant) are where to look.
+    fn conserves(&self, path: &str, p: &Polarizer) -> R<()> {
         for (t, r, tn, rn) in [
-            (s.t_pass, s.r_pass, "t_pass", "r_pass"),
-            (s.t_block, s.r_block, "t_block", "r_block"),
+            (&p.t_pass, &p.r_pass, "t_pass", "r_pass"),
+            (&p.t_block, &p.r_block, "t_block", "r_block"),
         ] {
-            if t + r > 1.0 + 1e-12 {
-                return self.err(
-                    format!("{path}.{rn}"),
-                    format!("{tn} + {rn} = {} > 1: the sheet would create light", t + r),
-                );
+            let mut at = t.breakpoints();
+            at.extend(r.breakpoints());
+            if at.is_empty() {
+                at.push(550.0);
+            }
+            for l in at {
+                let sum = t.at(l) + r.at(l);
+                if sum > 1.0 + 1e-12 {
+                    return self.err(
+                        format!("{path}.{rn}"),
+                        format!("{tn} + {rn} = {sum} > 1 at {l} nm: the sheet would create light"),
+                    );
+                }
             }
         }
         Ok(())
