@@ -138,3 +138,74 @@ fn dots_are_refused_where_they_cannot_go() {
         assert!(e.contains(why), "{e}");
     }
 }
+
+/// `lightguide dots`: the printable layout of a face's coverage table — as
+/// many circles in the SVG as rows in the CSV, their area over the face the
+/// coverage the table asks for (a whole square grid samples a uniform
+/// table exactly), and a wrong face refused with nothing written.
+#[test]
+fn dot_layout_prints_the_coverage_the_table_asks_for() {
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("d.json");
+    std::fs::write(
+        &dev,
+        r#"{ "name": "dotted", "ambient": "air",
+  "bodies": [ { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [40, 20, 2] }, "material": "pmma",
+      "faces": { "-z": { "type": "dots", "reflectance": 0.9, "coverage": 0.25 } } } ],
+  "sources": [ { "type": "led", "name": "led", "position": [-20.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [2, 1],
+                 "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 550 }, "flux": { "w": 1 } } ],
+  "observers": [ { "type": "far_field", "name": "ff" } ] }"#,
+    )
+    .unwrap();
+    let out = t.path().join("out");
+    let run = |face: &str, grid: &str| {
+        lg(&[
+            "dots",
+            dev.to_str().unwrap(),
+            "--face",
+            face,
+            "--pitch-mm",
+            "0.5",
+            "--grid",
+            grid,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = run("guide.+z", "square");
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("guide.+z") && e.contains("guide.-z"), "{e}");
+    assert!(!out.exists(), "nothing written on a refusal");
+    for grid in ["square", "hex"] {
+        let o = run("guide.-z", grid);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let rows = read_csv(&out.join("dots.csv"));
+        let svg = std::fs::read_to_string(out.join("dots.svg")).unwrap();
+        assert_eq!(svg.matches("<circle").count(), rows.len(), "{grid}");
+        assert!(svg.contains(r#"width="40mm" height="20mm""#), "true scale");
+        let area: f64 = rows
+            .iter()
+            .map(|r| {
+                let d: f64 = r["diameter_mm"].parse().unwrap();
+                std::f64::consts::PI * d * d / 4.0
+            })
+            .sum();
+        let printed = area / 800.0;
+        if grid == "square" {
+            assert_eq!(rows.len(), 80 * 40);
+            assert!((printed - 0.25).abs() < 1e-5, "{printed}");
+        } else {
+            // The hexagonal rows fill floor(20 / h)·h of the height.
+            let h = 0.5 * 3f64.sqrt() / 2.0;
+            let filled = (20.0 / h).floor() * h / 20.0;
+            assert!(
+                (printed - 0.25 * filled).abs() < 0.25 * 0.5 / 40.0,
+                "{printed}"
+            );
+        }
+        for r in &rows {
+            assert!(r["z_mm"].parse::<f64>().unwrap() == -1.0, "on the -z face");
+        }
+    }
+}

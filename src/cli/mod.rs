@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 
 mod args;
+mod dots;
 mod optimize;
 mod outdir;
 mod simulate;
@@ -71,6 +72,9 @@ pub enum Command {
         #[arg(long)]
         pdf: bool,
     },
+    /// Write the printable dot layout (CSV, true-scale SVG) of a face's
+    /// printed-dot coverage: dots on a square or hexagonal grid.
+    Dots(dots::DotsArgs),
     /// Print the JSON Schema of the device format (generated from the parser's types).
     Schema,
     /// Print what each medium amounts to per wavelength (σ_s, σ_a, σ_t,
@@ -146,6 +150,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Sweep(args) => sweep::run(args),
         Command::Optimize(args) => optimize::run(args),
+        Command::Dots(args) => dots::run(args),
         Command::Report { dir, pdf } => {
             // An optimizer's folder: its design page (the three runs inside
             // have their own reports).

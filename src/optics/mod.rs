@@ -3,6 +3,7 @@
 //! the films stacked over a face.
 
 pub mod coverage;
+pub mod dot_layout;
 pub mod film;
 pub mod finish;
 pub mod fresnel;

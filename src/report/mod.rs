@@ -5,6 +5,7 @@
 pub mod camera;
 pub mod colour;
 pub mod design;
+pub mod dot_layout;
 pub mod files;
 pub mod films;
 pub mod goniometric;

@@ -92,9 +92,13 @@ pub fn reference(name: &str) -> PathBuf {
     path
 }
 
-/// Rows of a CSV with a header, as (header → value) maps of strings.
+/// Rows of a CSV with a header, as (header → value) maps of strings
+/// (lines starting with '#' are comments).
 pub fn read_csv(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let mut rd = csv::Reader::from_path(path).unwrap();
+    let mut rd = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .unwrap();
     let headers = rd.headers().unwrap().clone();
     rd.records()
         .map(|r| {

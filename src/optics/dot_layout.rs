@@ -1,0 +1,196 @@
+//! A printable dot layout from a coverage pattern (optics/coverage.rs): dots
+//! on a square or hexagonal grid of a given pitch over the face, each dot's
+//! diameter giving its grid cell the local coverage, c·A_cell = π d²/4
+//! (A_cell = p² square, p²√3/2 hexagonal). Dots that would fall below the
+//! smallest printable diameter are left out, those above the largest are
+//! clamped to it; both are counted and the coverage actually printed is
+//! reported beside the target, per cell of the coverage table.
+
+use super::CoveragePattern;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grid {
+    Square,
+    /// Rows p√3/2 apart, every other row offset by p/2.
+    Hex,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct LayoutSpec {
+    pub grid: Grid,
+    pub pitch_mm: f64,
+    pub min_diameter_mm: f64,
+    pub max_diameter_mm: f64,
+}
+
+/// One dot: its centre in face coordinates (mm from the face's origin along
+/// u and v), its diameter, and the coverage it was sized for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dot {
+    pub u_mm: f64,
+    pub v_mm: f64,
+    pub diameter_mm: f64,
+    pub target: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct DotLayout {
+    pub dots: Vec<Dot>,
+    pub size_mm: [f64; 2],
+    /// Grid sites left without a dot (below the smallest diameter).
+    pub dropped: usize,
+    /// Dots clamped to the largest diameter.
+    pub clamped: usize,
+    /// Mean coverage of the pattern over the face, and what the dots print.
+    pub target_mean: f64,
+    pub printed_mean: f64,
+    /// Per cell of the coverage table (first index fastest): the coverage
+    /// the dots centred in it print over its area, and the coverage its grid
+    /// sites ask for (the pattern as the tracer interpolates it, sampled at
+    /// the sites, each standing for its grid cell) — they differ by what was
+    /// dropped or clamped.
+    pub printed_cells: Vec<f64>,
+    pub sampled_cells: Vec<f64>,
+}
+
+pub fn layout(p: &CoveragePattern, spec: &LayoutSpec) -> DotLayout {
+    let size = [p.u.length(), p.v.length()];
+    let pitch = spec.pitch_mm;
+    let (row, cell_area) = match spec.grid {
+        Grid::Square => (pitch, pitch * pitch),
+        Grid::Hex => (pitch * 3f64.sqrt() / 2.0, pitch * pitch * 3f64.sqrt() / 2.0),
+    };
+    let [nu, nv] = p.cells;
+    let mut printed_cells = vec![0.0; nu * nv];
+    let mut sampled_cells = vec![0.0; nu * nv];
+    let (mut dots, mut dropped, mut clamped) = (Vec::new(), 0, 0);
+    let rows = (size[1] / row + 1e-9).floor() as usize;
+    for j in 0..rows {
+        let v = (j as f64 + 0.5) * row;
+        let shift = if spec.grid == Grid::Hex && j % 2 == 1 {
+            0.5
+        } else {
+            0.0
+        };
+        let mut i = 0;
+        loop {
+            let u = (i as f64 + 0.5 + shift) * pitch;
+            if u + 0.5 * pitch > size[0] + 1e-9 {
+                break;
+            }
+            i += 1;
+            let (s, t) = (u / size[0], v / size[1]);
+            let c = p.at_uv(s, t);
+            let cell = ((t * nv as f64) as usize).min(nv - 1) * nu
+                + ((s * nu as f64) as usize).min(nu - 1);
+            sampled_cells[cell] += c * cell_area;
+            let mut d = 2.0 * (c * cell_area / std::f64::consts::PI).sqrt();
+            if d < spec.min_diameter_mm {
+                dropped += 1;
+                continue;
+            }
+            if d > spec.max_diameter_mm {
+                d = spec.max_diameter_mm;
+                clamped += 1;
+            }
+            printed_cells[cell] += std::f64::consts::PI * d * d / 4.0;
+            dots.push(Dot {
+                u_mm: u,
+                v_mm: v,
+                diameter_mm: d,
+                target: c,
+            });
+        }
+    }
+    let face_area = size[0] * size[1];
+    let printed_mean = printed_cells.iter().sum::<f64>() / face_area;
+    let table_cell = face_area / (nu * nv) as f64;
+    for x in printed_cells.iter_mut().chain(sampled_cells.iter_mut()) {
+        *x /= table_cell;
+    }
+    DotLayout {
+        dots,
+        size_mm: size,
+        dropped,
+        clamped,
+        target_mean: p.values.iter().sum::<f64>() / p.values.len() as f64,
+        printed_mean,
+        printed_cells,
+        sampled_cells,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    fn uniform(c: f64, size: [f64; 2]) -> CoveragePattern {
+        CoveragePattern {
+            origin: DVec3::ZERO,
+            u: DVec3::new(size[0], 0.0, 0.0),
+            v: DVec3::new(0.0, size[1], 0.0),
+            cells: [1, 1],
+            values: vec![c],
+        }
+    }
+
+    #[test]
+    fn a_uniform_coverage_is_printed_exactly_on_a_whole_square_grid() {
+        let spec = LayoutSpec {
+            grid: Grid::Square,
+            pitch_mm: 0.5,
+            min_diameter_mm: 0.01,
+            max_diameter_mm: 0.5,
+        };
+        let l = layout(&uniform(0.3, [20.0, 10.0]), &spec);
+        assert_eq!(l.dots.len(), 40 * 20);
+        assert!((l.printed_mean - 0.3).abs() < 1e-12, "{}", l.printed_mean);
+        assert_eq!((l.dropped, l.clamped), (0, 0));
+    }
+
+    #[test]
+    fn hexagonal_dots_print_the_coverage_of_the_rows_they_fill() {
+        let spec = LayoutSpec {
+            grid: Grid::Hex,
+            pitch_mm: 0.5,
+            min_diameter_mm: 0.01,
+            max_diameter_mm: 0.5,
+        };
+        let l = layout(&uniform(0.3, [20.0, 10.0]), &spec);
+        // Rows fill floor(V/h)·h of the height; odd rows hold one dot fewer.
+        let h = 0.5 * 3f64.sqrt() / 2.0;
+        let rows = (10.0 / h).floor();
+        let per_dot = 0.3 * 0.5 * h;
+        let n = l.dots.len() as f64;
+        assert_eq!(n, (rows / 2.0).ceil() * 40.0 + (rows / 2.0).floor() * 39.0);
+        assert!((l.printed_mean - n * per_dot / 200.0).abs() < 1e-12);
+        assert!((l.printed_mean - 0.3).abs() < 0.02);
+    }
+
+    #[test]
+    fn dots_below_the_printable_minimum_are_dropped_and_large_ones_clamped() {
+        let p = CoveragePattern {
+            origin: DVec3::ZERO,
+            u: DVec3::new(10.0, 0.0, 0.0),
+            v: DVec3::new(0.0, 10.0, 0.0),
+            cells: [2, 1],
+            values: vec![0.001, 0.9],
+        };
+        let spec = LayoutSpec {
+            grid: Grid::Square,
+            pitch_mm: 1.0,
+            min_diameter_mm: 0.1,
+            max_diameter_mm: 0.8,
+        };
+        let l = layout(&p, &spec);
+        // c = 0.001 needs d = 0.036 mm < 0.1: dropped where the coverage is that low.
+        assert!(l.dropped > 0 && l.clamped > 0);
+        assert!(l.dots.iter().all(|d| (0.1..=0.8).contains(&d.diameter_mm)));
+        assert!(
+            l.printed_cells[1] < 0.9 && l.printed_cells[1] > 0.4,
+            "{:?}",
+            l.printed_cells
+        );
+    }
+}
