@@ -126,7 +126,7 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     println!(
-        "{} dots on {} ({} sites left empty below {} µm, {} clamped to {} µm); coverage printed {:.4} against {:.4}, worst table cell {:.4} off what its sites ask; wrote dots.csv, dots.svg into {}",
+        "{} dots on {} ({} sites left empty below {} µm, {} clamped to {} µm); coverage printed {:.4}, asked by the grid's sites {:.4}, the table's mean {:.4}; worst table cell {:.4} off what its sites ask; wrote dots.csv, dots.svg into {}",
         l.dots.len(),
         a.face,
         l.dropped,
@@ -134,6 +134,7 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
         l.clamped,
         max_um,
         l.printed_mean,
+        l.sampled_mean,
         l.target_mean,
         worst,
         out.display()

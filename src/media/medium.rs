@@ -73,17 +73,21 @@ impl Medium {
     }
 
     pub fn at(&self, lambda_nm: f64) -> MediumAt {
-        let s = self.sigma_s.at(lambda_nm);
-        let a = self.sigma_a.at(lambda_nm);
-        let t = s + a;
-        MediumAt {
-            sigma_t: t,
-            albedo: if t > 0.0 { s / t } else { 0.0 },
-        }
+        MediumAt::new(self.sigma_s.at(lambda_nm), self.sigma_a.at(lambda_nm))
     }
 }
 
 impl MediumAt {
+    /// From σ_s and σ_a (1/mm): σ_t and the albedo σ_s/σ_t (0 where σ_t = 0).
+    #[inline]
+    pub fn new(sigma_s: f64, sigma_a: f64) -> MediumAt {
+        let t = sigma_s + sigma_a;
+        MediumAt {
+            sigma_t: t,
+            albedo: if t > 0.0 { sigma_s / t } else { 0.0 },
+        }
+    }
+
     /// Free path with density σ_t exp(−σ_t t) (docs/method.md §3): t = −ln ξ / σ_t.
     #[inline]
     pub fn sample_free_path(&self, rng: &mut Rng) -> f64 {

@@ -41,8 +41,12 @@ pub struct DotLayout {
     pub dropped: usize,
     /// Dots clamped to the largest diameter.
     pub clamped: usize,
-    /// Mean coverage of the pattern over the face, and what the dots print.
+    /// Over the face: the coverage table's mean, what the grid sites ask
+    /// for (each standing for its grid cell; sites cover only whole grid
+    /// cells, so a strip along the far edges asks for none), and what the
+    /// dots print.
     pub target_mean: f64,
+    pub sampled_mean: f64,
     pub printed_mean: f64,
     /// Per cell of the coverage table (first index fastest): the coverage
     /// the dots centred in it print over its area, and the coverage its grid
@@ -104,6 +108,7 @@ pub fn layout(p: &CoveragePattern, spec: &LayoutSpec) -> DotLayout {
     }
     let face_area = size[0] * size[1];
     let printed_mean = printed_cells.iter().sum::<f64>() / face_area;
+    let sampled_mean = sampled_cells.iter().sum::<f64>() / face_area;
     let table_cell = face_area / (nu * nv) as f64;
     for x in printed_cells.iter_mut().chain(sampled_cells.iter_mut()) {
         *x /= table_cell;
@@ -114,6 +119,7 @@ pub fn layout(p: &CoveragePattern, spec: &LayoutSpec) -> DotLayout {
         dropped,
         clamped,
         target_mean: p.values.iter().sum::<f64>() / p.values.len() as f64,
+        sampled_mean,
         printed_mean,
         printed_cells,
         sampled_cells,

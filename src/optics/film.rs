@@ -155,15 +155,6 @@ impl Film {
         }
     }
 
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Film::Diffuser { .. } => "diffuser",
-            Film::Prism(_) => "prism",
-            Film::ReflectivePolarizer(_) => "reflective_polarizer",
-            Film::AbsorbingPolarizer(_) => "absorbing_polarizer",
-        }
-    }
-
     pub fn describe(&self) -> String {
         match self {
             Film::Diffuser {
@@ -200,18 +191,14 @@ impl Film {
 }
 
 /// A stack as the tracer sees it: the films from the face outward, the
-/// face's outward normal and in-plane axes, each polarizer's axis as a
-/// vector.
+/// face's outward normal, each film's in-plane axis as a vector.
 #[derive(Clone, Debug)]
 pub struct FilmStack {
     /// The face's name ("guide.+z").
     pub face_name: String,
-    /// Global face id.
-    pub face: u32,
     pub films: Vec<Film>,
     /// Outward normal of the face (the stack's "up").
     pub normal: glam::DVec3,
-    pub u: glam::DVec3,
     /// One per film: a polarizer's pass axis, a prism film's direction
     /// across its grooves, in the film plane (ZERO for a diffuser).
     pub axes: Vec<glam::DVec3>,
@@ -221,9 +208,9 @@ pub struct FilmStack {
 }
 
 impl FilmStack {
+    /// u, v: the face's in-plane axes (unit), which the films' angles refer to.
     pub fn new(
         face_name: String,
-        face: u32,
         films: Vec<Film>,
         normal: glam::DVec3,
         u: glam::DVec3,
@@ -248,10 +235,8 @@ impl FilmStack {
             .rposition(|f| matches!(f, Film::AbsorbingPolarizer(_)));
         FilmStack {
             face_name,
-            face,
             films,
             normal,
-            u,
             axes,
             analysed,
         }

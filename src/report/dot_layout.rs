@@ -23,7 +23,7 @@ pub fn csv(
     l: &DotLayout,
 ) -> Result<Vec<u8>, Error> {
     let mut out = format!(
-        "# dot layout for {face}: {} grid, pitch {} mm, diameters {}..{} mm; {} dots, {} sites left empty (below the smallest diameter), {} clamped to the largest; coverage printed {:.5} against {:.5} targeted (face mean); u_mm, v_mm from the face's origin {:?} along u {:?}, v {:?}\n",
+        "# dot layout for {face}: {} grid, pitch {} mm, diameters {}..{} mm; {} dots, {} sites left empty (below the smallest diameter), {} clamped to the largest; coverage printed {:.5}, asked by the grid's sites {:.5}, the table's mean {:.5}; u_mm, v_mm from the face's origin {:?} along u {:?}, v {:?}\n",
         grid_name(spec.grid),
         spec.pitch_mm,
         spec.min_diameter_mm,
@@ -32,6 +32,7 @@ pub fn csv(
         l.dropped,
         l.clamped,
         l.printed_mean,
+        l.sampled_mean,
         l.target_mean,
         p.origin.to_array(),
         p.u.normalize().to_array(),

@@ -75,19 +75,16 @@ pub fn stack_summaries(stacks: &[FilmStack], r: &RunResult) -> Vec<StackSummary>
             let n = st.films.len();
             let at = move |v: &[f64], u: Unit, f: StackFlow| v[u as usize * stride + f as usize];
             let batches = &r.stack_batches[k];
-            let sum = |f: StackFlow| -> Estimate {
-                over_batches(batches, |v| vec![at(v, Unit::W, f)], None).raw(0)
+            // One figure of a batch's block, jackknifed.
+            let one = |f: &dyn Fn(&[f64]) -> f64| -> Estimate {
+                over_batches(batches, |v| vec![f(v)], None).raw(0)
             };
-            let ratio = |num: &dyn Fn(&[f64]) -> f64, den: &dyn Fn(&[f64]) -> f64| -> Estimate {
-                over_batches(
-                    batches,
-                    |v| {
-                        let d = den(v);
-                        vec![if d > 0.0 { num(v) / d } else { f64::NAN }]
-                    },
-                    None,
-                )
-                .raw(0)
+            let sum = |f: StackFlow| one(&|v| at(v, Unit::W, f));
+            let ratio = |num: &dyn Fn(&[f64]) -> f64, den: &dyn Fn(&[f64]) -> f64| {
+                one(&|v| {
+                    let d = den(v);
+                    if d > 0.0 { num(v) / d } else { f64::NAN }
+                })
             };
             let top = |v: &[f64]| at(v, Unit::W, StackFlow::Top);
             let recycled = |v: &[f64]| at(v, Unit::W, StackFlow::TopRecycled);
@@ -117,7 +114,7 @@ pub fn stack_summaries(stacks: &[FilmStack], r: &RunResult) -> Vec<StackSummary>
                 );
                 RearPolarizer {
                     film,
-                    entering_w: over_batches(batches, |v| vec![entering(v)], None).raw(0),
+                    entering_w: one(&entering),
                     passed_fraction: ratio(
                         &|v| at(v, Unit::W, StackFlow::AnalysedPassed),
                         &entering,
@@ -131,17 +128,15 @@ pub fn stack_summaries(stacks: &[FilmStack], r: &RunResult) -> Vec<StackSummary>
                 films: st.films.iter().map(|f| f.describe()).collect(),
                 entered_w: sum(StackFlow::Entered),
                 usable_w: sum(StackFlow::Top),
-                usable_lm: over_batches(batches, |v| vec![at(v, Unit::Lm, StackFlow::Top)], None)
-                    .raw(0),
-                first_pass_w: over_batches(batches, |v| vec![first(v)], None).raw(0),
+                usable_lm: one(&|v| at(v, Unit::Lm, StackFlow::Top)),
+                first_pass_w: one(&first),
                 returned_w: sum(StackFlow::Returned),
                 returned_first_w: sum(StackFlow::ReturnedFirst),
                 recycled_usable_w: sum(StackFlow::TopRecycled),
                 recycled_fraction: ratio(&recycled, &|v| at(v, Unit::W, StackFlow::ReturnedFirst)),
                 recycling_gain: ratio(&top, &first),
-                absorbed_w: (0..n)
-                    .map(|f| over_batches(batches, |v| vec![v[StackFlow::COUNT + f]], None).raw(0))
-                    .collect(),
+                // A film's absorption (W) follows the flows in the block.
+                absorbed_w: (0..n).map(|f| one(&|v| v[StackFlow::COUNT + f])).collect(),
                 from_above_w: sum(StackFlow::FromAbove),
                 rear_polarizer: rear,
             }

@@ -109,7 +109,6 @@ fn bodies_and_faces(device: &Device) -> Result<(Vec<Body>, Vec<Face>, Vec<FilmSt
                 };
                 stacks.push(FilmStack::new(
                     b.face_name(ff.face),
-                    face,
                     ff.films.clone(),
                     BoxFace::ALL[ff.face].normal(),
                     u.normalize(),

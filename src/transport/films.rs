@@ -14,15 +14,13 @@
 //! light), each film's absorption, and the intensity and Stokes vector of
 //! the light entering the analysed film (the rear polarizer) from below.
 
-use glam::DVec3;
-
-use super::forward::{Forward, Next, Ray};
+use super::forward::{Forward, Next, Ray, interface};
 use super::polarization::PolState;
 use super::surface::Site;
 use crate::geometry::frame::reflect;
 use crate::media::Phase;
+use crate::media::medium::MediumAt;
 use crate::optics::film::{Film, FilmStack};
-use crate::optics::{fresnel, refract};
 use crate::polarization::stokes::perpendicular;
 use crate::sampling::Rng;
 use crate::scene::Hit;
@@ -37,32 +35,6 @@ pub(super) enum Exit {
     Down,
     Absorbed,
     Truncated,
-}
-
-/// One dielectric interface with facing normal `n_facing` (d·n_facing < 0):
-/// reflect or refract with the ray's own Fresnel probability; true if reflected.
-#[inline]
-pub(super) fn interface<P: PolState>(
-    ray: &mut Ray<P>,
-    n_facing: DVec3,
-    n1: f64,
-    n2: f64,
-    rng: &mut Rng,
-) -> bool {
-    let d = ray.dir;
-    let cos_i = (-d.dot(n_facing)).clamp(0.0, 1.0);
-    let f = fresnel(cos_i, n1, n2);
-    let (r, plane) = ray.pol.fresnel_reflectance(d, n_facing, &f, cos_i, n1, n2);
-    let reflected = rng.uniform() < r;
-    let d_new = if reflected {
-        reflect(d, n_facing)
-    } else {
-        refract(d, n_facing, n1 / n2, cos_i, f.cos_t)
-    };
-    ray.pol
-        .fresnel_apply(plane, d_new, reflected, &f, cos_i, n1, n2);
-    ray.dir = d_new;
-    reflected
 }
 
 /// What leaving a stack means for the surface event: out of the top, the
@@ -96,6 +68,10 @@ impl Forward<'_> {
         roulette_w: f64,
     ) -> (Next, Ray<P>) {
         let next = self.filmed_event(&mut ray, h, stack, rng, t, roulette_w);
+        if next == Next::Truncated {
+            // The one place a stack's event bound is tallied.
+            t.add(self.layout.truncated(Unit::W), self.layout.stride(), ray.w);
+        }
         (next, ray)
     }
 
@@ -140,7 +116,6 @@ impl Forward<'_> {
                 return next;
             }
         }
-        t.add(self.layout.truncated(Unit::W), self.layout.stride(), ray.w);
         Next::Truncated
     }
 
@@ -203,7 +178,6 @@ impl Forward<'_> {
                 e => return e,
             }
         }
-        t.add(l.truncated(Unit::W), l.stride(), ray.w);
         Exit::Truncated
     }
 
@@ -268,14 +242,7 @@ impl Forward<'_> {
                     Exit::Down
                 }
             }
-            Film::Prism(pr) => match self.prism_film(ray, pr, st.axes[f], st.normal, n_gap, rng) {
-                Exit::Truncated => {
-                    let l = self.layout;
-                    t.add(l.truncated(Unit::W), l.stride(), ray.w);
-                    Exit::Truncated
-                }
-                e => e,
-            },
+            Film::Prism(pr) => self.prism_film(ray, pr, st.axes[f], st.normal, n_gap, rng),
             Film::Diffuser {
                 thickness_mm,
                 sigma_s,
@@ -285,12 +252,7 @@ impl Forward<'_> {
                 ..
             } => {
                 let n_f = index.n(ray.lambda);
-                let sigma_t = sigma_s + sigma_a;
-                let albedo = if sigma_t > 0.0 {
-                    sigma_s / sigma_t
-                } else {
-                    1.0
-                };
+                let m = MediumAt::new(*sigma_s, *sigma_a);
                 // Into the film through the surface facing the ray.
                 let facing = if up { -st.normal } else { st.normal };
                 if interface(ray, facing, n_gap, n_f, rng) {
@@ -307,14 +269,11 @@ impl Forward<'_> {
                     } else {
                         f64::INFINITY
                     };
-                    let s = if sigma_t > 0.0 {
-                        -(1.0 - rng.uniform()).ln() / sigma_t
-                    } else {
-                        f64::INFINITY
-                    };
+                    let s = m.sample_free_path(rng);
                     if s < to_surface {
                         z = (z + s * dz).clamp(0.0, *thickness_mm);
-                        if !self.absorb(albedo, absorbed, stride, &mut ray.w, rng, t, roulette_w) {
+                        if !self.absorb(m.albedo, absorbed, stride, &mut ray.w, rng, t, roulette_w)
+                        {
                             return Exit::Absorbed;
                         }
                         ray.dir = ray.pol.scatter(&phase, ray.lambda, ray.dir, rng);
@@ -328,8 +287,6 @@ impl Forward<'_> {
                         return if top { Exit::Up } else { Exit::Down };
                     }
                 }
-                let l = self.layout;
-                t.add(l.truncated(Unit::W), l.stride(), ray.w);
                 Exit::Truncated
             }
         }

@@ -90,6 +90,35 @@ pub(super) struct Ray<P> {
     pub(super) returned: bool,
 }
 
+/// A smooth dielectric interface with facing normal `n_facing` (on the
+/// arrival side), n1 here and n2 across: reflect or refract with the ray's
+/// own Fresnel probability (R = (Rs + Rp)/2, or its polarized reflectance);
+/// true if reflected. The faces' Fresnel event and every surface inside a
+/// film stack (transport/films.rs, prism.rs).
+#[inline(always)]
+pub(super) fn interface<P: PolState>(
+    ray: &mut Ray<P>,
+    n_facing: DVec3,
+    n1: f64,
+    n2: f64,
+    rng: &mut Rng,
+) -> bool {
+    let d = ray.dir;
+    let cos_i = d.dot(n_facing).abs();
+    let f = fresnel(cos_i, n1, n2);
+    let (r, plane) = ray.pol.fresnel_reflectance(d, n_facing, &f, cos_i, n1, n2);
+    let reflected = rng.uniform() < r;
+    let d_new = if reflected {
+        reflect(d, n_facing)
+    } else {
+        refract(d, n_facing, n1 / n2, cos_i, f.cos_t)
+    };
+    ray.pol
+        .fresnel_apply(plane, d_new, reflected, &f, cos_i, n1, n2);
+    ray.dir = d_new;
+    reflected
+}
+
 /// Whether a ray goes on after an event.
 #[derive(PartialEq)]
 pub(super) enum Next {
@@ -388,7 +417,6 @@ impl<'a> Forward<'a> {
         let l = self.layout;
         let site = Site::at(self.scene, h, ray.dir);
         ray.last_face = Some(site.face);
-        let cos_i = ray.dir.dot(h.normal).abs();
         let n_facing = site.n_facing;
         let mut inside_after = site.inside_if_reflected();
         let bi = h.body as usize;
@@ -415,21 +443,7 @@ impl<'a> Forward<'a> {
         match finish {
             Finish::Fresnel => {
                 let there = self.scene.region_at(site.other, ray.lambda);
-                let (n1, n2) = (ray.here.n, there.n);
-                let f = fresnel(cos_i, n1, n2);
-                let (r, plane) = ray
-                    .pol
-                    .fresnel_reflectance(ray.dir, n_facing, &f, cos_i, n1, n2);
-                let reflected = rng.uniform() < r;
-                let d_new = if reflected {
-                    reflect(ray.dir, n_facing)
-                } else {
-                    refract(ray.dir, n_facing, n1 / n2, cos_i, f.cos_t)
-                };
-                ray.pol
-                    .fresnel_apply(plane, d_new, reflected, &f, cos_i, n1, n2);
-                ray.dir = d_new;
-                if !reflected {
+                if !interface(ray, n_facing, ray.here.n, there.n, rng) {
                     ray.region = site.other;
                     ray.here = there;
                     inside_after = !h.exiting;

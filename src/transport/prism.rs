@@ -19,8 +19,8 @@
 
 use glam::DVec3;
 
-use super::films::{Exit, interface};
-use super::forward::{Forward, Ray};
+use super::films::Exit;
+use super::forward::{Forward, Ray, interface};
 use super::polarization::PolState;
 use crate::optics::film::Prisms;
 use crate::sampling::Rng;
