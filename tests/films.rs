@@ -306,20 +306,6 @@ fn film_mistakes_are_named_by_their_path() {
         e.contains("bodies[0].films.-z") && e.contains("fresnel"),
         "{e}"
     );
-    // A luminance map on a device with films: refused by the scene, named.
-    let json = cavity(r#"{ "type": "absorber" }"#, good, None, 1000, "").replace(
-        r#""observers": ["#,
-        r#""observers": [ { "type": "luminance_map", "name": "m", "face": "cavity.+z", "cells": [4, 4] },"#,
-    );
-    let d = lightguide::device::Device::from_json(&json, "test.json", std::path::Path::new("."))
-        .expect("valid file");
-    let e = lightguide::scene::Scene::build(&d, "test.json")
-        .expect_err("maps are refused")
-        .to_string();
-    assert!(
-        e.contains("observers[0]") && e.contains("film stacks"),
-        "{e}"
-    );
 }
 
 #[test]

@@ -73,6 +73,13 @@ pub struct Polarizer {
 }
 
 impl Polarizer {
+    /// Whether any coefficient varies with wavelength.
+    pub fn spectral(&self) -> bool {
+        [&self.t_pass, &self.r_pass, &self.t_block, &self.r_block]
+            .iter()
+            .any(|f| matches!(f, Fraction::Tabulated(_)))
+    }
+
     /// The coefficients at one wavelength.
     #[inline]
     pub fn at(&self, lambda_nm: f64) -> Sheet {

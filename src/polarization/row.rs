@@ -61,6 +61,17 @@ impl ObserverRow {
         self.par = d_in.cross(perp);
     }
 
+    /// D ← D·M for an interaction M between explicit frames: light leaving
+    /// along `d_out` referred to e∥ = `par_out`, arriving referred to e∥ =
+    /// `par_in` (a polarizing sheet's pass-axis frames, polarization/row.rs
+    /// `back_through` for a plane interaction's).
+    #[inline]
+    pub fn back_between(&mut self, m: &PlaneMueller, par_out: DVec3, d_out: DVec3, par_in: DVec3) {
+        self.rotate_to(par_out, d_out);
+        self.d = m.transposed().apply(self.d);
+        self.par = par_in;
+    }
+
     /// D·diag(1, 0, 0, 0): the light was made unpolarized on its way (a
     /// Lambertian surface), so only its intensity reaches the observer.
     #[inline]

@@ -141,22 +141,27 @@ fn check_stacks(device: &Device, bodies: &[Body]) -> Result<(), Refusal> {
 }
 
 impl Scene {
-    /// The backward pass does not cross film stacks: refuse the observers
-    /// that would see a face through one (or the face under one).
+    /// The backward pass crosses film stacks (transport/films.rs) with the
+    /// sheets' coefficients at λ_ref: refuse the observers that would see
+    /// through a polarizer whose coefficients vary with λ, and illuminance
+    /// maps on a face under a stack (the arrivals there are under it).
     fn check_film_observers(&self, device: &Device) -> Result<(), Refusal> {
-        let Some(st) = self.stacks.first() else {
-            return Ok(());
-        };
+        let spectral = self.stacks.iter().find_map(|st| {
+            st.films
+                .iter()
+                .position(|f| f.polarizer().is_some_and(|p| p.spectral()))
+                .map(|k| (st, k))
+        });
         let mut backward = device
             .luminance_maps
             .iter()
             .map(|m| m.path.clone())
             .chain(device.cameras.iter().map(|c| c.path.clone()));
-        if let Some(path) = backward.next() {
+        if let (Some((st, k)), Some(path)) = (spectral, backward.next()) {
             return Err((
                 path,
                 format!(
-                    "luminance maps and cameras are traced backward, and the backward pass does not cross film stacks yet (films over {}); use the far field's viewing-angle luminance, or an illuminance map on a rectangle above the stack",
+                    "luminance maps and cameras are traced backward with each polarizer's coefficients at one wavelength, and film {k} over {} has tabulated ones; give it constant coefficients, or use the far field's viewing-angle luminance",
                     st.face_name
                 ),
             ));

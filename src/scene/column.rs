@@ -54,6 +54,15 @@ impl Scene {
                 f.name
             ));
         }
+        if let Some(f) = (0..6)
+            .map(|k| &self.faces[(body.face_base + k) as usize])
+            .find(|f| matches!(f.finish, Finish::Filmed { .. }))
+        {
+            return Some(format!(
+                "sees the box's faces bare, and face {:?} is under a film stack; use \"point\", \"beam\" or \"ray\"",
+                f.name
+            ));
+        }
         if let Some(s) = self
             .sources
             .iter()

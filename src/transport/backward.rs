@@ -48,25 +48,28 @@ use crate::tally::ray_queries::RayQuery;
 use crate::tally::visibility::{
     BETA_NODES, NO_ROW, QueryPoint, QueryRecords, SurfaceQuery, VisibilityMap,
 };
+use crate::transport::backward_films::PathWalk;
+use crate::transport::films::{Ior, filmed_face};
 use crate::transport::flight;
+use crate::transport::forward::Next;
 use crate::transport::kernel::{query_volumes, surface_kernel_area};
 use crate::transport::surface::Site;
 
 const MAX_EVENTS: u32 = 256;
 
-struct Path {
-    pos: DVec3,
-    d: DVec3,
-    region: u32,
+pub(super) struct Path {
+    pub(super) pos: DVec3,
+    pub(super) d: DVec3,
+    pub(super) region: u32,
     /// λ-independent factors × Fresnel factors at the nodes.
-    beta: [f64; BETA_NODES],
+    pub(super) beta: [f64; BETA_NODES],
     /// Column M_k of each medium k travelled so far (its transmittance at
     /// any λ is e^(−σ_t,k(λ) M_k), evaluated per photon).
     columns: Vec<f64>,
-    skip: Skip,
+    pub(super) skip: Skip,
     /// The observer's row of the Mueller chain, for light travelling along
     /// −d here (the polarized plan; None: scalar).
-    row: Option<ObserverRow>,
+    pub(super) row: Option<ObserverRow>,
     polarized: bool,
 }
 
@@ -118,10 +121,6 @@ impl Path {
     }
 }
 
-fn n_at(scene: &Scene, region: u32, l: f64) -> f64 {
-    scene.index_at(region, l)
-}
-
 /// The probability of the reflected branch: R at λ_ref (Scene::lambda_ref),
 /// mixed half and half with the nodes' mean R where the index disperses, so
 /// that a branch with weight at some wavelength has a positive probability
@@ -140,23 +139,20 @@ fn branch_probability(r_ref: f64, r_nodes: [f64; BETA_NODES]) -> f64 {
 /// Fresnel event for a backward ray from region `a` into `b`: picks reflect
 /// or refract (`branch_probability`) and updates β at every node.
 /// Returns the new direction and whether it refracted.
-fn interface(
+pub(super) fn interface(
     path: &mut Path,
     scene: &Scene,
-    a: u32,
-    b: u32,
+    a: Ior,
+    b: Ior,
     n_facing: DVec3,
     rng: &mut Rng,
 ) -> (DVec3, bool) {
     let cos_i = (-path.d.dot(n_facing)).clamp(0.0, 1.0);
-    let (na0, nb0) = (
-        n_at(scene, a, scene.lambda_ref),
-        n_at(scene, b, scene.lambda_ref),
-    );
+    let (na0, nb0) = (a.n(scene, scene.lambda_ref), b.n(scene, scene.lambda_ref));
     let f0 = fresnel(cos_i, na0, nb0);
     let at_node = |k: usize| {
         let l = scene.nodes.lambda(k);
-        let (na, nb) = (n_at(scene, a, l), n_at(scene, b, l));
+        let (na, nb) = (a.n(scene, l), b.n(scene, l));
         (fresnel(cos_i, na, nb).r_unpolarized(), na, nb)
     };
     // Without dispersion every node holds the same factors: compute them once.
@@ -468,7 +464,14 @@ fn follow(
         match finish {
             Finish::Fresnel => {
                 let other = site.other;
-                let (d, refracted) = interface(path, scene, path.region, other, n_facing, rng);
+                let (d, refracted) = interface(
+                    path,
+                    scene,
+                    Ior::Region(path.region),
+                    Ior::Region(other),
+                    n_facing,
+                    rng,
+                );
                 path.d = d;
                 if refracted {
                     path.region = other;
@@ -508,9 +511,18 @@ fn follow(
             Finish::Dots { .. } => {
                 unreachable!("dots are resolved to a dot or the bare face above")
             }
-            // The scene refuses backward observers on devices with films
-            // (scene/build.rs): a path never meets a stack.
-            Finish::Filmed { .. } => return,
+            Finish::Filmed { stack } => {
+                let mut walk = PathWalk {
+                    path: &mut *path,
+                    scene,
+                };
+                let next = filmed_face(&mut walk, scene, &site, stack as usize, MAX_EVENTS, rng);
+                if next != Next::Continue {
+                    return;
+                }
+                // The walk set the skip; the region tells the side.
+                inside_after = path.region == body.region;
+            }
         }
         path.skip = site.skip(inside_after);
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {

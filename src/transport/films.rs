@@ -1,33 +1,31 @@
-//! The forward pass through a film stack over a face (optics/film.rs): the
-//! face's Fresnel event and the walk between the films, a layered system at
-//! the face's position. Gap g lies above g films; a ray going up in gap g
-//! meets film g from below, going down it meets film g − 1 from above. A
-//! diffuser is a random walk in depth through its layer (free flights along
-//! |d·n|, Fresnel at both surfaces, HG scattering, depolarizing); a
-//! polarizing sheet splits the ray's intensity into its transmitted and
-//! reflected parts (PolState::sheet_split), picks one with its share of
-//! I, and absorbs the rest as the finishes do (survival or weight).
+//! The walk through a film stack over a face (optics/film.rs), one for both
+//! passes: the forward pass walks it with a ray carrying flux
+//! (forward_films.rs), the backward pass with a path carrying the
+//! observer's weight and Mueller row (backward_films.rs). Every event of the
+//! walk (a Fresnel surface, a polarizing sheet, a diffuser's scattering) is
+//! reciprocal, so the same random walk read backward estimates radiance:
+//! only what an event does to the walker differs, and that is the
+//! [`Walker`]'s.
 //!
-//! Tallied per stack (tally/layout.rs `StackFlow`): every entry from the
-//! face, what leaves the top, what is sent back down (and for the first
-//! time), what leaves the top after having been sent back (the recycled
-//! light), each film's absorption, and the intensity and Stokes vector of
-//! the light entering the analysed film (the rear polarizer) from below.
+//! The stack is a layered system at the face's position: gap g lies above g
+//! films; a walker going up in gap g meets film g from below, going down it
+//! meets film g − 1 from above. A diffuser is a random walk in depth through
+//! its layer (free flights along |d·n|, Fresnel at both surfaces, HG
+//! scattering, depolarizing); a prism film is exact geometry in one period
+//! (prism.rs); a polarizing sheet transmits or reflects (the walker's
+//! choice, with its weights).
 
-use super::forward::{Forward, Next, Ray, interface};
-use super::polarization::PolState;
+use glam::DVec3;
+
+use super::forward::Next;
 use super::surface::Site;
-use crate::geometry::frame::reflect;
-use crate::media::Phase;
 use crate::media::medium::MediumAt;
-use crate::optics::film::{Film, FilmStack};
-use crate::polarization::stokes::perpendicular;
+use crate::optics::IndexModel;
+use crate::optics::film::{Film, Polarizer};
 use crate::sampling::Rng;
-use crate::scene::Hit;
-use crate::tally::ray::RayTally as Tally;
-use crate::tally::{StackFlow, Unit};
+use crate::scene::{Scene, Skip};
 
-/// Where a ray leaves a film or the stack.
+/// Where a walker leaves a film or the stack.
 pub(super) enum Exit {
     /// Above it, going up.
     Up,
@@ -37,12 +35,76 @@ pub(super) enum Exit {
     Truncated,
 }
 
-/// What leaving a stack means for the surface event: out of the top, the
-/// ray goes on outside the body; down, it meets the face (None).
-fn after_stack<P: PolState>(e: Exit, ray: &mut Ray<P>, site: &Site) -> Option<Next> {
+/// The index on one side of a surface of the walk: a region's (the gaps
+/// are the ambient's; the body's under the face) or a film's material.
+#[derive(Clone, Copy)]
+pub(super) enum Ior<'a> {
+    Region(u32),
+    Film(&'a IndexModel),
+}
+
+impl Ior<'_> {
+    #[inline]
+    pub(super) fn n(self, scene: &Scene, lambda_nm: f64) -> f64 {
+        match self {
+            Ior::Region(r) => scene.index_at(r, lambda_nm),
+            Ior::Film(index) => index.n(lambda_nm),
+        }
+    }
+}
+
+/// What the walk passes through, for the walker's tallies.
+#[derive(Clone, Copy)]
+pub(super) enum StackEvent {
+    /// Into the stack, from the face below or from above.
+    Entered { from_below: bool },
+    /// Out of the top, going up.
+    Top,
+    /// Out of the bottom, going down to the face.
+    Bottom,
+    /// About to meet the analysed film (the rear polarizer) from below.
+    Analysing { film: usize },
+    /// Through the analysed film, upward.
+    AnalysedPassed,
+}
+
+/// A walker through a stack: a forward ray or a backward path. Directions
+/// are the walker's own (a backward path's is opposite to the light's);
+/// normals passed in face the walker (n·d < 0).
+pub(super) trait Walker {
+    fn dir(&self) -> DVec3;
+    /// A smooth surface between index `a` (the walker's side) and `b`:
+    /// reflect or refract; true if reflected.
+    fn fresnel(&mut self, n_facing: DVec3, a: Ior, b: Ior, rng: &mut Rng) -> bool;
+    /// The face under the stack, between regions `from` and `to`: true if
+    /// reflected; refracted, the walker is in `to`.
+    fn face(&mut self, n_facing: DVec3, from: u32, to: u32, rng: &mut Rng) -> bool;
+    /// Polarizing sheet `film` (pass axis `axis` in the plane of normal
+    /// `normal`): Some(reflected), or None where the walker ends there.
+    fn sheet(
+        &mut self,
+        p: &Polarizer,
+        axis: DVec3,
+        normal: DVec3,
+        film: usize,
+        rng: &mut Rng,
+    ) -> Option<bool>;
+    /// A diffuser's particle (single-scattering albedo, HG g) in `film`:
+    /// false where the walker ends there, else it takes a new direction.
+    fn scatter(&mut self, albedo: f64, g: f64, film: usize, rng: &mut Rng) -> bool;
+    /// The walker leaves the stack's face event; `skip` for its next
+    /// intersection.
+    fn leave(&mut self, skip: Skip);
+    /// The walk passed `e` (the forward pass's stack tallies).
+    fn record(&mut self, e: StackEvent);
+}
+
+/// What leaving a stack means for the face event: out of the top, the
+/// walker goes on outside the body; down, it meets the face (None).
+fn after_stack(e: Exit, w: &mut impl Walker, site: &Site) -> Option<Next> {
     match e {
         Exit::Up => {
-            ray.skip = site.skip(false);
+            w.leave(site.skip(false));
             Some(Next::Continue)
         }
         Exit::Down => None,
@@ -51,122 +113,91 @@ fn after_stack<P: PolState>(e: Exit, ray: &mut Ray<P>, site: &Site) -> Option<Ne
     }
 }
 
-impl Forward<'_> {
-    /// A surface event on a face under a film stack (`Finish::Filmed`: a
-    /// Fresnel face beneath). A ray from the ambient crosses the stack first;
-    /// every ray then meets the face, and one that ends up outside crosses
-    /// the stack from below, until it leaves the top, goes into the body, or
-    /// ends. Takes and returns the ray by value (forward.rs says why).
-    #[inline(never)]
-    pub(super) fn filmed_surface<P: PolState>(
-        &self,
-        mut ray: Ray<P>,
-        h: Hit,
-        stack: usize,
-        rng: &mut Rng,
-        t: &mut Tally,
-        roulette_w: f64,
-    ) -> (Next, Ray<P>) {
-        let next = self.filmed_event(&mut ray, h, stack, rng, t, roulette_w);
-        if next == Next::Truncated {
-            // The one place a stack's event bound is tallied.
-            t.add(self.layout.truncated(Unit::W), self.layout.stride(), ray.w);
+/// A surface event at a face under film stack `stack` (`Finish::Filmed`: a
+/// Fresnel face beneath). A walker from the ambient crosses the stack first;
+/// every walker then meets the face, and one that ends up outside crosses
+/// the stack from below, until it leaves the top, goes into the body, or
+/// ends.
+pub(super) fn filmed_face<W: Walker>(
+    w: &mut W,
+    scene: &Scene,
+    site: &Site,
+    stack: usize,
+    max_events: u32,
+    rng: &mut Rng,
+) -> Next {
+    let st = &scene.stacks[stack];
+    let inner = site.body.region;
+    let outer = site.body.parent;
+    let walk = StackWalk {
+        scene,
+        stack,
+        gap: outer,
+        max_events,
+    };
+    let mut outside = !site.hit.exiting;
+    if outside {
+        let e = walk.cross(w, false, rng);
+        if let Some(next) = after_stack(e, w, site) {
+            return next;
         }
-        (next, ray)
     }
-
-    fn filmed_event<P: PolState>(
-        &self,
-        ray: &mut Ray<P>,
-        h: Hit,
-        stack: usize,
-        rng: &mut Rng,
-        t: &mut Tally,
-        roulette_w: f64,
-    ) -> Next {
-        let site = Site::at(self.scene, h, ray.dir);
-        ray.last_face = Some(site.face);
-        let st = &self.scene.stacks[stack];
-        let inner = site.body.region;
-        let outer = site.body.parent;
-        let mut outside = !site.hit.exiting;
-        if outside {
-            let e = self.cross_stack(ray, stack, false, rng, t, roulette_w);
-            if let Some(next) = after_stack(e, ray, &site) {
-                return next;
-            }
-        }
-        for _ in 0..self.max_events {
-            let there = if outside { inner } else { outer };
-            let n_facing = if outside { st.normal } else { -st.normal };
-            let far = self.scene.region_at(there, ray.lambda);
-            let reflected = interface(ray, n_facing, ray.here.n, far.n, rng);
-            if !reflected {
-                ray.region = there;
-                ray.here = far;
-                outside = !outside;
-            }
-            if !outside {
-                ray.skip = site.skip(true);
-                return Next::Continue;
-            }
-            debug_assert_eq!(ray.region, outer);
-            let e = self.cross_stack(ray, stack, true, rng, t, roulette_w);
-            if let Some(next) = after_stack(e, ray, &site) {
-                return next;
-            }
-        }
-        Next::Truncated
-    }
-
-    /// Through stack k from below (a ray that just left its face) or from above.
-    fn cross_stack<P: PolState>(
-        &self,
-        ray: &mut Ray<P>,
-        k: usize,
-        from_below: bool,
-        rng: &mut Rng,
-        t: &mut Tally,
-        roulette_w: f64,
-    ) -> Exit {
-        let l = self.layout;
-        let st = &self.scene.stacks[k];
-        let stride = l.stack_stride(k);
-        let n = st.films.len();
-        let flow = |f| l.stack_flow(k, Unit::W, f);
-        let (mut gap, mut up) = if from_below {
-            t.add(flow(StackFlow::Entered), stride, ray.w);
-            (0, true)
+    for _ in 0..max_events {
+        let (here, there) = if outside {
+            (outer, inner)
         } else {
-            t.add(flow(StackFlow::FromAbove), stride, ray.w);
-            (n, false)
+            (inner, outer)
         };
-        let n_gap = ray.here.n;
+        let n_facing = if outside { st.normal } else { -st.normal };
+        if !w.face(n_facing, here, there, rng) {
+            outside = !outside;
+        }
+        if !outside {
+            w.leave(site.skip(true));
+            return Next::Continue;
+        }
+        let e = walk.cross(w, true, rng);
+        if let Some(next) = after_stack(e, w, site) {
+            return next;
+        }
+    }
+    Next::Truncated
+}
+
+/// One stack's walk: its films, the region of its gaps, the event bound.
+struct StackWalk<'a> {
+    scene: &'a Scene,
+    stack: usize,
+    gap: u32,
+    max_events: u32,
+}
+
+impl StackWalk<'_> {
+    /// Through the stack from below (a walker that just left its face) or
+    /// from above.
+    fn cross<W: Walker>(&self, w: &mut W, from_below: bool, rng: &mut Rng) -> Exit {
+        let st = &self.scene.stacks[self.stack];
+        let n = st.films.len();
+        w.record(StackEvent::Entered { from_below });
+        let (mut gap, mut up) = if from_below { (0, true) } else { (n, false) };
         for _ in 0..self.max_events {
             if up && gap == n {
-                t.add(flow(StackFlow::Top), stride, ray.w);
-                if ray.returned {
-                    t.add(flow(StackFlow::TopRecycled), stride, ray.w);
-                }
+                w.record(StackEvent::Top);
                 return Exit::Up;
             }
             if !up && gap == 0 {
-                t.add(flow(StackFlow::Returned), stride, ray.w);
-                if !ray.returned {
-                    t.add(flow(StackFlow::ReturnedFirst), stride, ray.w);
-                    ray.returned = true;
-                }
+                w.record(StackEvent::Bottom);
                 return Exit::Down;
             }
             let f = if up { gap } else { gap - 1 };
             let analysed = up && st.analysed == Some(f);
             if analysed {
-                self.analysed(ray, st, k, f, t);
+                w.record(StackEvent::Analysing { film: f });
             }
-            match self.film(ray, st, k, f, n_gap, rng, t, roulette_w) {
+            match self.film(w, f, rng) {
                 Exit::Up => {
                     if analysed {
-                        t.add(flow(StackFlow::AnalysedPassed), stride, ray.w);
+                        w.record(StackEvent::AnalysedPassed);
                     }
                     up = true;
                     gap = f + 1;
@@ -181,68 +212,22 @@ impl Forward<'_> {
         Exit::Truncated
     }
 
-    /// The light entering the analysed film from below: its flux, and its
-    /// Stokes vector referred to the film's own pass axis projected ⊥ d
-    /// (the frame in which the film acts on it, whatever its direction).
-    fn analysed<P: PolState>(
-        &self,
-        ray: &Ray<P>,
-        st: &FilmStack,
-        k: usize,
-        f: usize,
-        t: &mut Tally,
-    ) {
-        let l = self.layout;
-        t.add(
-            l.stack_flow(k, Unit::W, StackFlow::Analysed),
-            l.stack_stride(k),
-            ray.w,
-        );
-        if let Some(s) = ray.pol.stokes() {
-            let mut s = *s;
-            s.rotate_to(perpendicular(ray.dir, st.axes[f]), ray.dir);
-            for c in 0..3 {
-                t.v[l.stack_stokes(k, c)] += ray.w * s.s[c + 1];
-            }
-        }
-    }
-
-    /// Film f of stack k met by a ray in the gap next to it (index n_gap).
-    #[allow(clippy::too_many_arguments)]
-    fn film<P: PolState>(
-        &self,
-        ray: &mut Ray<P>,
-        st: &FilmStack,
-        k: usize,
-        f: usize,
-        n_gap: f64,
-        rng: &mut Rng,
-        t: &mut Tally,
-        roulette_w: f64,
-    ) -> Exit {
-        let absorbed = self.layout.stack_absorbed(k, Unit::W, f);
-        let stride = self.layout.stack_stride(k);
-        let up = ray.dir.dot(st.normal) > 0.0;
+    /// Film f met by a walker in the gap next to it.
+    fn film<W: Walker>(&self, w: &mut W, f: usize, rng: &mut Rng) -> Exit {
+        let st = &self.scene.stacks[self.stack];
+        let gap = Ior::Region(self.gap);
+        let up = w.dir().dot(st.normal) > 0.0;
         match &st.films[f] {
             Film::ReflectivePolarizer(p) | Film::AbsorbingPolarizer(p) => {
-                let s = &p.at(ray.lambda);
-                let (it, ir) = ray.pol.sheet_split(ray.dir, st.axes[f], s);
-                let keep = it + ir;
-                if !self.absorb(keep, absorbed, stride, &mut ray.w, rng, t, roulette_w) {
-                    return Exit::Absorbed;
-                }
-                let reflected = rng.uniform() * keep >= it;
-                ray.pol.sheet_apply(s, reflected, st.normal);
-                if reflected {
-                    ray.dir = reflect(ray.dir, st.normal);
-                }
-                if up != reflected {
-                    Exit::Up
-                } else {
-                    Exit::Down
+                match w.sheet(p, st.axes[f], st.normal, f, rng) {
+                    None => Exit::Absorbed,
+                    Some(reflected) if up != reflected => Exit::Up,
+                    Some(_) => Exit::Down,
                 }
             }
-            Film::Prism(pr) => self.prism_film(ray, pr, st.axes[f], st.normal, n_gap, rng),
+            Film::Prism(pr) => {
+                super::prism::prism_film(w, pr, st.axes[f], st.normal, gap, self.max_events, rng)
+            }
             Film::Diffuser {
                 thickness_mm,
                 sigma_s,
@@ -251,17 +236,16 @@ impl Forward<'_> {
                 index,
                 ..
             } => {
-                let n_f = index.n(ray.lambda);
+                let film = Ior::Film(index);
                 let m = MediumAt::new(*sigma_s, *sigma_a);
-                // Into the film through the surface facing the ray.
+                // Into the film through the surface facing the walker.
                 let facing = if up { -st.normal } else { st.normal };
-                if interface(ray, facing, n_gap, n_f, rng) {
+                if w.fresnel(facing, gap, film, rng) {
                     return if up { Exit::Down } else { Exit::Up };
                 }
                 let mut z = if up { 0.0 } else { *thickness_mm };
-                let phase = Phase::HenyeyGreenstein { g: *g };
                 for _ in 0..self.max_events {
-                    let dz = ray.dir.dot(st.normal);
+                    let dz = w.dir().dot(st.normal);
                     let to_surface = if dz > 0.0 {
                         (thickness_mm - z) / dz
                     } else if dz < 0.0 {
@@ -272,18 +256,16 @@ impl Forward<'_> {
                     let s = m.sample_free_path(rng);
                     if s < to_surface {
                         z = (z + s * dz).clamp(0.0, *thickness_mm);
-                        if !self.absorb(m.albedo, absorbed, stride, &mut ray.w, rng, t, roulette_w)
-                        {
+                        if !w.scatter(m.albedo, *g, f, rng) {
                             return Exit::Absorbed;
                         }
-                        ray.dir = ray.pol.scatter(&phase, ray.lambda, ray.dir, rng);
                         continue;
                     }
                     // At a surface from inside: out into the gap, or back in.
                     let top = dz > 0.0;
                     z = if top { *thickness_mm } else { 0.0 };
                     let facing = if top { -st.normal } else { st.normal };
-                    if !interface(ray, facing, n_f, n_gap, rng) {
+                    if !w.fresnel(facing, film, gap, rng) {
                         return if top { Exit::Up } else { Exit::Down };
                     }
                 }

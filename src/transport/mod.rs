@@ -3,9 +3,11 @@
 //! code they share. A batch is the unit of parallel work: `trace_batch`.
 
 pub mod backward;
+mod backward_films;
 mod films;
 pub mod flight;
 pub mod forward;
+mod forward_films;
 pub mod kernel;
 pub mod polarization;
 mod prism;

@@ -125,7 +125,7 @@ impl PolState for Scalar {
 
 /// A sheet's transmission and reflection matrices in the frame e∥ = e_pass.
 #[inline]
-fn sheet_mueller(s: &Sheet) -> (PlaneMueller, PlaneMueller) {
+pub(super) fn sheet_mueller(s: &Sheet) -> (PlaneMueller, PlaneMueller) {
     let amp = |x: f64| num_complex::Complex64::new(x.sqrt(), 0.0);
     (
         PlaneMueller::from_amplitudes(amp(s.t_pass), amp(s.t_block)),
