@@ -284,7 +284,7 @@ impl Plan {
                 .map(|st| {
                     let films: Vec<String> = st.films.iter().map(|f| f.describe()).collect();
                     format!(
-                        "over {}: {} (layers at the face, forward pass)",
+                        "over {}: {} (layers at the face, walked by both passes)",
                         st.face_name,
                         films.join(" | ")
                     )

@@ -70,31 +70,80 @@ fn reflectance(cos_i: f64, n1: f64, n2: f64) -> f64 {
 
 /// The film's boundary in the cross-section (y across the grooves, z up):
 /// faces of prisms −1, 0, 1 and the flat bottom under them, each with its
-/// outward normal (out of the film).
+/// outward normal (out of the film). A rounded apex of radius ρ is the
+/// circle touching both faces (centre on the axis at distance ρ from each),
+/// drawn here as 200 chords of its arc between the tangent points, each
+/// with the arc's normal at the chord's middle — the run traces the circle
+/// itself (transport/prism.rs).
+type Seg = ([f64; 2], [f64; 2], [f64; 2]);
+
 struct Boundary {
-    segs: Vec<([f64; 2], [f64; 2], [f64; 2])>,
+    segs: Vec<Seg>,
+    /// Each rounded apex's chords, with the circle they lie on (centre,
+    /// radius): a ray whose line misses the circle skips them.
+    arcs: Vec<([f64; 2], f64, Vec<Seg>)>,
     h: f64,
 }
 
 impl Boundary {
-    fn new() -> Boundary {
+    fn new(rho: f64) -> Boundary {
         let half = (APEX_DEG / 2.0).to_radians();
-        let h = 0.5 * PITCH / half.tan();
+        let h_sharp = 0.5 * PITCH / half.tan();
         let mut segs = Vec::new();
+        let mut arcs = Vec::new();
+        let mut top = h_sharp;
         for j in -1..=1 {
             let x0 = j as f64 * PITCH;
-            let apex = [x0 + 0.5 * PITCH, h];
-            segs.push(([x0, 0.0], apex, [-half.cos(), half.sin()]));
-            segs.push((apex, [x0 + PITCH, 0.0], [half.cos(), half.sin()]));
+            let n_left = [-half.cos(), half.sin()];
+            let n_right = [half.cos(), half.sin()];
+            if rho == 0.0 {
+                let apex = [x0 + 0.5 * PITCH, h_sharp];
+                segs.push(([x0, 0.0], apex, n_left));
+                segs.push((apex, [x0 + PITCH, 0.0], n_right));
+                continue;
+            }
+            // The centre: on the axis, at distance ρ from both faces.
+            let c = [x0 + 0.5 * PITCH, h_sharp - rho / half.sin()];
+            let t_left = [c[0] + rho * n_left[0], c[1] + rho * n_left[1]];
+            let t_right = [c[0] + rho * n_right[0], c[1] + rho * n_right[1]];
+            segs.push(([x0, 0.0], t_left, n_left));
+            segs.push((t_right, [x0 + PITCH, 0.0], n_right));
+            // The arc from the left tangent point over the top to the right one.
+            let (a0, a1) = (n_left[1].atan2(n_left[0]), n_right[1].atan2(n_right[0]));
+            let k = 200;
+            let at = |i: usize| a0 + (a1 - a0) * i as f64 / k as f64;
+            let mut chords = Vec::new();
+            for i in 0..k {
+                let (u, v) = (at(i), at(i + 1));
+                let m = 0.5 * (u + v);
+                chords.push((
+                    [c[0] + rho * u.cos(), c[1] + rho * u.sin()],
+                    [c[0] + rho * v.cos(), c[1] + rho * v.sin()],
+                    [m.cos(), m.sin()],
+                ));
+            }
+            arcs.push((c, rho, chords));
+            top = c[1] + rho;
         }
         segs.push(([-PITCH, -SUBSTRATE], [2.0 * PITCH, -SUBSTRATE], [0.0, -1.0]));
-        Boundary { segs, h }
+        Boundary { segs, arcs, h: top }
     }
 
     /// The nearest crossing of the ray (o, d) (cross-section components).
     fn hit(&self, o: [f64; 2], d: [f64; 2]) -> Option<(f64, [f64; 2])> {
         let mut best: Option<(f64, [f64; 2])> = None;
-        for (a, b, n) in &self.segs {
+        let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        let near = |c: &[f64; 2], r: f64| {
+            // The line's distance from the centre, with a margin for the chords.
+            let w = [c[0] - o[0], c[1] - o[1]];
+            (w[0] * d[1] - w[1] * d[0]).abs() / len <= 1.01 * r
+        };
+        let chords = self
+            .arcs
+            .iter()
+            .filter(|(c, r, _)| len > 1e-15 && near(c, *r))
+            .flat_map(|(_, _, segs)| segs);
+        for (a, b, n) in self.segs.iter().chain(chords) {
             let e = [b[0] - a[0], b[1] - a[1]];
             let den = d[0] * e[1] - d[1] * e[0];
             if den.abs() < 1e-15 {
@@ -156,10 +205,9 @@ fn radiance(b: &Boundary, o: [f64; 2], d: DVec3, inside: bool, w: f64, n: f64, d
 
 /// The gain averaged over the cap θ ≤ Δθ/2 (cos-weighted: sin²θ uniform)
 /// and over the position across the period.
-fn computed_gain(n: f64) -> f64 {
-    let b = Boundary::new();
-    let half = (APEX_DEG / 2.0).to_radians();
-    let h = 0.5 * PITCH / half.tan();
+fn computed_gain(n: f64, rho: f64) -> f64 {
+    let b = Boundary::new(rho);
+    let h = b.h;
     let s2max = (0.5 * THETA_STEP_DEG).to_radians().sin().powi(2);
     let (n_theta, n_phi, n_x) = (4, 8, 200);
     let mut sum = 0.0;
@@ -183,7 +231,7 @@ fn a_prism_films_on_axis_gain_matches_a_backward_calculation() {
     let n = lightguide::device::materials::builtin("pc")
         .unwrap()
         .n(550.0);
-    let want = computed_gain(n);
+    let want = computed_gain(n, 0.0);
     let film = format!(
         r#"{{ "type": "prism", "apex_deg": {APEX_DEG}, "pitch_um": {}, "groove_deg": 0, "substrate_mm": {SUBSTRATE} }}"#,
         PITCH * 1000.0
@@ -199,6 +247,29 @@ fn a_prism_films_on_axis_gain_matches_a_backward_calculation() {
     assert!(
         (g2 - want).abs() <= 4.0 * se2 + 0.002,
         "turned: {g2} ± {se2} against {want}"
+    );
+}
+
+#[test]
+fn a_rounded_apex_lowers_the_gain_as_the_backward_calculation_says() {
+    let n = lightguide::device::materials::builtin("pc")
+        .unwrap()
+        .n(550.0);
+    let rho = 0.02; // 20 µm on 50 µm prisms (at most 35 µm)
+    let want = computed_gain(n, rho);
+    let sharp = computed_gain(n, 0.0);
+    let film = format!(
+        r#"{{ "type": "prism", "apex_deg": {APEX_DEG}, "pitch_um": {}, "groove_deg": 0, "substrate_mm": {SUBSTRATE}, "apex_radius_um": {} }}"#,
+        PITCH * 1000.0,
+        rho * 1000.0
+    );
+    let (g, se) = measured_gain(&film, env_u64("PRISM_RAYS", 16_000_000) / 2);
+    eprintln!("rounded {rho} mm: {g} ± {se} against {want} computed (sharp {sharp})");
+    // The rounding matters at this size (the test can tell it from sharp).
+    assert!((sharp - want).abs() > 0.02, "sharp {sharp}, rounded {want}");
+    assert!(
+        (g - want).abs() <= 4.0 * se + 0.002,
+        "on-axis gain {g} ± {se} against {want} computed"
     );
 }
 
@@ -229,6 +300,14 @@ fn prism_mistakes_are_named_by_their_path() {
         (
             r#"{ "type": "prism", "apex_deg": 90, "pitch_um": 50 }"#,
             "groove_deg",
+        ),
+        (
+            r#"{ "type": "prism", "apex_deg": 90, "pitch_um": 50, "groove_deg": 0, "apex_radius_um": 40 }"#,
+            "apex_radius_um",
+        ),
+        (
+            r#"{ "type": "prism", "apex_deg": 90, "pitch_um": 50, "groove_deg": 0, "apex_radius_um": -1 }"#,
+            "apex_radius_um",
         ),
     ] {
         let e = lightguide::device::Device::from_json(

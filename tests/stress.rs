@@ -252,8 +252,9 @@ fn narrow_spectra_are_exact() {
 /// Film stacks at their extremes (prisms of 20° and 160° apex, 1 µm and
 /// 10 mm pitch, a thick diffuser film of g ±0.99, a nearly index-matched
 /// and a dense material) lit by a grazing Lambertian emitter inside a
-/// mirror-walled cavity: no ray is truncated, nothing is NaN, and the
-/// flux balance closes.
+/// mirror-walled cavity: no ray is truncated, nothing is NaN (a luminance
+/// map of the face walks the stacks backward too), and the flux balance
+/// closes.
 #[test]
 fn film_stacks_at_their_extremes_close_the_balance() {
     let stacks = [
@@ -261,6 +262,10 @@ fn film_stacks_at_their_extremes_close_the_balance() {
         r#"{ "type": "prism", "apex_deg": 160, "pitch_um": 10000, "groove_deg": -33, "material": "n-bk7" }"#,
         r#"{ "type": "diffuser", "thickness_mm": 5, "sigma_s": 50, "g": 0.99 }, { "type": "diffuser", "thickness_mm": 0.01, "sigma_s": 1000, "g": -0.99, "material": "pmma" }"#,
         r#"{ "type": "prism", "apex_deg": 90, "pitch_um": 24, "groove_deg": 45 }, { "type": "reflective_polarizer", "axis_deg": 45, "t_pass": 1, "r_block": 1 }, { "type": "prism", "apex_deg": 100, "pitch_um": 31, "groove_deg": 0 }"#,
+        // Rounded apexes just inside their limit (ρ < (p/2)/cos α: the arc
+        // meets the faces a hair above the valleys), and a small one.
+        r#"{ "type": "prism", "apex_deg": 20, "pitch_um": 1, "groove_deg": 17, "substrate_mm": 0, "apex_radius_um": 0.507 }"#,
+        r#"{ "type": "prism", "apex_deg": 160, "pitch_um": 10000, "groove_deg": -33, "apex_radius_um": 28790 }, { "type": "prism", "apex_deg": 90, "pitch_um": 50, "groove_deg": 0, "apex_radius_um": 0.01 }"#,
     ];
     for films in stacks {
         let json = format!(
@@ -273,7 +278,8 @@ fn film_stacks_at_their_extremes_close_the_balance() {
       "films": {{ "+z": [ {films} ] }} }} ],
   "sources": [ {{ "type": "led", "name": "led", "position": [0, 0, 0], "direction": [1, 0, 0.05], "up": [0, 0, 1], "size": [1, 0.5],
        "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "white_led", "variant": "cool" }}, "flux": {{ "w": 1 }} }} ],
-  "observers": [ {{ "type": "far_field", "name": "ff", "face": "box.+z" }} ],
+  "observers": [ {{ "type": "far_field", "name": "ff", "face": "box.+z" }},
+                  {{ "type": "luminance_map", "name": "m", "face": "box.+z", "cells": [2, 2], "queries_per_cell": 64 }} ],
   "simulation": {{ "rays": 20000, "batches": 10, "seed": 2 }} }}"#
         );
         let run = run_json(&json, 0);

@@ -247,13 +247,17 @@ pub enum RawFilm {
     /// A prism film (BEF): straight prisms of apex `apex_deg` at pitch
     /// `pitch_um`, pointing away from the face, grooves along `groove_deg`
     /// (from the face's u axis toward v), on a flat substrate (default
-    /// 0.125 mm) of the same material (default "pc").
+    /// 0.125 mm) of the same material (default "pc"); `apex_radius_um`
+    /// rounds each apex into a circular arc tangent to both faces (default
+    /// 0: sharp).
     Prism {
         apex_deg: f64,
         pitch_um: f64,
         groove_deg: f64,
         #[serde(default)]
         substrate_mm: Option<f64>,
+        #[serde(default)]
+        apex_radius_um: Option<f64>,
         #[serde(default)]
         material: Option<String>,
         /// false: the film is left out (a sweep switches films off and on).

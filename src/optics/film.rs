@@ -139,6 +139,9 @@ pub enum Film {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Prisms {
     pub apex_deg: f64,
+    /// The apex rounded into a circular arc of this radius, tangent to both
+    /// faces (0: sharp).
+    pub apex_radius_mm: f64,
     pub pitch_mm: f64,
     /// The grooves' direction, degrees from the face's u axis toward v.
     pub groove_deg: f64,
@@ -151,6 +154,45 @@ impl Prisms {
     /// The prisms' height above the substrate: (p/2) / tan(apex/2).
     pub fn height_mm(&self) -> f64 {
         0.5 * self.pitch_mm / (0.5 * self.apex_deg.to_radians()).tan()
+    }
+
+    /// The rounded apex in the cross-section (x across one period from the
+    /// valley at 0, z up from the valleys), or None where it is sharp.
+    pub fn apex_arc(&self) -> Option<ApexArc> {
+        let rho = self.apex_radius_mm;
+        if rho <= 0.0 {
+            return None;
+        }
+        let (sa, ca) = (0.5 * self.apex_deg.to_radians()).sin_cos();
+        // The centre lies on the axis at distance ρ inside both faces:
+        // −n_L·c = (p/2) cos α − z_c sin α = ρ.
+        let z_c = self.height_mm() - rho / sa;
+        Some(ApexArc {
+            x_c: 0.5 * self.pitch_mm,
+            z_c,
+            radius: rho,
+            // The tangent points c + ρ n_L, c + ρ n_R: half-width ρ cos α.
+            z_tangent: z_c + rho * sa,
+            half_width: rho * ca,
+        })
+    }
+}
+
+/// A prism's rounded apex: the arc of the circle (centre (x_c, z_c),
+/// radius) above z_tangent, between the tangent points x_c ± half_width.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApexArc {
+    pub x_c: f64,
+    pub z_c: f64,
+    pub radius: f64,
+    pub z_tangent: f64,
+    pub half_width: f64,
+}
+
+impl ApexArc {
+    /// The top of the rounded prism.
+    pub fn top(&self) -> f64 {
+        self.z_c + self.radius
     }
 }
 
@@ -175,9 +217,14 @@ impl Film {
                 "diffuser ({material}, {thickness_mm} mm, σ_s {sigma_s} /mm, σ_a {sigma_a} /mm, HG g {g})"
             ),
             Film::Prism(p) => format!(
-                "prism film ({}, apex {}°, pitch {} µm, grooves at {}°)",
+                "prism film ({}, apex {}°{}, pitch {} µm, grooves at {}°)",
                 p.material,
                 p.apex_deg,
+                if p.apex_radius_mm > 0.0 {
+                    format!(" rounded to {} µm", p.apex_radius_mm * 1000.0)
+                } else {
+                    String::new()
+                },
                 p.pitch_mm * 1000.0,
                 p.groove_deg
             ),

@@ -5,8 +5,8 @@
 //! x = 0 or x = p re-enters it at the other side (the film repeats), so a
 //! 200 mm film of 50 µm prisms costs what one prism does. A ray from below
 //! enters the flat bottom (z = −s) at x uniform over the period; one from
-//! above crosses the apex plane (z = h) at x uniform: at the scale of the
-//! device a ray's position within a period is random. The lateral offset
+//! above crosses the plane of the prisms' tops at x uniform: at the scale of
+//! the device a ray's position within a period is random. The lateral offset
 //! inside the film (a few pitches) is neglected, as for every film.
 //!
 //! Cross-section (half apex α, h = (p/2) cot α): the prism's faces are the
@@ -16,11 +16,19 @@
 //! so the first plane a ray inside meets is the surface; a ray in the air of
 //! a groove meets a face within its segment (0 ≤ x ≤ p/2 left, p/2 ≤ x ≤ p
 //! right), or leaves upward above z = h.
+//!
+//! A rounded apex (optics/film.rs `ApexArc`) is the arc of a circle of
+//! radius ρ tangent to both faces, centred on the axis at z_c = h − ρ/sin α,
+//! above the tangent height z_t = z_c + ρ sin α: the faces end at z_t, the
+//! film's top is z_c + ρ, and the set inside stays convex, so a ray inside
+//! leaves it at the nearest of the faces (below z_t), the circle's far
+//! crossing (above z_t) and the bottom; one in the groove meets the faces'
+//! segments or the circle's near crossing above z_t.
 
 use glam::DVec3;
 
 use super::films::{Exit, Ior, Walker};
-use crate::optics::film::Prisms;
+use crate::optics::film::{ApexArc, Prisms};
 use crate::sampling::Rng;
 
 /// Which side of the film's surface a ray is on.
@@ -50,6 +58,13 @@ pub(super) fn prism_film<W: Walker>(
     // Outward normals of the left and right faces, in the world.
     let n_l = -ca * across + sa * normal;
     let n_r = ca * across + sa * normal;
+    let arc = pr.apex_arc();
+    // The film's top, and where the faces end (the tangent points of a
+    // rounded apex; the apex itself when sharp).
+    let top = arc.map_or(h, |a| a.top());
+    let (l_end, r_start) = arc.map_or((0.5 * p, 0.5 * p), |a| {
+        (a.x_c - a.half_width, a.x_c + a.half_width)
+    });
     let mut x = p * rng.uniform();
     let (mut z, mut side) = if w.dir().dot(normal) > 0.0 {
         if w.fresnel(-normal, gap, film, rng) {
@@ -57,7 +72,7 @@ pub(super) fn prism_film<W: Walker>(
         }
         (-s, Side::Inside)
     } else {
-        (h, Side::Groove)
+        (top, Side::Groove)
     };
     for _ in 0..max_events {
         let d = w.dir();
@@ -75,34 +90,48 @@ pub(super) fn prism_film<W: Walker>(
         };
         match side {
             Side::Inside => {
-                let tl = if vl > 0.0 { -left / vl } else { f64::INFINITY };
-                let tr = if vr > 0.0 { -right / vr } else { f64::INFINITY };
+                let mut tl = if vl > 0.0 { -left / vl } else { f64::INFINITY };
+                let mut tr = if vr > 0.0 { -right / vr } else { f64::INFINITY };
                 let tb = if dz < 0.0 {
                     (-s - z) / dz
                 } else {
                     f64::INFINITY
                 };
-                let t = tl.min(tr).min(tb).max(0.0);
+                // A rounded apex: the faces end at the tangent height, and
+                // the arc is left through the circle's far crossing.
+                let ta = match &arc {
+                    Some(a) => {
+                        tl = below(tl, z, dz, a.z_tangent);
+                        tr = below(tr, z, dz, a.z_tangent);
+                        arc_crossing(a, x, z, dx, dz, true)
+                    }
+                    None => f64::INFINITY,
+                };
+                let t = tl.min(tr).min(tb).min(ta).max(0.0);
                 if to_wall < t {
                     (x, z) = (if dx > 0.0 { 0.0 } else { p }, z + to_wall * dz);
                     continue;
                 }
                 x += t * dx;
                 z += t * dz;
-                if tb <= tl.min(tr) {
+                if tb <= tl.min(tr).min(ta) {
                     z = -s;
                     if !w.fresnel(normal, film, gap, rng) {
                         return Exit::Down;
                     }
                 } else {
-                    let n_out = if tl <= tr { n_l } else { n_r };
+                    let n_out = match &arc {
+                        Some(a) if ta < tl.min(tr) => arc_normal(a, x, z, across, normal),
+                        _ if tl <= tr => n_l,
+                        _ => n_r,
+                    };
                     if !w.fresnel(-n_out, film, gap, rng) {
                         side = Side::Groove;
                     }
                 }
             }
             Side::Groove => {
-                if dz > 0.0 && z >= h {
+                if dz > 0.0 && z >= top {
                     return Exit::Up;
                 }
                 // A face's plane, met within its segment.
@@ -116,14 +145,17 @@ pub(super) fn prism_film<W: Walker>(
                     }
                     f64::INFINITY
                 };
-                let tl = seg(left, vl, 0.0, 0.5 * p);
-                let tr = seg(right, vr, 0.5 * p, p);
+                let tl = seg(left, vl, 0.0, l_end);
+                let tr = seg(right, vr, r_start, p);
+                let ta = arc
+                    .as_ref()
+                    .map_or(f64::INFINITY, |a| arc_crossing(a, x, z, dx, dz, false));
                 let t_top = if dz > 0.0 {
-                    (h - z) / dz
+                    (top - z) / dz
                 } else {
                     f64::INFINITY
                 };
-                let t = tl.min(tr);
+                let t = tl.min(tr).min(ta);
                 if t_top < t.min(to_wall) {
                     return Exit::Up;
                 }
@@ -133,7 +165,11 @@ pub(super) fn prism_film<W: Walker>(
                 }
                 x += t * dx;
                 z += t * dz;
-                let n_out = if tl <= tr { n_l } else { n_r };
+                let n_out = match &arc {
+                    Some(a) if ta < tl.min(tr) => arc_normal(a, x, z, across, normal),
+                    _ if tl <= tr => n_l,
+                    _ => n_r,
+                };
                 if !w.fresnel(n_out, gap, film, rng) {
                     side = Side::Inside;
                 }
@@ -141,4 +177,51 @@ pub(super) fn prism_film<W: Walker>(
         }
     }
     Exit::Truncated
+}
+
+/// A face's crossing at distance t kept only where it lies on the face,
+/// below the rounded apex's tangent height.
+#[inline]
+fn below(t: f64, z: f64, dz: f64, z_tangent: f64) -> f64 {
+    if t.is_finite() && z + t * dz <= z_tangent {
+        t
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Where the ray (x, z) + t (dx, dz) crosses the apex's arc (the circle
+/// above its tangent height): from inside the film, the circle's far
+/// crossing (it is leaving the disc); from the groove, the near one. A
+/// crossing within a picometre of the start is the surface just met.
+fn arc_crossing(a: &ApexArc, x: f64, z: f64, dx: f64, dz: f64, inside: bool) -> f64 {
+    const EPS: f64 = 1e-9;
+    let (ox, oz) = (x - a.x_c, z - a.z_c);
+    let qa = dx * dx + dz * dz;
+    if qa < 1e-18 {
+        return f64::INFINITY;
+    }
+    let qb = ox * dx + oz * dz; // half the linear coefficient
+    let qc = ox * ox + oz * oz - a.radius * a.radius;
+    let disc = qb * qb - qa * qc;
+    if disc < 0.0 {
+        return f64::INFINITY;
+    }
+    let root = disc.sqrt();
+    let t = if inside {
+        (-qb + root) / qa
+    } else {
+        (-qb - root) / qa
+    };
+    if t > EPS && z + t * dz >= a.z_tangent {
+        t
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The arc's outward normal at (x, z), in the world.
+fn arc_normal(a: &ApexArc, x: f64, z: f64, across: DVec3, normal: DVec3) -> DVec3 {
+    let (nx, nz) = ((x - a.x_c) / a.radius, (z - a.z_c) / a.radius);
+    (nx * across + nz * normal).normalize()
 }

@@ -78,6 +78,7 @@ impl Ctx {
                 pitch_um,
                 groove_deg,
                 substrate_mm,
+                apex_radius_um,
                 material: m,
                 ..
             } => {
@@ -105,9 +106,24 @@ impl Ctx {
                         format!("a film is traced as a thin layer: ≤ 10 mm, got {substrate_mm}"),
                     );
                 }
+                // The arc's tangent points stay on the faces above the
+                // valleys: ρ cos²(α)/sin(α) < h, i.e. ρ < (p/2)/cos(α).
+                let radius_path = format!("{path}.apex_radius_um");
+                let apex_radius_um =
+                    self.non_negative(&radius_path, apex_radius_um.unwrap_or(0.0))?;
+                let largest = 0.5 * pitch_um / (0.5 * apex_deg.to_radians()).cos();
+                if apex_radius_um >= largest {
+                    return self.err(
+                        radius_path,
+                        format!(
+                            "the rounded apex must meet the faces above the valleys: < {largest:.3} µm for apex {apex_deg}° at pitch {pitch_um} µm, got {apex_radius_um}"
+                        ),
+                    );
+                }
                 let name = m.clone().unwrap_or_else(|| "pc".into());
                 Film::Prism(Prisms {
                     apex_deg,
+                    apex_radius_mm: apex_radius_um * 1e-3,
                     pitch_mm: pitch_um * 1e-3,
                     groove_deg: self.finite(&format!("{path}.groove_deg"), *groove_deg)?,
                     substrate_mm,
