@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use crate::device::{AbsorptionMode, Device, EstimatorChoice, LuminanceMapDef, PolarizationMode};
+use crate::optics::{Finish, Printing};
 use crate::scene::Scene;
 use crate::spectral::LAMBDA_REF;
 use crate::tally::estimator::{ColumnView, Cone, EstimatorSet};
@@ -33,6 +34,8 @@ pub struct Plan {
     /// Film stacks: the face and its films (absent in summary.json where none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub film_stacks: Vec<String>,
+    /// Each face with printed dots: a coverage table or dots one by one.
+    pub printed: Vec<String>,
     pub notes: Vec<String>,
 }
 
@@ -290,6 +293,30 @@ impl Plan {
                     )
                 })
                 .collect(),
+            printed: scene
+                .faces
+                .iter()
+                .filter_map(|f| match f.finish {
+                    Finish::Dots { pattern, .. } => Some((f, &scene.patterns[pattern as usize])),
+                    _ => None,
+                })
+                .map(|(f, p)| match p {
+                    Printing::Coverage(c) => format!(
+                        "{}: coverage table {}×{}, mean {:.4} (a ray meets a dot with the local coverage)",
+                        f.name,
+                        c.cells[0],
+                        c.cells[1],
+                        c.mean()
+                    ),
+                    Printing::Dots(d) => format!(
+                        "{}: {} dots from {}, {:.4} of the face, traced as geometry",
+                        f.name,
+                        d.dots.len(),
+                        d.file,
+                        d.area_fraction()
+                    ),
+                })
+                .collect(),
             notes,
         }
     }
@@ -333,6 +360,9 @@ impl std::fmt::Display for Plan {
                 ""
             }
         )?;
+        for p in &self.printed {
+            writeln!(f, "  printed dots      {p}")?;
+        }
         for st in &self.film_stacks {
             writeln!(f, "  film stack        {st}")?;
         }

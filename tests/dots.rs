@@ -209,3 +209,156 @@ fn dot_layout_prints_the_coverage_the_table_asks_for() {
         }
     }
 }
+
+/// A guide whose −z face carries `coverage` (JSON): 40 × 20 × 2 mm PMMA,
+/// scattering (a mean free path of 5 mm), lit from its −x edge; a map of the
+/// +z face.
+fn printed_guide(coverage: &str, rays: u64) -> String {
+    format!(
+        r#"{{ "name": "printed", "ambient": "air",
+  "media": {{ "m": {{ "sigma_s": 0.2, "sigma_a": 0.001, "phase": {{ "type": "hg", "g": 0.5 }} }} }},
+  "bodies": [ {{ "name": "guide", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [40, 20, 2] }}, "material": "pmma", "medium": "m",
+      "faces": {{ "-z": {{ "type": "dots", "reflectance": 0.9, "coverage": {coverage} }},
+                 "+x": {{ "type": "mirror", "reflectance": 0.9 }} }} }} ],
+  "sources": [ {{ "type": "led", "name": "led", "position": [-20.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [20, 2],
+                 "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+  "observers": [ {{ "type": "luminance_map", "name": "top", "face": "guide.+z", "cells": [4, 2], "estimator": "point", "forward_cone_deg": 20, "queries_per_cell": 16 }} ],
+  "simulation": {{ "rays": {rays}, "batches": 20, "seed": 4 }} }}"#
+    )
+}
+
+/// Dots given one by one and traced as geometry reproduce the coverage
+/// model they were printed from, once they are far smaller than the map's
+/// cells: `lightguide dots` prints a graded table (0.08 → 0.6 along u) as
+/// 0.25 mm square-grid dots, a second device reads that dots.csv, and the
+/// two agree on the flux out of every face and the top map cell by cell.
+/// The same dots turned a quarter (u and v swapped) do not. The guide
+/// scatters: the coverage model meets a dot independently at every hit,
+/// which a periodic grid in a clear guide does not (a ray whose bounce
+/// spacing is near a multiple of the pitch keeps missing, or hitting, the
+/// dots: measured at σ_s 0.01 /mm, 2.6 % more light back out of the lit
+/// edge with the grid than with the table, 0.7 % with dots placed at random;
+/// devices/README.md).
+#[test]
+fn explicit_dots_reproduce_the_coverage_they_were_printed_from() {
+    let t = tempfile::tempdir().unwrap();
+    let table = r#"{ "axis": "u", "values": [0.08, 0.25, 0.6] }"#;
+    let rays = env_u64("DOT_RAYS", 400_000);
+    let dev = t.path().join("table.json");
+    std::fs::write(&dev, printed_guide(table, rays)).unwrap();
+    let out = t.path().join("layout");
+    ok(&[
+        "dots",
+        dev.to_str().unwrap(),
+        "--face",
+        "guide.-z",
+        "--pitch-mm",
+        "0.25",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    // The device reads the layout relative to itself.
+    let dotted = t.path().join("dotted.json");
+    std::fs::write(
+        &dotted,
+        printed_guide(r#"{ "file": "layout/dots.csv" }"#, rays),
+    )
+    .unwrap();
+    let a = run_file(&dev, Default::default());
+    let b = run_file(&dotted, Default::default());
+    let joint = |x: lightguide::tally::Estimate, y: lightguide::tally::Estimate| {
+        (x.mean - y.mean).abs() / (x.std_err.powi(2) + y.std_err.powi(2)).sqrt()
+    };
+    for face in ["guide.+z", "guide.-z", "guide.-x", "guide.+y"] {
+        let (x, y) = (a.escaped(face), b.escaped(face));
+        assert!(joint(x, y) <= 4.0, "{face}: table {x:?}, dots {y:?}");
+    }
+    let mut chi2 = 0.0;
+    for c in 0..8 {
+        let (x, y) = (
+            cells_mean(&a, 0, Estimator::Point, &[c]),
+            cells_mean(&b, 0, Estimator::Point, &[c]),
+        );
+        assert!(joint(x, y) <= 4.0, "cell {c}: table {x:?}, dots {y:?}");
+        chi2 += joint(x, y).powi(2);
+    }
+    eprintln!("top map, table against dots: χ²/cell {:.2}", chi2 / 8.0);
+    assert!(chi2 / 8.0 < 2.5);
+    // Turned a quarter: the gradient runs along v and the map tells.
+    let rows = read_csv(&out.join("dots.csv"));
+    let mut turned = String::from("u_mm,v_mm,diameter_mm\n");
+    for r in &rows {
+        let (u, v): (f64, f64) = (r["u_mm"].parse().unwrap(), r["v_mm"].parse().unwrap());
+        // v (0..20) → u scaled into 0..40, u → v scaled into 0..20: a
+        // gradient along v, the same dots.
+        turned += &format!("{},{},{}\n", 2.0 * v, 0.5 * u, r["diameter_mm"]);
+    }
+    std::fs::write(t.path().join("turned.csv"), turned).unwrap();
+    let turned_dev = t.path().join("turned.json");
+    std::fs::write(
+        &turned_dev,
+        printed_guide(r#"{ "file": "turned.csv" }"#, rays),
+    )
+    .unwrap();
+    let c = run_file(&turned_dev, Default::default());
+    let worst = (0..8)
+        .map(|k| {
+            joint(
+                cells_mean(&a, 0, Estimator::Point, &[k]),
+                cells_mean(&c, 0, Estimator::Point, &[k]),
+            )
+        })
+        .fold(0.0, f64::max);
+    eprintln!("turned layout: worst cell {worst:.1} joint SE off the table's");
+    assert!(worst > 6.0, "the turned layout differs somewhere: {worst}");
+}
+
+/// A dot file's mistakes name the file and its line; nothing runs.
+#[test]
+fn dot_file_mistakes_name_the_file_and_line() {
+    let t = tempfile::tempdir().unwrap();
+    for (csv, why) in [
+        (
+            "u_mm,v_mm,diameter_mm\n1,1,0.1\n2,2,-0.1\n",
+            "line 3: diameter_mm must be positive",
+        ),
+        (
+            "u_mm,v_mm,diameter_mm\n# a comment\n1,1,0.1\n45,2,0.1\n",
+            "line 4: the centre (45, 2) mm lies off the face",
+        ),
+        (
+            "u_mm,v_mm,diameter_mm\n1,x,0.1\n",
+            "line 2: v_mm is not a finite number",
+        ),
+        ("u,v,d\n1,1,0.1\n", "no column \"u_mm\""),
+        ("u_mm,v_mm,diameter_mm\n", "no dots"),
+    ] {
+        std::fs::write(t.path().join("bad.csv"), csv).unwrap();
+        let json = printed_guide(r#"{ "file": "bad.csv" }"#, 1000);
+        let e = lightguide::device::Device::from_json(&json, "d.json", t.path())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bodies[0].faces.-z.coverage.file")
+                && e.contains("bad.csv")
+                && e.contains(why),
+            "{why}: {e}"
+        );
+    }
+    // A layout cannot be made from explicit dots.
+    std::fs::write(t.path().join("ok.csv"), "u_mm,v_mm,diameter_mm\n1,1,0.1\n").unwrap();
+    let dev = t.path().join("d.json");
+    std::fs::write(&dev, printed_guide(r#"{ "file": "ok.csv" }"#, 1000)).unwrap();
+    let o = lg(&[
+        "dots",
+        dev.to_str().unwrap(),
+        "--face",
+        "guide.-z",
+        "--pitch-mm",
+        "1",
+        "--out",
+        t.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("ok.csv"));
+}

@@ -87,7 +87,17 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
             }
         )));
     };
-    let p = &scene.patterns[pattern as usize];
+    let p = match &scene.patterns[pattern as usize] {
+        crate::optics::Printing::Coverage(c) => c,
+        crate::optics::Printing::Dots(d) => {
+            return Err(bad(format!(
+                "--face {:?} is printed with the {} dots of {} already: a layout is made from a coverage table",
+                a.face,
+                d.dots.len(),
+                d.file
+            )));
+        }
+    };
     let spec = LayoutSpec {
         grid: match a.grid {
             GridArg::Square => Grid::Square,

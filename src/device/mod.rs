@@ -221,7 +221,7 @@ pub struct Device {
     pub emitting_face: Option<FaceRef>,
     pub simulation: Simulation,
     /// Printed-dot coverage of the faces whose finish is `Dots`.
-    pub patterns: Vec<crate::optics::CoveragePattern>,
+    pub patterns: Vec<crate::optics::Printing>,
 }
 
 impl Device {

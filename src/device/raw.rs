@@ -333,12 +333,22 @@ pub enum RawFinish {
 #[derive(Debug, Deserialize, Clone, JsonSchema)]
 #[serde(
     untagged,
-    expecting = "expected a coverage: a number, {\"axis\": \"u\", \"values\": [...]} or {\"cells\": [nu, nv], \"values\": [...]}"
+    expecting = "expected a coverage: a number, {\"axis\": \"u\", \"values\": [...]}, {\"cells\": [nu, nv], \"values\": [...]} or {\"file\": \"dots.csv\"}"
 )]
 pub enum RawCoverage {
     Uniform(f64),
     Axis(RawCoverageAxis),
     Grid(RawCoverageGrid),
+    /// Dots given one by one: a CSV with columns u_mm, v_mm (the centre
+    /// from the face's origin along its u, v axes) and diameter_mm (more
+    /// columns are ignored: `lightguide dots` writes such a file).
+    File(RawCoverageFile),
+}
+
+#[derive(Debug, Deserialize, Clone, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawCoverageFile {
+    pub file: String,
 }
 
 #[derive(Debug, Deserialize, JsonSchema)]

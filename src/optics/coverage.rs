@@ -7,6 +7,33 @@
 
 use glam::DVec3;
 
+/// A face's printed dots: a coverage table (dots far smaller than its
+/// cells, met with the local coverage) or dots given one by one, traced as
+/// geometry (optics/printed_dots.rs).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Printing {
+    Coverage(CoveragePattern),
+    Dots(super::PrintedDots),
+}
+
+impl Printing {
+    /// The chance that a ray meeting the face at p meets a dot: the local
+    /// coverage, or 1 inside a given dot and 0 outside.
+    #[inline]
+    pub fn at(&self, p: DVec3) -> f64 {
+        match self {
+            Printing::Coverage(c) => c.at(p),
+            Printing::Dots(d) => {
+                if d.covers(p) {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoveragePattern {
     /// The face rectangle: origin + s u + t v, s, t ∈ [0, 1].

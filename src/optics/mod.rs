@@ -8,8 +8,10 @@ pub mod film;
 pub mod finish;
 pub mod fresnel;
 pub mod index;
+pub mod printed_dots;
 
-pub use coverage::CoveragePattern;
+pub use coverage::{CoveragePattern, Printing};
 pub use finish::Finish;
 pub use fresnel::{Fresnel, fresnel, refract};
 pub use index::IndexModel;
+pub use printed_dots::PrintedDots;

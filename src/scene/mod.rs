@@ -89,7 +89,7 @@ pub struct Scene {
     /// Film stacks over faces (`Finish::Filmed` indexes them).
     pub stacks: Vec<crate::optics::film::FilmStack>,
     /// Printed-dot coverage patterns (`Finish::Dots` indexes them).
-    pub patterns: Vec<crate::optics::CoveragePattern>,
+    pub patterns: Vec<crate::optics::Printing>,
 }
 
 /// The ray's optical surroundings at its wavelength, cached until it changes region.

@@ -3,6 +3,8 @@
 
 use super::*;
 use crate::device::MeshSpec;
+use crate::optics::Printing;
+use crate::optics::printed_dots::{Dot, PrintedDots};
 
 impl Ctx {
     pub(super) fn shape(&self, path: &str, s: &RawShape) -> R<Shape> {
@@ -73,6 +75,9 @@ impl Ctx {
             RawCoverage::Grid(RawCoverageGrid { cells, values }) => {
                 ([cells[0] as usize, cells[1] as usize], values.clone())
             }
+            RawCoverage::File(_) => {
+                return self.err(path, "a dot file is read by `dot_file`, not as a table");
+            }
         };
         if cells[0] == 0 || cells[1] == 0 || cells[0] * cells[1] > 1_000_000 {
             return self.err(format!("{path}.cells"), "need 1..1e6 cells");
@@ -100,19 +105,104 @@ impl Ctx {
         Ok((cells, values))
     }
 
+    /// Dots one by one from a CSV (`lightguide dots` writes one): columns
+    /// u_mm, v_mm, diameter_mm by name, '#' lines skipped; every centre on
+    /// the face (of edge vectors u, v), every diameter positive and finite.
+    /// A mistake names the file and its line.
+    fn dot_file(&self, path: &str, file: &str, u: DVec3, v: DVec3) -> R<Vec<Dot>> {
+        let full = self.resolve_file(file);
+        let shown = full.display().to_string();
+        let bytes = crate::device::files::read_capped(&full, crate::device::files::MAX_TABLE_BYTES)
+            .or_else(|e| self.err(path, format!("{shown}: {e}")))?;
+        let mut rd = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(bytes.as_slice());
+        let head = rd
+            .headers()
+            .or_else(|e| self.err(path, format!("{shown}: {e}")))?
+            .clone();
+        let col = |name: &str| -> R<usize> {
+            match head.iter().position(|h| h == name) {
+                Some(k) => Ok(k),
+                None => self.err(
+                    path,
+                    format!(
+                        "{shown}: no column {name:?} (needs u_mm, v_mm, diameter_mm; found {})",
+                        head.iter().collect::<Vec<_>>().join(", ")
+                    ),
+                ),
+            }
+        };
+        let (cu, cv, cd) = (col("u_mm")?, col("v_mm")?, col("diameter_mm")?);
+        let size = [u.length(), v.length()];
+        let mut dots = Vec::new();
+        for rec in rd.records() {
+            let rec = rec.or_else(|e| self.err(path, format!("{shown}: {e}")))?;
+            let line = rec.position().map_or(0, |p| p.line());
+            let num = |k: usize, what: &str| -> R<f64> {
+                match rec.get(k).map(str::parse::<f64>) {
+                    Some(Ok(x)) if x.is_finite() => Ok(x),
+                    _ => self.err(
+                        path,
+                        format!(
+                            "{shown} line {line}: {what} is not a finite number: {:?}",
+                            rec.get(k).unwrap_or("")
+                        ),
+                    ),
+                }
+            };
+            let (a, b, d) = (num(cu, "u_mm")?, num(cv, "v_mm")?, num(cd, "diameter_mm")?);
+            if !(d > 0.0) {
+                return self.err(
+                    path,
+                    format!("{shown} line {line}: diameter_mm must be positive, got {d}"),
+                );
+            }
+            if !((0.0..=size[0]).contains(&a) && (0.0..=size[1]).contains(&b)) {
+                return self.err(
+                    path,
+                    format!(
+                        "{shown} line {line}: the centre ({a}, {b}) mm lies off the face (0..{}, 0..{} mm along u, v)",
+                        size[0], size[1]
+                    ),
+                );
+            }
+            if d > size[0].min(size[1]) {
+                return self.err(
+                    path,
+                    format!("{shown} line {line}: a dot of {d} mm is wider than the face"),
+                );
+            }
+            dots.push(Dot {
+                u_mm: a,
+                v_mm: b,
+                radius_mm: 0.5 * d,
+            });
+            if dots.len() > MAX_CSV_ROWS {
+                return self.err(path, format!("{shown}: more than {MAX_CSV_ROWS} dots"));
+            }
+        }
+        if dots.is_empty() {
+            return self.err(path, format!("{shown}: no dots"));
+        }
+        Ok(dots)
+    }
+
     /// The bodies in file order, and the printed-dot coverage tables their faces use.
     pub(super) fn bodies(
         &self,
         raw: &[RawBody],
         material: &dyn Fn(&str, &str) -> R<IndexModel>,
         medium_names: &[String],
-    ) -> R<(Vec<BodyDef>, Vec<crate::optics::CoveragePattern>)> {
+    ) -> R<(Vec<BodyDef>, Vec<Printing>)> {
         if raw.is_empty() {
             return self.err("bodies", "a device needs at least one body");
         }
         let mut seen = HashSet::new();
         let mut bodies = Vec::new();
-        let mut patterns: Vec<crate::optics::CoveragePattern> = Vec::new();
+        let mut patterns: Vec<Printing> = Vec::new();
         for (i, b) in raw.iter().enumerate() {
             let path = format!("bodies[{i}]");
             if b.name.is_empty() || b.name.contains('.') {
@@ -166,14 +256,22 @@ impl Ctx {
                         Shape::Box(bx),
                     ) => {
                         let (origin, u, v) = bx.face_frame(face as usize);
-                        let (cells, values) =
-                            self.coverage(&format!("{fpath}.coverage"), coverage)?;
-                        patterns.push(crate::optics::CoveragePattern {
-                            origin,
-                            u,
-                            v,
-                            cells,
-                            values,
+                        let cpath = format!("{fpath}.coverage");
+                        patterns.push(match coverage {
+                            RawCoverage::File(RawCoverageFile { file }) => {
+                                let dots = self.dot_file(&format!("{cpath}.file"), file, u, v)?;
+                                Printing::Dots(PrintedDots::new(origin, u, v, dots, file.clone()))
+                            }
+                            _ => {
+                                let (cells, values) = self.coverage(&cpath, coverage)?;
+                                Printing::Coverage(crate::optics::CoveragePattern {
+                                    origin,
+                                    u,
+                                    v,
+                                    cells,
+                                    values,
+                                })
+                            }
                         });
                         Finish::Dots {
                             reflectance: self
