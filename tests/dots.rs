@@ -208,6 +208,39 @@ fn dot_layout_prints_the_coverage_the_table_asks_for() {
             assert!(r["z_mm"].parse::<f64>().unwrap() == -1.0, "on the -z face");
         }
     }
+    // One diameter, the spacing following the coverage (error diffusion):
+    // every dot 0.2 mm, their area the table's 0.25 to within a row of
+    // dots (the last row's carried error is dropped).
+    let o = lg(&[
+        "dots",
+        dev.to_str().unwrap(),
+        "--face",
+        "guide.-z",
+        "--diameter-um",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = read_csv(&out.join("dots.csv"));
+    assert!(rows.iter().all(|r| r["diameter_mm"] == "0.200000"));
+    let dot = std::f64::consts::PI * 0.01;
+    let printed = rows.len() as f64 * dot / 800.0;
+    assert!((printed - 0.25).abs() < 200.0 * dot / 800.0, "{printed}");
+    // A grid and a fixed diameter do not go together.
+    let o = lg(&[
+        "dots",
+        dev.to_str().unwrap(),
+        "--face",
+        "guide.-z",
+        "--diameter-um",
+        "200",
+        "--grid",
+        "hex",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
 }
 
 /// A guide whose −z face carries `coverage` (JSON): 40 × 20 × 2 mm PMMA,

@@ -8,7 +8,7 @@ use clap::{Args, ValueEnum};
 
 use crate::Error;
 use crate::optics::Finish;
-use crate::optics::dot_layout::{Grid, LayoutSpec, layout};
+use crate::optics::dot_layout::{Grid, LayoutSpec, diffused, layout};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum GridArg {
@@ -22,14 +22,24 @@ pub struct DotsArgs {
     /// The printed face, "<body>.<face>" (its finish must be `dots`).
     #[arg(long)]
     pub face: String,
-    /// Distance between neighbouring dots (mm).
+    /// Distance between neighbouring dots (mm): dots on a grid, their
+    /// diameters following the coverage.
+    #[arg(
+        long,
+        required_unless_present = "diameter_um",
+        conflicts_with = "diameter_um"
+    )]
+    pub pitch_mm: Option<f64>,
+    /// Or: one diameter for every dot (µm), their spacing following the
+    /// coverage (error diffusion over a lattice of that pitch; at most π/4
+    /// of the face printed).
+    #[arg(long, conflicts_with_all = ["grid", "min_um", "max_um"])]
+    pub diameter_um: Option<f64>,
+    #[arg(long, value_enum)]
+    pub grid: Option<GridArg>,
+    /// Smallest printable diameter (µm, default 50): sites needing less stay empty.
     #[arg(long)]
-    pub pitch_mm: f64,
-    #[arg(long, value_enum, default_value = "square")]
-    pub grid: GridArg,
-    /// Smallest printable diameter (µm): sites needing less stay empty.
-    #[arg(long, default_value_t = 50.0)]
-    pub min_um: f64,
+    pub min_um: Option<f64>,
     /// Largest diameter (µm; default: the pitch, dots touching).
     #[arg(long)]
     pub max_um: Option<f64>,
@@ -41,17 +51,27 @@ pub struct DotsArgs {
 pub fn run(a: DotsArgs) -> Result<(), Error> {
     let (device, scene) = super::load(&a.device)?;
     let bad = |m: String| Error::Output(m);
-    if !(a.pitch_mm.is_finite() && a.pitch_mm > 0.0 && a.pitch_mm <= 100.0) {
+    // The lattice's or grid's pitch (mm): what bounds the number of dots.
+    let pitch_mm = match (a.pitch_mm, a.diameter_um) {
+        (Some(p), _) => {
+            if !(p.is_finite() && p > 0.0 && p <= 100.0) {
+                return Err(bad(format!("--pitch-mm must lie in (0, 100], got {p}")));
+            }
+            p
+        }
+        (None, Some(d)) => {
+            if !(d.is_finite() && (1.0..=100_000.0).contains(&d)) {
+                return Err(bad(format!("--diameter-um must lie in 1..100000, got {d}")));
+            }
+            d * 1e-3
+        }
+        (None, None) => return Err(bad("give --pitch-mm or --diameter-um".into())),
+    };
+    let min_um = a.min_um.unwrap_or(50.0);
+    let max_um = a.max_um.unwrap_or(1000.0 * pitch_mm);
+    if !(min_um.is_finite() && min_um >= 0.0 && max_um.is_finite() && max_um > min_um) {
         return Err(bad(format!(
-            "--pitch-mm must lie in (0, 100], got {}",
-            a.pitch_mm
-        )));
-    }
-    let max_um = a.max_um.unwrap_or(1000.0 * a.pitch_mm);
-    if !(a.min_um.is_finite() && a.min_um >= 0.0 && max_um.is_finite() && max_um > a.min_um) {
-        return Err(bad(format!(
-            "--min-um {} and --max-um {max_um}: need 0 ≤ min < max",
-            a.min_um
+            "--min-um {min_um} and --max-um {max_um}: need 0 ≤ min < max"
         )));
     }
     let dotted: Vec<&str> = scene
@@ -98,27 +118,46 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
             )));
         }
     };
-    let spec = LayoutSpec {
-        grid: match a.grid {
-            GridArg::Square => Grid::Square,
-            GridArg::Hex => Grid::Hex,
-        },
-        pitch_mm: a.pitch_mm,
-        min_diameter_mm: a.min_um * 1e-3,
-        max_diameter_mm: max_um * 1e-3,
-    };
-    let sites = (p.u.length() / a.pitch_mm) * (p.v.length() / a.pitch_mm);
+    let sites = (p.u.length() / pitch_mm) * (p.v.length() / pitch_mm);
     if sites > 2e7 {
         return Err(bad(format!(
-            "--pitch-mm {} gives about {sites:.0} dots on {}: at most 2e7",
-            a.pitch_mm, a.face
+            "a pitch of {pitch_mm} mm gives about {sites:.0} sites on {}: at most 2e7",
+            a.face
         )));
     }
-    let l = layout(p, &spec);
+    let (l, method) = match a.diameter_um {
+        Some(d) => (
+            diffused(p, d * 1e-3),
+            format!(
+                "dots of one diameter {} mm, spaced by error diffusion over a {} mm lattice",
+                d * 1e-3,
+                d * 1e-3
+            ),
+        ),
+        None => {
+            let spec = LayoutSpec {
+                grid: match a.grid.unwrap_or(GridArg::Square) {
+                    GridArg::Square => Grid::Square,
+                    GridArg::Hex => Grid::Hex,
+                },
+                pitch_mm,
+                min_diameter_mm: min_um * 1e-3,
+                max_diameter_mm: max_um * 1e-3,
+            };
+            let method = format!(
+                "{} grid, pitch {} mm, diameters {}..{} mm",
+                crate::report::dot_layout::grid_name(spec.grid),
+                pitch_mm,
+                spec.min_diameter_mm,
+                spec.max_diameter_mm
+            );
+            (layout(p, &spec), method)
+        }
+    };
     let files = vec![
         (
             "dots.csv".to_string(),
-            crate::report::dot_layout::csv(&a.face, p, &spec, &l)?,
+            crate::report::dot_layout::csv(&a.face, p, &method, &l)?,
         ),
         (
             "dots.svg".to_string(),
@@ -136,13 +175,11 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     println!(
-        "{} dots on {} ({} sites left empty below {} µm, {} clamped to {} µm); coverage printed {:.4}, asked by the grid's sites {:.4}, the table's mean {:.4}; worst table cell {:.4} off what its sites ask; wrote dots.csv, dots.svg into {}",
+        "{} dots on {} ({method}; {} sites left empty below the smallest diameter, {} clamped); coverage printed {:.4}, asked by the sites {:.4}, the table's mean {:.4}; worst table cell {:.4} off what its sites ask; wrote dots.csv, dots.svg into {}",
         l.dots.len(),
         a.face,
         l.dropped,
-        a.min_um,
         l.clamped,
-        max_um,
         l.printed_mean,
         l.sampled_mean,
         l.target_mean,

@@ -126,10 +126,152 @@ pub fn layout(p: &CoveragePattern, spec: &LayoutSpec) -> DotLayout {
     }
 }
 
+/// Dots of one diameter d whose spacing follows the coverage: error
+/// diffusion (Floyd–Steinberg weights 7, 3, 5, 1 over 16, serpentine rows)
+/// over a square lattice of pitch d, each site asking for c·d²/(πd²/4) =
+/// 4c/π of a dot; a site takes a dot where what it asks plus the error
+/// carried to it reaches ½. Dots on neighbouring sites touch and never
+/// overlap, so at most π/4 of the face can be printed: sites asking more
+/// than one dot are clamped and counted. The error carried keeps the count
+/// of dots in any region within a few of what its coverage asks, and the
+/// spacing varies smoothly with c (about d·√(π/4c)); the placement is not
+/// periodic, so no moiré with a pixel grid and no channelling of specular
+/// rays by a regular grid (devices/README.md).
+pub fn diffused(p: &CoveragePattern, diameter_mm: f64) -> DotLayout {
+    let size = [p.u.length(), p.v.length()];
+    let d = diameter_mm;
+    let (ni, nj) = (
+        (size[0] / d + 1e-9).floor() as usize,
+        (size[1] / d + 1e-9).floor() as usize,
+    );
+    let [nu, nv] = p.cells;
+    let mut printed_cells = vec![0.0; nu * nv];
+    let mut sampled_cells = vec![0.0; nu * nv];
+    let (mut dots, mut clamped) = (Vec::new(), 0);
+    let dot_area = std::f64::consts::PI * d * d / 4.0;
+    // Error carried into this row and the next. The first row starts from a
+    // zero-mean spread of errors (the fractional parts of k·φ, minus ½):
+    // from zero, a row asking less than 9/16 of a dot per site would place
+    // none and hand its whole demand to the second.
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    let mut this: Vec<f64> = (0..ni + 2)
+        .map(|k| (k as f64 * golden).fract() - 0.5)
+        .collect();
+    let mut next = vec![0.0; ni + 2];
+    for j in 0..nj {
+        let v = (j as f64 + 0.5) * d;
+        let forward = j % 2 == 0;
+        for k in 0..ni {
+            let i = if forward { k } else { ni - 1 - k };
+            let u = (i as f64 + 0.5) * d;
+            let (s, t) = (u / size[0], v / size[1]);
+            let c = p.at_uv(s, t);
+            let cell = ((t * nv as f64) as usize).min(nv - 1) * nu
+                + ((s * nu as f64) as usize).min(nu - 1);
+            sampled_cells[cell] += c * d * d;
+            let mut ask = c * d * d / dot_area;
+            if ask > 1.0 {
+                ask = 1.0;
+                clamped += 1;
+            }
+            let want = ask + this[i + 1];
+            let placed = if want >= 0.5 { 1.0 } else { 0.0 };
+            if placed > 0.0 {
+                printed_cells[cell] += dot_area;
+                dots.push(Dot {
+                    u_mm: u,
+                    v_mm: v,
+                    diameter_mm: d,
+                    target: c,
+                });
+            }
+            let e = want - placed;
+            // Ahead in this row, and the three below (toward the scan's direction).
+            let (ahead, behind) = if forward { (i + 2, i) } else { (i, i + 2) };
+            if k + 1 < ni {
+                this[ahead] += e * 7.0 / 16.0;
+            } else {
+                // The row's end: the serpentine goes on from the site below.
+                next[i + 1] += e * 7.0 / 16.0;
+            }
+            next[behind] += e * 3.0 / 16.0;
+            next[i + 1] += e * 5.0 / 16.0;
+            next[ahead] += e * 1.0 / 16.0;
+        }
+        std::mem::swap(&mut this, &mut next);
+        next.fill(0.0);
+    }
+    let face_area = size[0] * size[1];
+    let printed_mean = printed_cells.iter().sum::<f64>() / face_area;
+    let sampled_mean = sampled_cells.iter().sum::<f64>() / face_area;
+    let table_cell = face_area / (nu * nv) as f64;
+    for x in printed_cells.iter_mut().chain(sampled_cells.iter_mut()) {
+        *x /= table_cell;
+    }
+    DotLayout {
+        dots,
+        size_mm: size,
+        dropped: 0,
+        clamped,
+        target_mean: p.values.iter().sum::<f64>() / p.values.len() as f64,
+        sampled_mean,
+        printed_mean,
+        printed_cells,
+        sampled_cells,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use glam::DVec3;
+
+    /// Error diffusion prints what the table asks, cell by cell, with dots
+    /// of one diameter that never overlap, and a region's dot count tracks
+    /// its coverage; what cannot be printed (c > π/4) is clamped, counted.
+    #[test]
+    fn fixed_diameter_dots_follow_the_coverage_by_their_spacing() {
+        let p = CoveragePattern {
+            origin: DVec3::ZERO,
+            u: DVec3::new(40.0, 0.0, 0.0),
+            v: DVec3::new(0.0, 20.0, 0.0),
+            cells: [4, 1],
+            values: vec![0.05, 0.2, 0.4, 0.7],
+        };
+        let d = 0.1;
+        let l = diffused(&p, d);
+        assert!(l.dots.iter().all(|x| x.diameter_mm == d));
+        assert_eq!(l.clamped, 0);
+        // Error diffusion moves each dot's quantization error to its
+        // neighbours: a cell can gain or lose at most about half a dot per
+        // lattice row crossing its side boundaries (200 rows here), and the
+        // face loses at most the last row's error (half a dot per column).
+        let dot_area = std::f64::consts::PI * d * d / 4.0;
+        for (k, (a, b)) in l.printed_cells.iter().zip(&l.sampled_cells).enumerate() {
+            let off_dots = (a - b) * 200.0 / dot_area;
+            assert!(off_dots.abs() <= 100.0, "cell {k}: printed {a}, asked {b}");
+            assert!((a - b).abs() < 0.02 * b, "cell {k}: printed {a}, asked {b}");
+        }
+        let off_dots = (l.printed_mean - l.sampled_mean) * 800.0 / dot_area;
+        assert!(off_dots.abs() <= 200.0, "{off_dots}");
+        // No two dots overlap (lattice sites: distinct centres ≥ d apart).
+        let mut sites: Vec<(i64, i64)> = l
+            .dots
+            .iter()
+            .map(|x| ((x.u_mm / d) as i64, (x.v_mm / d) as i64))
+            .collect();
+        sites.sort_unstable();
+        sites.dedup();
+        assert_eq!(sites.len(), l.dots.len());
+        // Beyond π/4: clamped and counted.
+        let full = CoveragePattern {
+            values: vec![0.9],
+            cells: [1, 1],
+            ..p
+        };
+        let l = diffused(&full, d);
+        assert!(l.clamped > 0 && (l.printed_mean - std::f64::consts::PI / 4.0).abs() < 1e-3);
+    }
 
     fn uniform(c: f64, size: [f64; 2]) -> CoveragePattern {
         CoveragePattern {

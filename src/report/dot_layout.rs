@@ -7,27 +7,18 @@ use std::fmt::Write;
 
 use crate::Error;
 use crate::optics::CoveragePattern;
-use crate::optics::dot_layout::{DotLayout, Grid, LayoutSpec};
+use crate::optics::dot_layout::{DotLayout, Grid};
 
-fn grid_name(g: Grid) -> &'static str {
+pub fn grid_name(g: Grid) -> &'static str {
     match g {
         Grid::Square => "square",
         Grid::Hex => "hexagonal",
     }
 }
 
-pub fn csv(
-    face: &str,
-    p: &CoveragePattern,
-    spec: &LayoutSpec,
-    l: &DotLayout,
-) -> Result<Vec<u8>, Error> {
+pub fn csv(face: &str, p: &CoveragePattern, method: &str, l: &DotLayout) -> Result<Vec<u8>, Error> {
     let mut out = format!(
-        "# dot layout for {face}: {} grid, pitch {} mm, diameters {}..{} mm; {} dots, {} sites left empty (below the smallest diameter), {} clamped to the largest; coverage printed {:.5}, asked by the grid's sites {:.5}, the table's mean {:.5}; u_mm, v_mm from the face's origin {:?} along u {:?}, v {:?}\n",
-        grid_name(spec.grid),
-        spec.pitch_mm,
-        spec.min_diameter_mm,
-        spec.max_diameter_mm,
+        "# dot layout for {face}: {method}; {} dots, {} sites left empty (below the smallest diameter), {} clamped; coverage printed {:.5}, asked by the sites {:.5}, the table's mean {:.5}; u_mm, v_mm from the face's origin {:?} along u {:?}, v {:?}\n",
         l.dots.len(),
         l.dropped,
         l.clamped,
