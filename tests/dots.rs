@@ -211,16 +211,14 @@ fn dot_layout_prints_the_coverage_the_table_asks_for() {
     // One diameter, the spacing following the coverage (error diffusion):
     // every dot 0.2 mm, their area the table's 0.25 to within a row of
     // dots (the last row's carried error is dropped).
-    let o = lg(&[
-        "dots",
-        dev.to_str().unwrap(),
-        "--face",
-        "guide.-z",
-        "--diameter-um",
-        "200",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let dots = |extra: &[&str]| {
+        let d = dev.to_str().unwrap();
+        let o = out.to_str().unwrap();
+        let mut args = vec!["dots", d, "--face", "guide.-z", "--out", o];
+        args.extend_from_slice(extra);
+        lg(&args)
+    };
+    let o = dots(&["--diameter-um", "200"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let rows = read_csv(&out.join("dots.csv"));
     assert!(rows.iter().all(|r| r["diameter_mm"] == "0.200000"));
@@ -228,18 +226,7 @@ fn dot_layout_prints_the_coverage_the_table_asks_for() {
     let printed = rows.len() as f64 * dot / 800.0;
     assert!((printed - 0.25).abs() < 200.0 * dot / 800.0, "{printed}");
     // A grid and a fixed diameter do not go together.
-    let o = lg(&[
-        "dots",
-        dev.to_str().unwrap(),
-        "--face",
-        "guide.-z",
-        "--diameter-um",
-        "200",
-        "--grid",
-        "hex",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = dots(&["--diameter-um", "200", "--grid", "hex"]);
     assert!(!o.status.success());
 }
 

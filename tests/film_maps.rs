@@ -164,35 +164,32 @@ fn observers_through_tabulated_polarizers_and_column_maps_under_films_are_refuse
     let tabulated = r#"{ "type": "absorbing_polarizer", "axis_deg": 0, "t_pass": { "lambda_nm": [400, 700], "values": [0.8, 0.9] } }"#;
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    let dev = dir.join("tabulated.json");
-    std::fs::write(&dev, guide(hg, Some(tabulated), 8.0, 1000)).unwrap();
-    let out = lg(&[
-        "simulate",
-        dev.to_str().unwrap(),
-        "--out",
-        dir.join("out").to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
-    assert!(
-        err.contains("observers[0]") && err.contains("tabulated"),
-        "{err}"
+    // The device run through the binary: it must fail, naming `what`, and
+    // write nothing.
+    let refused = |name: &str, json: String, what: &[&str]| {
+        let dev = dir.join(name);
+        std::fs::write(&dev, json).unwrap();
+        let out_dir = dir.join(format!("{name}-out"));
+        let out = lg(&[
+            "simulate",
+            dev.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{name}");
+        assert!(what.iter().all(|w| err.contains(w)), "{name}: {err}");
+        assert!(!out_dir.join("summary.json").exists());
+    };
+    refused(
+        "tabulated.json",
+        guide(hg, Some(tabulated), 8.0, 1000),
+        &["observers[0]", "tabulated"],
     );
-    assert!(!dir.join("out").join("summary.json").exists());
-    let column = guide(hg, Some(POL_0), 8.0, 1000)
-        .replace(r#""estimator": "both""#, r#""estimator": "column""#);
-    let dev = dir.join("column.json");
-    std::fs::write(&dev, column).unwrap();
-    let out = lg(&[
-        "simulate",
-        dev.to_str().unwrap(),
-        "--out",
-        dir.join("out").to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
-    assert!(
-        err.contains("film stack") && err.contains("observers[0]"),
-        "{err}"
+    refused(
+        "column.json",
+        guide(hg, Some(POL_0), 8.0, 1000)
+            .replace(r#""estimator": "both""#, r#""estimator": "column""#),
+        &["observers[0]", "film stack"],
     );
 }

@@ -85,8 +85,7 @@ pub fn layout(p: &CoveragePattern, spec: &LayoutSpec) -> DotLayout {
             i += 1;
             let (s, t) = (u / size[0], v / size[1]);
             let c = p.at_uv(s, t);
-            let cell = ((t * nv as f64) as usize).min(nv - 1) * nu
-                + ((s * nu as f64) as usize).min(nu - 1);
+            let cell = table_cell(p, s, t);
             sampled_cells[cell] += c * cell_area;
             let mut d = 2.0 * (c * cell_area / std::f64::consts::PI).sqrt();
             if d < spec.min_diameter_mm {
@@ -106,12 +105,32 @@ pub fn layout(p: &CoveragePattern, spec: &LayoutSpec) -> DotLayout {
             });
         }
     }
+    summarize(p, dots, dropped, clamped, printed_cells, sampled_cells)
+}
+
+/// The table cell holding face fractions (s, t).
+fn table_cell(p: &CoveragePattern, s: f64, t: f64) -> usize {
+    let [nu, nv] = p.cells;
+    ((t * nv as f64) as usize).min(nv - 1) * nu + ((s * nu as f64) as usize).min(nu - 1)
+}
+
+/// A layout's figures from its dots and the areas (mm²) printed and asked
+/// per table cell: means over the face, and per cell as coverages.
+fn summarize(
+    p: &CoveragePattern,
+    dots: Vec<Dot>,
+    dropped: usize,
+    clamped: usize,
+    mut printed_cells: Vec<f64>,
+    mut sampled_cells: Vec<f64>,
+) -> DotLayout {
+    let size = [p.u.length(), p.v.length()];
     let face_area = size[0] * size[1];
     let printed_mean = printed_cells.iter().sum::<f64>() / face_area;
     let sampled_mean = sampled_cells.iter().sum::<f64>() / face_area;
-    let table_cell = face_area / (nu * nv) as f64;
+    let per_cell = face_area / (p.cells[0] * p.cells[1]) as f64;
     for x in printed_cells.iter_mut().chain(sampled_cells.iter_mut()) {
-        *x /= table_cell;
+        *x /= per_cell;
     }
     DotLayout {
         dots,
@@ -166,8 +185,7 @@ pub fn diffused(p: &CoveragePattern, diameter_mm: f64) -> DotLayout {
             let u = (i as f64 + 0.5) * d;
             let (s, t) = (u / size[0], v / size[1]);
             let c = p.at_uv(s, t);
-            let cell = ((t * nv as f64) as usize).min(nv - 1) * nu
-                + ((s * nu as f64) as usize).min(nu - 1);
+            let cell = table_cell(p, s, t);
             sampled_cells[cell] += c * d * d;
             let mut ask = c * d * d / dot_area;
             if ask > 1.0 {
@@ -201,24 +219,7 @@ pub fn diffused(p: &CoveragePattern, diameter_mm: f64) -> DotLayout {
         std::mem::swap(&mut this, &mut next);
         next.fill(0.0);
     }
-    let face_area = size[0] * size[1];
-    let printed_mean = printed_cells.iter().sum::<f64>() / face_area;
-    let sampled_mean = sampled_cells.iter().sum::<f64>() / face_area;
-    let table_cell = face_area / (nu * nv) as f64;
-    for x in printed_cells.iter_mut().chain(sampled_cells.iter_mut()) {
-        *x /= table_cell;
-    }
-    DotLayout {
-        dots,
-        size_mm: size,
-        dropped: 0,
-        clamped,
-        target_mean: p.values.iter().sum::<f64>() / p.values.len() as f64,
-        sampled_mean,
-        printed_mean,
-        printed_cells,
-        sampled_cells,
-    }
+    summarize(p, dots, 0, clamped, printed_cells, sampled_cells)
 }
 
 #[cfg(test)]

@@ -19,6 +19,9 @@
 //!   query, none scatters); for the ray estimator the segment itself is the
 //!   query (tally/ray_queries.rs: its start's weight and columns, no forced
 //!   point), the photons read the transmittance to their own depth on it;
+//! - a face under a film stack: the path walks the stack as the forward
+//!   rays do, each event taken in reverse (backward_films.rs), and goes on
+//!   into the body or out above the stack;
 //! - mirrors reflect (β ×= ρ); a Lambertian surface continues the ray into
 //!   its cosine lobe (β ×= ρ) `surface_depth` times (default 0), then leaves
 //!   a surface query (eq. 2, β ρ/(π · πR²)) and ends the ray; absorbers end it.
@@ -136,8 +139,9 @@ fn branch_probability(r_ref: f64, r_nodes: [f64; BETA_NODES]) -> f64 {
     }
 }
 
-/// Fresnel event for a backward ray from region `a` into `b`: picks reflect
-/// or refract (`branch_probability`) and updates β at every node.
+/// Fresnel event for a backward ray from index `a` (a region's, or a film's
+/// inside a stack) into `b`: picks reflect or refract (`branch_probability`)
+/// and updates β at every node.
 /// Returns the new direction and whether it refracted.
 pub(super) fn interface(
     path: &mut Path,

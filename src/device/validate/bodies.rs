@@ -110,15 +110,8 @@ impl Ctx {
     /// the face (of edge vectors u, v), every diameter positive and finite.
     /// A mistake names the file and its line.
     fn dot_file(&self, path: &str, file: &str, u: DVec3, v: DVec3) -> R<Vec<Dot>> {
-        let full = self.resolve_file(file);
-        let shown = full.display().to_string();
-        let bytes = crate::device::files::read_capped(&full, crate::device::files::MAX_TABLE_BYTES)
-            .or_else(|e| self.err(path, format!("{shown}: {e}")))?;
-        let mut rd = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(bytes.as_slice());
+        let (shown, bytes) = self.csv_bytes(path, file)?;
+        let mut rd = csv_reader(&bytes);
         let head = rd
             .headers()
             .or_else(|e| self.err(path, format!("{shown}: {e}")))?

@@ -37,6 +37,16 @@ use num_complex::Complex64 as C;
 /// Most triangles a mesh may have (a guard against files that declare billions).
 /// Most rows a CSV table may have.
 const MAX_CSV_ROWS: usize = 1_000_000;
+
+/// The CSV dialect of every referenced table: a header row, fields trimmed,
+/// '#' lines skipped.
+fn csv_reader(bytes: &[u8]) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(bytes)
+}
 /// Largest radiant flux of one source, W (a gigawatt: far beyond any
 /// luminaire, small enough that squared tallies stay finite).
 const MAX_SOURCE_W: f64 = 1e9;
@@ -209,16 +219,19 @@ impl Ctx {
     }
 
     /// A two-column numeric CSV with one header line; errors name file and line.
-    fn csv2(&self, path: &str, file: &str) -> R<Vec<(f64, f64)>> {
+    /// A referenced CSV file's name as shown in messages and its bytes
+    /// (size-capped), or the error naming `path` and the file.
+    fn csv_bytes(&self, path: &str, file: &str) -> R<(String, Vec<u8>)> {
         let full = self.resolve_file(file);
         let shown = full.display().to_string();
         let bytes = super::files::read_capped(&full, super::files::MAX_TABLE_BYTES)
             .or_else(|e| self.err(path, format!("{shown}: {e}")))?;
-        let mut rd = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(bytes.as_slice());
+        Ok((shown, bytes))
+    }
+
+    fn csv2(&self, path: &str, file: &str) -> R<Vec<(f64, f64)>> {
+        let (shown, bytes) = self.csv_bytes(path, file)?;
+        let mut rd = csv_reader(&bytes);
         let mut rows = Vec::new();
         for (i, rec) in rd.records().enumerate() {
             let line = i + 2;
