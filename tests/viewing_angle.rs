@@ -52,3 +52,48 @@ fn a_lambertian_face_is_equally_bright_at_every_viewing_angle() {
     chi2 /= n as f64;
     assert!((0.5..1.6).contains(&chi2), "χ² per angle {chi2} over {n}");
 }
+
+/// A spot (a far field of a disc of one face, a luminance meter's field):
+/// the pencil beam's light leaves the plate from one point, so a spot of
+/// radius r around it reads L = ρΦ/(π·πr²) at every viewing angle, and a
+/// spot beside it reads nothing; a spot that would spill off the face is
+/// refused by path.
+#[test]
+fn a_spot_reads_the_luminance_of_its_own_disc() {
+    let spots = PLATE.replace(
+        r#""observers": [ { "type": "far_field", "name": "va", "face": "plate.+z", "theta_step_deg": 5, "phi_step_deg": 15 } ],"#,
+        r#""observers": [ { "type": "far_field", "name": "centre", "face": "plate.+z", "spot": { "uv": [0.5, 0.5], "radius_mm": 5 }, "theta_step_deg": 5, "phi_step_deg": 15 },
+                        { "type": "far_field", "name": "aside", "face": "plate.+z", "spot": { "uv": [0.2, 0.5], "radius_mm": 5 }, "theta_step_deg": 5, "phi_step_deg": 15 } ],"#,
+    );
+    assert_ne!(spots, PLATE);
+    let run = run_json(&spots, 2);
+    let r = &run.result;
+    let lm = r
+        .stats
+        .get(r.layout.emitted(lightguide::tally::Unit::Lm))
+        .mean;
+    let area_m2 = std::f64::consts::PI * 25e-6;
+    let closed = 0.8 * 0.5 * lm / (std::f64::consts::PI * area_m2);
+    let centre = viewing_angle(&run.device, r, 0).expect("a spot's far field");
+    assert!(centre.face.contains("spot of 5 mm"), "{}", centre.face);
+    let aside = viewing_angle(&run.device, r, 1).expect("a spot's far field");
+    for c in [&centre.horizontal, &centre.vertical] {
+        for (t, l) in c.theta_deg.iter().zip(&c.luminance_cd_m2) {
+            assert!(
+                (l.mean - closed).abs() < 4.5 * l.std_err,
+                "θ {t}°: {l:?} against {closed}"
+            );
+        }
+    }
+    for c in [&aside.horizontal, &aside.vertical] {
+        assert!(c.luminance_cd_m2.iter().all(|l| l.mean == 0.0));
+    }
+    let spill = spots.replace(r#""uv": [0.2, 0.5]"#, r#""uv": [0.05, 0.5]"#);
+    let e = lightguide::device::Device::from_json(&spill, "t.json", std::path::Path::new("."))
+        .expect_err("off the face")
+        .to_string();
+    assert!(
+        e.contains("observers[1].spot") && e.contains("must lie on it"),
+        "{e}"
+    );
+}

@@ -114,6 +114,9 @@ pub struct FarFieldDef {
     /// Only light leaving through this box face (axis: its outward normal),
     /// and the face's area (mm²): its luminance against viewing angle.
     pub face: Option<(FaceRef, f64)>,
+    /// Within the face, only light leaving through this disc (centre,
+    /// radius mm); the face's area above is then the disc's.
+    pub spot: Option<(DVec3, f64)>,
 }
 
 /// Which volume estimators a luminance map runs (docs/method.md §3, eqs. 3–4).

@@ -570,7 +570,20 @@ pub enum RawObserver {
         /// the face's outward normal.
         #[serde(default)]
         face: Option<String>,
+        /// With `face`: only light leaving through a disc of the face, centre
+        /// at face fractions `uv` (0..1 along its u, v axes), `radius_mm`
+        /// (a luminance meter's spot: viewing angle at one point, e.g. a
+        /// VESA point).
+        #[serde(default)]
+        spot: Option<RawSpot>,
     },
+}
+
+#[derive(Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpot {
+    pub uv: [f64; 2],
+    pub radius_mm: f64,
 }
 
 #[derive(Debug, Deserialize, Default, JsonSchema)]

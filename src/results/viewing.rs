@@ -161,15 +161,22 @@ pub fn viewing_angle(device: &Device, r: &RunResult, k: usize) -> Option<Viewing
             half_luminance_deg: [half(0), half(1)],
         }
     };
+    let face = match def.spot {
+        None => face_name.to_string(),
+        Some((c, radius)) => format!(
+            "{face_name} (a spot of {radius} mm radius at ({:.3}, {:.3}, {:.3}) mm)",
+            c.x, c.y, c.z
+        ),
+    };
     Some(ViewingAngle {
-        face: face_name.to_string(),
+        face,
         area_mm2,
         file: format!("viewing-angle-{}.csv", def.name),
         horizontal: curve(0, [180.0, 0.0]),
         vertical: curve(1, [270.0, 90.0]),
         method: format!(
-            "forward: the flux leaving the face in each far-field bin ({}° × {}°) over the face's \
-             area times the bin's projected solid angle (the bin's average, not a ray's \
+            "forward: the flux leaving the face (or its spot) in each far-field bin ({}° × {}°) over \
+             that area times the bin's projected solid angle (the bin's average, not a ray's \
              direction); jackknife SE over batches",
             def.theta_step_deg, def.phi_step_deg
         ),

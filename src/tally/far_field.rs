@@ -34,6 +34,8 @@ pub struct FarFieldBins {
     frames: Vec<DVec3>,
     /// Only light leaving through this face (scene face id).
     pub face: Option<u32>,
+    /// Within it, only light leaving through this disc (centre, radius mm).
+    pub spot: Option<(DVec3, f64)>,
 }
 
 impl FarFieldBins {
@@ -67,7 +69,17 @@ impl FarFieldBins {
             analysers: def.analysers.iter().map(|a| a.1).collect(),
             frames,
             face,
+            spot: def.spot,
         }
+    }
+
+    /// Whether light leaving through `face` at `pos` is this far field's.
+    #[inline]
+    pub fn sees(&self, face: Option<u32>, pos: DVec3) -> bool {
+        (self.face.is_none() || self.face == face)
+            && self
+                .spot
+                .is_none_or(|(c, r)| (pos - c).length_squared() <= r * r)
     }
 
     pub fn len(&self) -> usize {
@@ -206,6 +218,7 @@ mod tests {
             phi_step_deg: 15.0,
             analysers: vec![],
             face: None,
+            spot: None,
         };
         let b = FarFieldBins::new(&def, None);
         let total: f64 = (0..b.len()).map(|i| b.solid_angle(i)).sum();

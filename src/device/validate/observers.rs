@@ -345,6 +345,7 @@ impl Ctx {
             phi_step_deg,
             analysers_deg,
             face,
+            spot,
         } = o
         else {
             return self.err(path, "internal: not a far field");
@@ -364,10 +365,44 @@ impl Ctx {
                     .filter(|&a| a != r.local / 2)
                     .map(|a| size[a])
                     .product();
-                Some((r, bf.normal(), area))
+                Some((r, bf.normal(), area, bx.face_frame(r.local)))
             }
             None => None,
         };
+        // A spot: a disc wholly on the face.
+        let spot = match (spot, &face) {
+            (None, _) => None,
+            (Some(_), None) => {
+                return self.err(format!("{path}.spot"), "a spot lies on a face: give `face`");
+            }
+            (Some(sp), Some((_, _, _, (origin, u, v)))) => {
+                let sp_path = format!("{path}.spot");
+                let radius = self.positive(&format!("{sp_path}.radius_mm"), sp.radius_mm)?;
+                let [a, b] = sp.uv;
+                let (w, h) = (u.length(), v.length());
+                let (a, b) = (
+                    self.finite(&format!("{sp_path}.uv[0]"), a)?,
+                    self.finite(&format!("{sp_path}.uv[1]"), b)?,
+                );
+                if !(a * w >= radius - 1e-9
+                    && (1.0 - a) * w >= radius - 1e-9
+                    && b * h >= radius - 1e-9
+                    && (1.0 - b) * h >= radius - 1e-9)
+                {
+                    return self.err(
+                        sp_path,
+                        format!(
+                            "the disc of {radius} mm at ({a}, {b}) of the {w} × {h} mm face must lie on it"
+                        ),
+                    );
+                }
+                Some((*origin + a * *u + b * *v, radius))
+            }
+        };
+        let face = face.map(|(r, n, area, _)| {
+            let area = spot.map_or(area, |(_, rad)| std::f64::consts::PI * rad * rad);
+            (r, n, area)
+        });
         let (axis, phi_zero) =
             self.far_field_frame(path, *axis, *phi_zero, face.map_or(default_axis, |f| f.1))?;
         if let Some((_, normal, _)) = face {
@@ -409,6 +444,7 @@ impl Ctx {
             phi_step_deg,
             analysers,
             face: face.map(|(r, _, area)| (r, area)),
+            spot,
         })
     }
 

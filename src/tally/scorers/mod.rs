@@ -223,7 +223,7 @@ impl<'a> Scorers<'a> {
             }
         }
         for (o, ff) in self.far_fields.iter().enumerate() {
-            if ff.face.is_none() || ff.face == e.face {
+            if ff.sees(e.face, e.pos) {
                 ff.score(o, self.layout, t, e.dir, e.w, e.stokes);
             }
         }
