@@ -204,17 +204,19 @@ pub fn diffused(p: &CoveragePattern, diameter_mm: f64) -> DotLayout {
                 });
             }
             let e = want - placed;
-            // Ahead in this row, and the three below (toward the scan's direction).
+            // Ahead in this row, and the three below (toward the scan's
+            // direction); a share that would fall off the face's side goes
+            // to the site below instead, so no error leaves a row but the last.
             let (ahead, behind) = if forward { (i + 2, i) } else { (i, i + 2) };
+            let on = |slot: usize| slot.clamp(1, ni);
             if k + 1 < ni {
                 this[ahead] += e * 7.0 / 16.0;
             } else {
-                // The row's end: the serpentine goes on from the site below.
                 next[i + 1] += e * 7.0 / 16.0;
             }
-            next[behind] += e * 3.0 / 16.0;
+            next[on(behind)] += e * 3.0 / 16.0;
             next[i + 1] += e * 5.0 / 16.0;
-            next[ahead] += e * 1.0 / 16.0;
+            next[on(ahead)] += e * 1.0 / 16.0;
         }
         std::mem::swap(&mut this, &mut next);
         next.fill(0.0);

@@ -2,8 +2,9 @@
 //! `lightguide dots` writes): discs on a box face, traced as geometry — a
 //! point of the face is printed where it lies inside a dot, bare elsewhere —
 //! instead of the coverage table's average (coverage.rs). A uniform grid in
-//! the face plane, of cells at least as wide as the largest dot, lists the
-//! dots overlapping each cell, so a lookup tests the few dots of one cell.
+//! the face plane, of cells at least as wide as the largest dot and about
+//! one per dot, lists the dots overlapping each cell, so a lookup tests the
+//! few dots of one cell.
 
 use glam::DVec3;
 
@@ -38,19 +39,17 @@ impl PrintedDots {
     pub fn new(origin: DVec3, u: DVec3, v: DVec3, dots: Vec<Dot>, file: String) -> PrintedDots {
         let size_mm = [u.length(), v.length()];
         let largest = dots.iter().map(|d| 2.0 * d.radius_mm).fold(0.0, f64::max);
-        // Cells no smaller than the largest dot (a dot overlaps ≤ 4 cells),
-        // and at most 4096 per side.
-        let cell_mm = largest
-            .max(size_mm[0] / 4096.0)
-            .max(size_mm[1] / 4096.0)
-            .max(1e-6);
+        // Cells no smaller than the largest dot (a dot overlaps ≤ 4 cells)
+        // and about one per dot: the index's size follows the file's, not
+        // the face's over the smallest dot.
+        let per_dot = (size_mm[0] * size_mm[1] / dots.len().max(1) as f64).sqrt();
+        let cell_mm = largest.max(per_dot).max(1e-6);
         let grid = [
             ((size_mm[0] / cell_mm).ceil() as usize).max(1),
             ((size_mm[1] / cell_mm).ceil() as usize).max(1),
         ];
         let cell_of = |x: f64, n: usize| ((x / cell_mm).floor().max(0.0) as usize).min(n - 1);
-        let mut lists = vec![Vec::new(); grid[0] * grid[1]];
-        for (k, d) in dots.iter().enumerate() {
+        let cells_of = |d: &Dot| {
             let (i0, i1) = (
                 cell_of(d.u_mm - d.radius_mm, grid[0]),
                 cell_of(d.u_mm + d.radius_mm, grid[0]),
@@ -59,18 +58,25 @@ impl PrintedDots {
                 cell_of(d.v_mm - d.radius_mm, grid[1]),
                 cell_of(d.v_mm + d.radius_mm, grid[1]),
             );
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    lists[j * grid[0] + i].push(k as u32);
-                }
+            (j0..=j1).flat_map(move |j| (i0..=i1).map(move |i| j * grid[0] + i))
+        };
+        // Counting sort into one id list per cell (ids[starts[k]..starts[k + 1]]).
+        let mut starts = vec![0u32; grid[0] * grid[1] + 1];
+        for d in &dots {
+            for k in cells_of(d) {
+                starts[k + 1] += 1;
             }
         }
-        let mut starts = Vec::with_capacity(lists.len() + 1);
-        let mut ids = Vec::new();
-        starts.push(0);
-        for l in &lists {
-            ids.extend_from_slice(l);
-            starts.push(ids.len() as u32);
+        for k in 1..starts.len() {
+            starts[k] += starts[k - 1];
+        }
+        let mut fill = starts.clone();
+        let mut ids = vec![0u32; starts[starts.len() - 1] as usize];
+        for (id, d) in dots.iter().enumerate() {
+            for k in cells_of(d) {
+                ids[fill[k] as usize] = id as u32;
+                fill[k] += 1;
+            }
         }
         PrintedDots {
             origin,
