@@ -11,8 +11,8 @@
 //! is identical bit for bit.
 //!
 //! Record layout (little endian): "LGCK", u32 format version, u64 run
-//! fingerprint, u32 batch, five u64 counters (rays, segments, truncated,
-//! leaks, backward ns), u64 n, n × f64 tally values, and last a u64 FNV-1a
+//! fingerprint, u32 batch, seven u64 counters (rays, segments, truncated,
+//! leaks, backward ns, deposits, backward paths), u64 n, n × f64 tally values, and last a u64 FNV-1a
 //! checksum of every byte before it (a flipped bit is refused, not merged).
 
 use std::io::Write;
@@ -25,7 +25,7 @@ pub use crate::hash::{FNV_OFFSET, fnv1a};
 use crate::transport::Counters;
 
 const MAGIC: &[u8; 4] = b"LGCK";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// Where a run keeps its records, and which run they belong to.
 #[derive(Clone, Debug)]
@@ -101,12 +101,20 @@ impl BatchRecord {
     /// The record's bytes (layout in the module docs), stamped with the run's fingerprint.
     pub fn to_bytes(&self, fingerprint: u64) -> Vec<u8> {
         let c = &self.counters;
-        let mut b = Vec::with_capacity(76 + 8 * self.tally.len());
+        let mut b = Vec::with_capacity(92 + 8 * self.tally.len());
         b.extend_from_slice(MAGIC);
         b.extend_from_slice(&VERSION.to_le_bytes());
         b.extend_from_slice(&fingerprint.to_le_bytes());
         b.extend_from_slice(&self.batch.to_le_bytes());
-        for x in [c.rays, c.segments, c.truncated_rays, c.leaks, c.backward_ns] {
+        for x in [
+            c.rays,
+            c.segments,
+            c.truncated_rays,
+            c.leaks,
+            c.backward_ns,
+            c.deposits,
+            c.queries,
+        ] {
             b.extend_from_slice(&x.to_le_bytes());
         }
         b.extend_from_slice(&(self.tally.len() as u64).to_le_bytes());
@@ -147,13 +155,13 @@ impl BatchRecord {
                 ));
             }
         }
-        let Some(n) = u64_at(60) else {
+        let Some(n) = u64_at(76) else {
             return Err(format!("truncated ({} bytes)", bytes.len()));
         };
         let want = usize::try_from(n)
             .ok()
             .and_then(|n| n.checked_mul(8))
-            .and_then(|b| b.checked_add(76));
+            .and_then(|b| b.checked_add(92));
         match want {
             Some(w) if bytes.len() < w => {
                 return Err(format!("truncated ({} of {w} bytes)", bytes.len()));
@@ -176,14 +184,14 @@ impl BatchRecord {
             );
         }
         let batch = u32_at(16).ok_or("truncated")?;
-        let mut c = [0u64; 5];
+        let mut c = [0u64; 7];
         for (k, x) in c.iter_mut().enumerate() {
             *x = u64_at(20 + 8 * k).ok_or("truncated")?;
         }
         if n as usize != tally_len {
             return Err("tally length does not match this device's outputs".into());
         }
-        let tally = bytes[68..body]
+        let tally = bytes[84..body]
             .chunks_exact(8)
             .map(|s| f64::from_le_bytes(s.try_into().unwrap_or([0; 8])))
             .collect();
@@ -195,6 +203,8 @@ impl BatchRecord {
                 truncated_rays: c[2],
                 leaks: c[3],
                 backward_ns: c[4],
+                deposits: c[5],
+                queries: c[6],
             },
             tally,
         })
@@ -276,6 +286,7 @@ mod tests {
                 truncated_rays: 1,
                 leaks: 0,
                 backward_ns: 5,
+                ..Counters::default()
             },
             tally: vec![1.5, -0.0, f64::MIN_POSITIVE, 1e300],
         };

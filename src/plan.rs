@@ -36,7 +36,52 @@ pub struct Plan {
     pub film_stacks: Vec<String>,
     /// Each face with printed dots: a coverage table or dots one by one.
     pub printed: Vec<String>,
+    /// What a target run's pilot chose (run/pilot.rs); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pilot: Option<Pilot>,
+    /// A per-cell target's weight window (transport/window.rs); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub weight_window: Option<String>,
     pub notes: Vec<String>,
+}
+
+/// What the pilot of a `--target-error` run on a map chose (run/pilot.rs):
+/// the queries per cell per batch that minimize the modelled time to the
+/// target, from a few batches at two query counts.
+#[derive(Clone, Debug, Serialize)]
+pub struct Pilot {
+    /// The map or camera the target is on.
+    pub map: String,
+    /// The target's error rule: "map", "cells" or "9-point".
+    pub rule: &'static str,
+    /// Batches per trial (each of the device's batch size; not in the result).
+    pub batches_per_trial: u32,
+    /// The trials' first batch index (their kernel radius is that batch's).
+    pub first_batch: u64,
+    pub trials: Vec<PilotTrial>,
+    /// The per-batch relative variance of the target's figure, modelled as
+    /// query_variance / Q + photon_variance.
+    pub query_variance: f64,
+    pub photon_variance: f64,
+    /// The modelled thread seconds per batch, fixed_s + per_query_s · Q.
+    pub fixed_s: f64,
+    pub per_query_s: f64,
+    pub default_queries: u32,
+    pub queries: u32,
+    /// Modelled efficiency (1/(variance·time)) at `queries` over that at the default.
+    pub predicted_gain: f64,
+    /// Wall time the pilot took, s.
+    pub wall_s: f64,
+    pub why: String,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PilotTrial {
+    pub queries: u32,
+    /// The target figure's relative variance per batch.
+    pub variance: f64,
+    /// Modelled thread seconds per batch.
+    pub work_s: f64,
 }
 
 /// The ray state the forward pass runs with: a zero-sized scalar state or a
@@ -217,55 +262,7 @@ impl Plan {
         if device.emitting_face.is_none() {
             notes.push("no emitting_face given: efficiency is not computed".into());
         }
-        let ray_unfit = scene.ray_unfit();
-        let luminance_maps: Vec<String> = map_geometry(device, scene)
-            .iter()
-            .map(|g| {
-                let sigma = match g.face_grid() {
-                    Some(f) => scene.regions[scene.bodies[f.body].region as usize]
-                        .medium
-                        .map(|k| scene.media[k].at(LAMBDA_REF).sigma_t),
-                    None => scene.media.iter().map(|m| m.at(LAMBDA_REF).sigma_t).reduce(f64::max),
-                };
-                let e = &g.estimators;
-                let mut names: Vec<&str> = Vec::new();
-                for (on, name) in [
-                    (e.column.is_some(), "column (kernel-free, no backward pass)"),
-                    (e.ray, "ray"),
-                    (e.point, "point–point"),
-                    (e.beam, "point–beam"),
-                ] {
-                    if on {
-                        names.push(name);
-                    }
-                }
-                let mut est = if names.is_empty() {
-                    "forward-only (no backward pass)".to_string()
-                } else {
-                    names.join(" and ")
-                };
-                if (e.point || e.beam) && sigma.is_some() {
-                    if let Some(why) = &ray_unfit {
-                        est.push_str(&format!(" (not ray: it {why})"));
-                    }
-                }
-                format!(
-                    "{} {} ({}×{} {}, {} queries each per batch, R = {:.4} mm, σ_t·R = {}): {est}{}",
-                    if g.face_grid().is_some() { "map" } else { "camera" },
-                    g.name,
-                    g.cells[0],
-                    g.cells[1],
-                    if g.face_grid().is_some() { "cells" } else { "pixels" },
-                    g.queries,
-                    g.radius_mm,
-                    sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.radius_mm)),
-                    match (g.estimators.forward, g.face_grid()) {
-                        (Some(c), Some(_)) => format!(", forward-only within {}°", c.half_angle_deg),
-                        _ => String::new(),
-                    }
-                )
-            })
-            .collect();
+        let luminance_maps = map_lines(scene, &map_geometry(device, scene));
         if !luminance_maps.is_empty() {
             notes.push("luminance maps and cameras: progressive radius R^d(b+1) = R^d(b)(b + α)/(b + 1) over batches, d = 3 point–point, 2 ray, point–beam and surface (α = 1: fixed); R above is the first batch's".into());
         }
@@ -317,9 +314,76 @@ impl Plan {
                     ),
                 })
                 .collect(),
+            pilot: None,
+            weight_window: None,
             notes,
         }
     }
+}
+
+/// The run plan's line for each luminance map and camera: cells, queries,
+/// radius, σ_t·R and the estimators it runs.
+pub fn map_lines(scene: &Scene, maps: &[MapGeom]) -> Vec<String> {
+    let ray_unfit = scene.ray_unfit();
+    maps.iter()
+        .map(|g| {
+            let sigma = match g.face_grid() {
+                Some(f) => scene.regions[scene.bodies[f.body].region as usize]
+                    .medium
+                    .map(|k| scene.media[k].at(LAMBDA_REF).sigma_t),
+                None => scene
+                    .media
+                    .iter()
+                    .map(|m| m.at(LAMBDA_REF).sigma_t)
+                    .reduce(f64::max),
+            };
+            let e = &g.estimators;
+            let mut names: Vec<&str> = Vec::new();
+            for (on, name) in [
+                (e.column.is_some(), "column (kernel-free, no backward pass)"),
+                (e.ray, "ray"),
+                (e.point, "point–point"),
+                (e.beam, "point–beam"),
+            ] {
+                if on {
+                    names.push(name);
+                }
+            }
+            let mut est = if names.is_empty() {
+                "forward-only (no backward pass)".to_string()
+            } else {
+                names.join(" and ")
+            };
+            if (e.point || e.beam) && sigma.is_some() {
+                if let Some(why) = &ray_unfit {
+                    est.push_str(&format!(" (not ray: it {why})"));
+                }
+            }
+            format!(
+                "{} {} ({}×{} {}, {} queries each per batch, R = {:.4} mm, σ_t·R = {}): {est}{}",
+                if g.face_grid().is_some() {
+                    "map"
+                } else {
+                    "camera"
+                },
+                g.name,
+                g.cells[0],
+                g.cells[1],
+                if g.face_grid().is_some() {
+                    "cells"
+                } else {
+                    "pixels"
+                },
+                g.queries,
+                g.radius_mm,
+                sigma.map_or("-".to_string(), |s| format!("{:.3}", s * g.radius_mm)),
+                match (g.estimators.forward, g.face_grid()) {
+                    (Some(c), Some(_)) => format!(", forward-only within {}°", c.half_angle_deg),
+                    _ => String::new(),
+                }
+            )
+        })
+        .collect()
 }
 
 impl std::fmt::Display for Plan {
@@ -377,6 +441,12 @@ impl std::fmt::Display for Plan {
             self.absorption, self.max_events
         )?;
         writeln!(f, "  far field         {}", list(&self.far_fields))?;
+        if let Some(p) = &self.pilot {
+            writeln!(f, "  pilot             {}", p.why)?;
+        }
+        if let Some(w) = &self.weight_window {
+            writeln!(f, "  weight window     {w}")?;
+        }
         for n in &self.notes {
             writeln!(f, "  note: {n}")?;
         }
@@ -503,6 +573,7 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
                 radius_mm: def.radius_mm,
                 progressive_alpha: def.progressive_alpha,
                 queries: def.queries_per_cell,
+                queries_given: def.queries_given,
                 surface_depth: def.surface_depth,
                 start_region: body.parent,
                 face: scene.face_id(def.face),
@@ -544,6 +615,7 @@ pub fn map_geometry(device: &Device, scene: &Scene) -> Vec<MapGeom> {
             radius_mm: cam.radius_mm,
             progressive_alpha: cam.progressive_alpha,
             queries: cam.queries_per_pixel,
+            queries_given: cam.queries_given,
             surface_depth: cam.surface_depth,
             start_region: scene.region_of_point(cam.position),
             face: u32::MAX,

@@ -21,6 +21,7 @@ fn bench_smoke_size_runs_and_is_consistent() {
         "crossover.csv",
         "throughput.csv",
         "skips.csv",
+        "time_to_target.csv",
         "rmse_vs_time.png",
         "rmse_vs_rays.png",
     ] {
@@ -65,6 +66,21 @@ fn bench_smoke_size_runs_and_is_consistent() {
         2 * 5 * 2,
         "2 concentrations × 5 estimators × 2 ladder steps"
     );
+    // Time to target: each run reached its target or its cap, and its map
+    // agrees with the independent reference as its error bars say: the map
+    // error within 4 × the map's reached SE (+1 % for the reference's
+    // remaining noise), χ² per cell below 2.
+    let tt = rep.summary["time_to_target"].as_array().unwrap();
+    assert_eq!(tt.len(), 2, "one slab × map and cells");
+    for r in tt {
+        let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+        assert!(f("wall_s") > 0.0 && f("batches") >= 20.0, "{r}");
+        assert!(f("chi2_per_cell") < 2.0, "{r}");
+        if r["rule"] == "map" {
+            assert!(f("achieved") <= f("target"), "{r}");
+            assert!(f("map_error") <= 4.0 * f("achieved") + 0.01, "{r}");
+        }
+    }
     // Skips that change nothing physical: equal within 4 SE.
     for s in rep.summary["skips"].as_array().unwrap() {
         let name = s["skip"].as_str().unwrap();

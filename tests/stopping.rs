@@ -144,15 +144,14 @@ fn map_and_cells_targets_mean_what_they_say() {
         cells.stop_reason
     );
     assert!(worst <= 0.05, "cells: worst {worst}");
-    // Here the dim far cells set the pace of the per-cell target.
-    assert!(
-        cells.batches > map.batches,
-        "{} vs {}",
-        cells.batches,
-        map.batches
-    );
+    // Here the dim far cells are what the map target leaves behind: the
+    // run that met the map's RMS has cells worse than 5 %; the per-cell run
+    // met it in every cell, with the weight window its pilot set feeding them.
+    let map_worst = x.iter().map(|e| e.std_err / e.mean).fold(0.0, f64::max);
+    assert!(map_worst > 0.05, "map target's worst cell {map_worst}");
+    assert!(cells.plan.weight_window.is_some() && map.plan.weight_window.is_none());
     eprintln!(
-        "map: {} batches, cells: {} batches",
+        "map: {} batches (worst cell {map_worst:.3}), cells: {} batches (worst {worst:.3})",
         map.batches, cells.batches
     );
 }

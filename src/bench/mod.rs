@@ -8,6 +8,8 @@
 //! - `throughput`: rays/s per core, thread scaling, the time split between
 //!   backward pass, forward pass and deposits, and peak memory;
 //! - `skips`: each run-plan skip with and without it (time and result);
+//! - `target`: time to a target error at the defaults, slabs and panel,
+//!   against independent references;
 //! - `plot`: the log-log plots.
 //!
 //! Sizes: `Full` for the committed report, `Quick` for a few minutes,
@@ -16,6 +18,7 @@
 pub mod estimators;
 pub mod plot;
 pub mod skips;
+pub mod target;
 pub mod throughput;
 
 use std::path::Path;
@@ -138,6 +141,8 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, Error> {
     };
     say("estimators: concentration sweep");
     let est = estimators::run(opts.size, threads, &say)?;
+    say("time to target: defaults against independent references");
+    let tgt = target::run_study(opts.size, threads, &say)?;
     say("throughput: rays/s, scaling, time split, memory");
     let thr = throughput::run(opts.size, threads)?;
     say("skips: each run-plan skip with and without it");
@@ -149,6 +154,7 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, Error> {
         "threads": threads,
         "wall_s": t0.elapsed().as_secs_f64(),
         "estimators": est.summary,
+        "time_to_target": tgt.summary,
         "throughput": thr.summary,
         "skips": skp.summary,
     });
@@ -157,6 +163,7 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, Error> {
         opts.size,
         threads,
         &est,
+        &tgt,
         &thr,
         &skp,
         t0.elapsed().as_secs_f64(),
@@ -165,6 +172,7 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, Error> {
     files.extend([
         ("estimators.csv".to_string(), est.csv),
         ("crossover.csv".to_string(), est.crossover_csv),
+        ("time_to_target.csv".to_string(), tgt.csv),
         ("throughput.csv".to_string(), thr.csv),
         ("skips.csv".to_string(), skp.csv),
     ]);
@@ -180,6 +188,7 @@ fn readme(
     size: Size,
     threads: usize,
     est: &estimators::Study,
+    tgt: &target::Study,
     thr: &throughput::Study,
     skp: &skips::Study,
     wall_s: f64,
@@ -196,8 +205,9 @@ fn readme(
         }
     ));
     s.push_str(&est.markdown);
+    s.push_str(&tgt.markdown);
     s.push_str(&thr.markdown);
     s.push_str(&skp.markdown);
-    s.push_str("\nFiles: `estimators.csv` (every run of the sweep), `crossover.csv`, `throughput.csv`, `skips.csv`, `summary.json`, `rmse_vs_time.png`, `rmse_vs_rays.png`.\n");
+    s.push_str("\nFiles: `estimators.csv` (every run of the sweep), `crossover.csv`, `time_to_target.csv`, `throughput.csv`, `skips.csv`, `summary.json`, `rmse_vs_time.png`, `rmse_vs_rays.png`.\n");
     s
 }

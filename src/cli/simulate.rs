@@ -32,6 +32,10 @@ pub struct SimulateArgs {
     /// (a luminance map's or camera's RMS SE over its mean luminance),
     /// `cells:NAME` (the worst of its lit cells' own relative SEs) or
     /// `9-point:NAME` (the relative SE of a face map's 9-point uniformity).
+    /// A map target first runs a short pilot (its batches are not in the
+    /// result): queries per cell chosen for the target where the device
+    /// leaves them out, and for `cells:` a weight window that sends forward
+    /// photons to the dim cells; the run plan says what it chose.
     #[arg(long)]
     pub target: Option<String>,
     /// Run only batches A..B of the device's fixed run (e.g. 0..50), keeping
@@ -264,7 +268,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     if checkpointing {
         opts.checkpoint = Some(checkpoint(&a, &device_path, &d, &out, rays, seed, range)?);
     }
-    let setup = crate::run::setup(&d, &scene, &opts);
+    let setup = crate::run::prepare(&d, &scene, &opts)?;
     if !a.run.quiet {
         print!("{}", setup.plan);
     }

@@ -154,6 +154,9 @@ pub struct LuminanceMapDef {
     pub cells: [usize; 2],
     pub radius_mm: f64,
     pub queries_per_cell: u32,
+    /// Whether the file gave `queries_per_cell` (else a target run's pilot
+    /// may choose it, run/pilot.rs).
+    pub queries_given: bool,
     pub estimator: EstimatorChoice,
     pub forward_cone_deg: f64,
     pub surface_depth: u32,
@@ -196,6 +199,9 @@ pub struct CameraDef {
     pub resolution: [usize; 2],
     pub radius_mm: f64,
     pub queries_per_pixel: u32,
+    /// Whether the file gave `queries_per_pixel` (else a target run's pilot
+    /// may choose it, run/pilot.rs).
+    pub queries_given: bool,
     pub estimator: EstimatorChoice,
     pub surface_depth: u32,
     pub progressive_alpha: f64,

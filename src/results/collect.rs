@@ -192,6 +192,8 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
             segments: r.counters.segments,
             truncated_rays: r.counters.truncated_rays,
             leaked_rays: r.counters.leaks,
+            deposits: r.counters.deposits,
+            backward_paths: r.counters.queries,
         },
         far_field: far_fields(device, r),
         geometry: geometry(device, scene),

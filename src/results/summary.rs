@@ -125,6 +125,13 @@ pub struct CounterSummary {
     pub segments: u64,
     pub truncated_rays: u64,
     pub leaked_rays: u64,
+    /// Query deposits of the forward rays and backward paths started: with
+    /// the segments, the run's work as the pilot's cost model counts it
+    /// (run/pilot.rs).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub deposits: u64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub backward_paths: u64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -209,4 +216,9 @@ impl Summary {
     pub fn from_json(bytes: &[u8]) -> Result<Summary, serde_json::Error> {
         serde_json::from_slice(bytes)
     }
+}
+
+/// Serde: counters a run did not use are left out of summary.json.
+fn is_zero(x: &u64) -> bool {
+    *x == 0
 }

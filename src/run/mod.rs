@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+pub mod pilot;
 mod schedule;
 mod stop;
 
@@ -146,6 +147,8 @@ pub struct Setup {
     pub rays: u64,
     pub seed: u64,
     pub threads: usize,
+    /// A per-cell target's weight window (the pilot's, pilot.rs).
+    pub window: Option<crate::transport::window::WeightWindow>,
 }
 
 pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
@@ -196,6 +199,7 @@ pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
         rays,
         seed,
         threads,
+        window: None,
     }
 }
 
@@ -347,7 +351,15 @@ pub fn simulate(
     scene: &Scene,
     opts: &RunOptions,
 ) -> Result<RunResult, crate::Error> {
-    simulate_with(device, scene, opts, setup(device, scene, opts))
+    simulate_with(device, scene, opts, prepare(device, scene, opts)?)
+}
+
+/// `setup`, and then the pilot where a target run on a map leaves its
+/// queries to the run (pilot.rs): everything decided before batch 0.
+pub fn prepare(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<Setup, crate::Error> {
+    let mut s = setup(device, scene, opts);
+    pilot::tune(device, scene, opts, &mut s)?;
+    Ok(s)
 }
 
 /// `simulate` with its setup made by the caller (`setup`), who may print the
@@ -360,7 +372,7 @@ pub fn simulate_with(
 ) -> Result<RunResult, crate::Error> {
     let sim = &device.simulation;
     let threads = setup.threads;
-    let fwd = Forward::new(
+    let mut fwd = Forward::new(
         scene,
         &setup.layout,
         &setup.far_fields,
@@ -370,6 +382,7 @@ pub fn simulate_with(
         sim.absorption,
         setup.plan.polarized(),
     );
+    fwd.window = setup.window.clone();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -21,6 +21,9 @@ pub struct MapGeom {
     pub progressive_alpha: f64,
     /// Backward rays per cell per batch.
     pub queries: u32,
+    /// Whether the device gave `queries` (else a target run's pilot may
+    /// choose it, run/pilot.rs).
+    pub queries_given: bool,
     pub surface_depth: u32,
     /// Region the backward rays start in (the camera's; a face map's outside).
     pub start_region: u32,
@@ -153,6 +156,7 @@ mod tests {
             radius_mm: 2.0,
             progressive_alpha: alpha,
             queries: 1,
+            queries_given: true,
             surface_depth: 0,
             start_region: 0,
             face: u32::MAX,

@@ -6,6 +6,9 @@ pub struct RayTally<'t> {
     pub v: &'t mut [f64],
     /// (1, Km V(λ), Km x̄(λ), Km z̄(λ)) of the ray's wavelength.
     pub k: [f64; 4],
+    /// Query deposits made (point, beam, ray and surface scorers): the
+    /// deposit work, counted for the pilot's cost model (run/pilot.rs).
+    pub deposits: u64,
 }
 
 impl RayTally<'_> {

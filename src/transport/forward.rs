@@ -15,6 +15,7 @@ use glam::DVec3;
 use super::flight::free_path;
 use super::polarization::{PolState, Scalar};
 use super::surface::Site;
+use super::window::{WeightWindow, WindowAction};
 use crate::device::AbsorptionMode;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
@@ -44,6 +45,11 @@ pub struct Counters {
     /// Thread time spent in the backward pass (query tracing and BVH builds), ns.
     /// A timing, not a tally: it differs between runs.
     pub backward_ns: u64,
+    /// Query deposits made by the forward rays (RayTally::deposits).
+    pub deposits: u64,
+    /// Query records the backward pass left (volume points, surface
+    /// queries and observer rays).
+    pub queries: u64,
 }
 
 impl Counters {
@@ -53,6 +59,8 @@ impl Counters {
         self.truncated_rays += o.truncated_rays;
         self.leaks += o.leaks;
         self.backward_ns += o.backward_ns;
+        self.deposits += o.deposits;
+        self.queries += o.queries;
     }
 }
 
@@ -70,6 +78,17 @@ pub struct Forward<'a> {
     pub polarized: bool,
     /// Cumulative power fraction of each source (last = 1).
     source_cdf: Vec<f64>,
+    /// Splitting and roulette toward a map's dim cells (transport/window.rs).
+    pub window: Option<WeightWindow>,
+}
+
+/// A ray waiting to be walked: a split copy (transport/window.rs) takes its
+/// own scattering direction first.
+#[derive(Clone, Copy)]
+pub(super) struct Banked<P> {
+    pub(super) ray: Ray<P>,
+    pub(super) events: u32,
+    pub(super) scatter_first: bool,
 }
 
 /// A forward ray's state between events.
@@ -164,6 +183,7 @@ impl<'a> Forward<'a> {
             absorption,
             polarized,
             source_cdf,
+            window: None,
         }
     }
 
@@ -256,15 +276,13 @@ impl<'a> Forward<'a> {
     #[inline]
     fn trace<P: PolState>(
         &self,
-        mut ray: Ray<P>,
+        ray: Ray<P>,
         rng: &mut Rng,
         v: &mut [f64],
         c: &mut Counters,
         sc: &Scorers,
         at: &AtLambda,
     ) {
-        let l = self.layout;
-        let scene = self.scene;
         let c3 = xyz_bar(ray.lambda);
         let mut t = Tally {
             v,
@@ -274,11 +292,57 @@ impl<'a> Forward<'a> {
                 KM_LM_PER_W * c3[0],
                 KM_LM_PER_W * c3[2],
             ],
+            deposits: 0,
         };
+        t.add(self.layout.emitted(Unit::W), self.layout.stride(), ray.w);
+        // The ray, then the copies a weight window split off it, each walked
+        // to its end in turn (the bank stays empty without a window).
+        let w0 = ray.w;
+        let mut bank: Vec<Banked<P>> = Vec::new();
+        let first = Banked {
+            ray,
+            events: 0,
+            scatter_first: false,
+        };
+        self.walk(first, w0, rng, &mut t, c, sc, at, &mut bank);
+        while let Some(b) = bank.pop() {
+            self.walk(b, w0, rng, &mut t, c, sc, at, &mut bank);
+        }
+        c.deposits += t.deposits;
+    }
+
+    /// One ray's events, from emission to its end.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn walk<P: PolState>(
+        &self,
+        from: Banked<P>,
+        w0: f64,
+        rng: &mut Rng,
+        t: &mut Tally,
+        c: &mut Counters,
+        sc: &Scorers,
+        at: &AtLambda,
+        bank: &mut Vec<Banked<P>>,
+    ) {
+        let l = self.layout;
+        let scene = self.scene;
         let st = l.stride();
-        t.add(l.emitted(Unit::W), st, ray.w);
-        let roulette_weight = ray.w * ROULETTE_FRACTION;
-        let mut events = 0u32;
+        let roulette_weight = w0 * ROULETTE_FRACTION;
+        let Banked {
+            mut ray,
+            mut events,
+            scatter_first,
+        } = from;
+        if scatter_first {
+            // A split copy: its own direction from the collision it was made at.
+            if let Some((mk, _)) = ray.here.medium {
+                ray.dir = ray
+                    .pol
+                    .scatter(&scene.media[mk].phase, ray.lambda, ray.dir, rng);
+                ray.skip = Skip::NONE;
+            }
+        }
         loop {
             if events >= self.max_events {
                 t.add(l.truncated(Unit::W), st, ray.w);
@@ -317,11 +381,11 @@ impl<'a> Forward<'a> {
                         at,
                         w: ray.w,
                     };
-                    sc.segment(&mut t, &seg, phase);
+                    sc.segment(t, &seg, phase);
                 }
                 if collides {
                     if sc.has_free_rectangles() {
-                        sc.crossings(&mut t, ray.pos, ray.dir, t_free, ray.w);
+                        sc.crossings(t, ray.pos, ray.dir, t_free, ray.w);
                     }
                     ray.pos += t_free * ray.dir;
                     events += 1;
@@ -336,19 +400,34 @@ impl<'a> Forward<'a> {
                             // σ_t of the cell the column ran out in (m > 0).
                             sigma_t: m.sigma_t * mult,
                         };
-                        sc.collision(&mut t, &col, phase);
+                        sc.collision(t, &col, phase);
                     }
                     let absorbed = l.absorbed_volume(Unit::W, (ray.region - 1) as usize);
-                    if !self.absorb(
-                        m.albedo,
-                        absorbed,
-                        st,
-                        &mut ray.w,
-                        rng,
-                        &mut t,
-                        roulette_weight,
-                    ) {
+                    if !self.absorb(m.albedo, absorbed, st, &mut ray.w, rng, t, roulette_weight) {
                         return;
+                    }
+                    if let Some(win) = self.window.as_ref().filter(|w| w.region == ray.region) {
+                        match win.check(ray.pos, ray.w, w0, rng.uniform()) {
+                            WindowAction::Keep => {}
+                            WindowAction::Split { n, w } => {
+                                ray.w = w;
+                                for _ in 1..n {
+                                    bank.push(Banked {
+                                        ray,
+                                        events,
+                                        scatter_first: true,
+                                    });
+                                }
+                            }
+                            WindowAction::Survive { w } => {
+                                t.add(l.roulette(Unit::W), st, ray.w - w);
+                                ray.w = w;
+                            }
+                            WindowAction::Kill => {
+                                t.add(l.roulette(Unit::W), st, ray.w);
+                                return;
+                            }
+                        }
                     }
                     ray.dir = ray.pol.scatter(&medium.phase, ray.lambda, ray.dir, rng);
                     ray.skip = Skip::NONE;
@@ -357,15 +436,15 @@ impl<'a> Forward<'a> {
             }
             if sc.has_free_rectangles() {
                 let len = hit.map_or(f64::INFINITY, |h| h.t);
-                sc.crossings(&mut t, ray.pos, ray.dir, len, ray.w);
+                sc.crossings(t, ray.pos, ray.dir, len, ray.w);
             }
             let Some(h) = hit else {
-                self.escape(&ray, &mut t, c, sc);
+                self.escape(&ray, t, c, sc);
                 return;
             };
             events += 1;
             ray.pos += h.t * ray.dir;
-            match self.surface(&mut ray, h, rng, &mut t, sc, at, roulette_weight) {
+            match self.surface(&mut ray, h, rng, t, sc, at, roulette_weight) {
                 Next::Continue => {}
                 Next::End => return,
                 Next::Truncated => {

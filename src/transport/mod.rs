@@ -12,17 +12,26 @@ pub mod kernel;
 pub mod polarization;
 mod prism;
 pub mod surface;
+pub mod window;
 
 pub use forward::{Counters, Forward};
 
 /// One batch: the backward pass leaves this batch's query points, then the
 /// forward pass traces `n_rays` and scores against them. Returns the batch's
-/// tally vector and counters (with the backward pass's thread time).
+/// tally vector and counters (with the backward pass's thread time and
+/// the backward paths it started).
 pub fn trace_batch(fwd: &Forward, seed: u64, batch: u64, n_rays: u64) -> (Vec<f64>, Counters) {
     let t_backward = std::time::Instant::now();
     let vis = backward::visibility_maps(fwd.scene, fwd.maps, seed, batch, fwd.polarized);
     let backward_ns = t_backward.elapsed().as_nanos() as u64;
     let (v, mut c) = fwd.run_batch(seed, batch, n_rays, &vis);
     c.backward_ns = backward_ns;
+    // Backward paths started: the backward pass's work (run/pilot.rs).
+    c.queries = fwd
+        .maps
+        .iter()
+        .filter(|g| g.estimators.needs_queries())
+        .map(|g| u64::from(g.queries) * (g.cells[0] * g.cells[1]) as u64)
+        .sum();
     (v, c)
 }

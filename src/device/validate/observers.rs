@@ -247,6 +247,7 @@ impl Ctx {
             Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
             None => 2.0 * 2.0 * dist * tan_half_fov / res[1] as f64,
         };
+        let queries_given = queries_per_pixel.is_some();
         let queries_per_pixel =
             self.queries(&format!("{path}.queries_per_pixel"), *queries_per_pixel, 1)?;
         let estimator =
@@ -263,6 +264,7 @@ impl Ctx {
             resolution: res,
             radius_mm,
             queries_per_pixel,
+            queries_given,
             estimator,
             surface_depth,
             progressive_alpha,
@@ -304,6 +306,7 @@ impl Ctx {
             Some(r) => self.radius(&format!("{path}.radius_mm"), *r)?,
             None => 0.5 * pitch,
         };
+        let queries_given = queries_per_cell.is_some();
         let queries_per_cell =
             self.queries(&format!("{path}.queries_per_cell"), *queries_per_cell, 4)?;
         let estimator =
@@ -322,6 +325,7 @@ impl Ctx {
             cells: cells_u,
             radius_mm,
             queries_per_cell,
+            queries_given,
             estimator,
             forward_cone_deg,
             surface_depth,

@@ -17,6 +17,7 @@ pub(super) fn score(
 ) {
     let cells = l.map_cells[m];
     vis.for_segment(e.pos, e.dir, e.len, e.region, |q, chord_over_v| {
+        t.deposits += 1;
         let c = vis.weight(&q.beta, q.col, q.medium, e.at)
             * phase(q.wo, vis.row(q.row))
             * e.w

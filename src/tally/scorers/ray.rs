@@ -21,6 +21,7 @@ pub(super) fn score(
 ) {
     let cells = l.map_cells[m];
     vis.rays.for_point(e.pos, e.region, |q, s, inv_a| {
+        t.deposits += 1;
         let k = q.medium as usize;
         let profile = scene.media[k].profile.as_ref();
         // The column from the stretch's start to the projection x(t) and the

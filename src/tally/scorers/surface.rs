@@ -21,6 +21,7 @@ pub(super) fn score(
 ) {
     let cells = l.map_cells[m];
     vis.for_surface(e.pos, e.face, e.region, |q| {
+        t.deposits += 1;
         let c = vis.weight(&q.beta, q.col, NO_MEDIUM, e.at) * e.w;
         for (on, est) in [
             (g.estimators.point, Estimator::Point),
