@@ -4,7 +4,8 @@
 //! cells of 5 mm, every map parameter at its default) and the bundled panel
 //! (devices/edge-lit-panel.json, to its 9-point uniformity). Each run's map
 //! is compared with an independent reference of the same cells — a long run
-//! with another seed — as the error a user would see:
+//! with another seed and a weight window (so its dim cells are well known
+//! too) — as the error a user would see:
 //!
 //!   map error  = √(max(0, Σ (L − L_ref)² − Σ SE_ref²) / n) / mean L_ref
 //!   cell error = √(max(0, mean over cells of ((L − L_ref)² − SE_ref²)/L_ref²))
@@ -20,6 +21,7 @@ use crate::device::Device;
 use crate::run::{MapError, RunOptions, RunResult, Target, TargetOutput, simulate};
 use crate::scene::Scene;
 use crate::tally::Unit;
+use crate::transport::window::WeightWindow;
 
 static PANEL: &str = include_str!("../../devices/edge-lit-panel.json");
 
@@ -40,14 +42,14 @@ fn params(size: Size) -> Params {
             sigma_s: vec![0.003, 0.03, 0.3],
             target: 0.01,
             cap_s: 240.0,
-            ref_batches: 400,
+            ref_batches: 200,
             panel_target: Some(0.011),
         },
         Size::Quick => Params {
             sigma_s: vec![0.003, 0.03, 0.3],
             target: 0.02,
             cap_s: 60.0,
-            ref_batches: 100,
+            ref_batches: 60,
             panel_target: Some(0.025),
         },
         Size::Smoke => Params {
@@ -115,6 +117,28 @@ fn run(json: &str, opts: &RunOptions) -> Result<RunResult, Error> {
     let device = Device::from_json(json, "bench device", std::path::Path::new("."))?;
     let scene = Scene::build(&device, "bench device")?;
     simulate(&device, &scene, opts)
+}
+
+/// The reference of a slab: a fixed run (seed 1001) with a weight window
+/// from a first look (seed 1002), so its far cells, thousands of times
+/// dimmer than the lit edge at σ_s 0.3, are as well known as the bright ones
+/// (the window keeps every cell's expectation: tests/pilot.rs).
+fn windowed_reference(sigma_s: f64, batches: u32, threads: usize) -> Result<RunResult, Error> {
+    let opts = RunOptions {
+        threads: Some(threads),
+        ..Default::default()
+    };
+    let look = run(&slab(sigma_s, 50_000 * 20, 20, 1002), &opts)?;
+    let json = slab(sigma_s, 50_000 * u64::from(batches), batches, 1001);
+    let device = Device::from_json(&json, "bench device", std::path::Path::new("."))?;
+    let scene = Scene::build(&device, "bench device")?;
+    let mut s = crate::run::setup(&device, &scene, &opts);
+    if let Some(f) = s.maps[0].face_grid() {
+        let region = scene.bodies[f.body].region;
+        s.window =
+            WeightWindow::from_map(region, f.origin, f.u, f.v, s.maps[0].cells, &cells(&look).0);
+    }
+    crate::run::simulate_with(&device, &scene, &opts, s)
 }
 
 /// Mean and SE per cell of map 0's primary estimator (W/(mm² sr)).
@@ -229,13 +253,7 @@ pub fn run_study(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study
     let mut rows = Vec::new();
     for &s in &p.sigma_s {
         say(&format!("time to target: slab σ_s {s}: reference"));
-        let reference = run(
-            &slab(s, 50_000 * u64::from(p.ref_batches), p.ref_batches, 1001),
-            &RunOptions {
-                threads: Some(threads),
-                ..Default::default()
-            },
-        )?;
+        let reference = windowed_reference(s, p.ref_batches, threads)?;
         let case = format!("slab σ_s {s}");
         for (rule, name) in [(MapError::Map, "map"), (MapError::Cells, "cells")] {
             say(&format!(
@@ -274,7 +292,7 @@ fn render(rows: &[Row], p: &Params, threads: usize) -> Study {
     md.push_str(&format!(
         "`lightguide simulate --target-error E --target RULE:MAP` with nothing else given ({threads} threads, time cap {:.0} s; the panel {:.0} s). \
          Slabs: 100 × 60 × 4 mm, 20×12 cells, every map parameter at its default; the error is against an independent reference \
-         (the same device, seed 1001, {} batches of 50 000 rays), its own noise removed: map error = RMS over cells of (L − L_ref) over the \
+         (the same device, seed 1001, {} batches of 50 000 rays, with a weight window so that its dim cells are as well known as its bright ones), its own noise removed: map error = RMS over cells of (L − L_ref) over the \
          reference's map mean, cell error = RMS over cells of (L − L_ref)/L_ref; χ² per cell of the run against the reference says whether \
          its error bars hold. `map:` is the map's RMS standard error over its mean luminance; `cells:` is every lit cell's own relative SE, \
          the worst of them. The panel (devices/edge-lit-panel.json with `queries_per_cell` left to the run) runs to its 9-point uniformity's \
