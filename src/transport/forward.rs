@@ -304,9 +304,10 @@ impl<'a> Forward<'a> {
             events: 0,
             scatter_first: false,
         };
-        self.walk(first, w0, rng, &mut t, c, sc, at, &mut bank);
-        while let Some(b) = bank.pop() {
+        let mut next = Some(first);
+        while let Some(b) = next {
             self.walk(b, w0, rng, &mut t, c, sc, at, &mut bank);
+            next = bank.pop();
         }
         c.deposits += t.deposits;
     }
