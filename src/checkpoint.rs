@@ -113,7 +113,7 @@ impl BatchRecord {
             c.leaks,
             c.backward_ns,
             c.deposits,
-            c.queries,
+            c.backward_paths,
         ] {
             b.extend_from_slice(&x.to_le_bytes());
         }
@@ -204,7 +204,7 @@ impl BatchRecord {
                 leaks: c[3],
                 backward_ns: c[4],
                 deposits: c[5],
-                queries: c[6],
+                backward_paths: c[6],
             },
             tally,
         })

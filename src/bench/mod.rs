@@ -67,6 +67,13 @@ pub fn run_json(json: &str, threads: usize) -> Result<(Device, Scene, RunResult)
     run_device(device, threads)
 }
 
+/// A device given as JSON text, validated and built.
+pub fn load(json: &str) -> Result<(Device, Scene), Error> {
+    let device = Device::from_json(json, "bench device", Path::new("."))?;
+    let scene = Scene::build(&device, "bench device")?;
+    Ok((device, scene))
+}
+
 pub fn run_device(device: Device, threads: usize) -> Result<(Device, Scene, RunResult), Error> {
     let scene = Scene::build(&device, "bench device")?;
     let r = simulate(

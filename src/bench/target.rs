@@ -17,10 +17,7 @@ use serde_json::{Value, json};
 
 use super::Size;
 use crate::Error;
-use crate::device::Device;
-use crate::run::{MapError, RunOptions, RunResult, Target, TargetOutput, simulate};
-use crate::scene::Scene;
-use crate::tally::Unit;
+use crate::run::{MapError, RunOptions, RunResult, Target, TargetOutput, simulate, target_error};
 use crate::transport::window::WeightWindow;
 
 static PANEL: &str = include_str!("../../devices/edge-lit-panel.json");
@@ -114,8 +111,7 @@ pub struct Study {
 }
 
 fn run(json: &str, opts: &RunOptions) -> Result<RunResult, Error> {
-    let device = Device::from_json(json, "bench device", std::path::Path::new("."))?;
-    let scene = Scene::build(&device, "bench device")?;
+    let (device, scene) = super::load(json)?;
     simulate(&device, &scene, opts)
 }
 
@@ -129,9 +125,7 @@ fn windowed_reference(sigma_s: f64, batches: u32, threads: usize) -> Result<RunR
         ..Default::default()
     };
     let look = run(&slab(sigma_s, 50_000 * 20, 20, 1002), &opts)?;
-    let json = slab(sigma_s, 50_000 * u64::from(batches), batches, 1001);
-    let device = Device::from_json(&json, "bench device", std::path::Path::new("."))?;
-    let scene = Scene::build(&device, "bench device")?;
+    let (device, scene) = super::load(&slab(sigma_s, 50_000 * u64::from(batches), batches, 1001))?;
     let mut s = crate::run::setup(&device, &scene, &opts);
     if let Some(f) = s.maps[0].face_grid() {
         let region = scene.bodies[f.body].region;
@@ -143,14 +137,7 @@ fn windowed_reference(sigma_s: f64, batches: u32, threads: usize) -> Result<RunR
 
 /// Mean and SE per cell of map 0's primary estimator (W/(mm² sr)).
 fn cells(r: &RunResult) -> (Vec<f64>, Vec<f64>) {
-    let g = &r.maps[0];
-    let e = g.estimators.primary();
-    (0..g.cells[0] * g.cells[1])
-        .map(|c| {
-            let x = r.stats.get(r.layout.map(0, e, Unit::W, c));
-            (x.mean, x.std_err)
-        })
-        .unzip()
+    super::estimators::map_of(r, r.maps[0].estimators.primary())
 }
 
 /// Map error, cell error and χ² per cell against the reference.
@@ -191,7 +178,7 @@ fn target_opts(threads: usize, map: &str, rule: MapError, rel: f64, cap_s: f64) 
 
 fn row(
     case: &str,
-    rule: &'static str,
+    rule: MapError,
     target: f64,
     r: &RunResult,
     reference: Option<&RunResult>,
@@ -202,7 +189,7 @@ fn row(
     let e = g.estimators.primary();
     Row {
         case: case.into(),
-        rule,
+        rule: rule.name(),
         target,
         stop: r.stop_reason.clone(),
         wall_s: r.wall_s,
@@ -220,31 +207,11 @@ fn row(
                 p.default_queries, p.queries, p.predicted_gain, p.wall_s
             )
         }),
-        achieved: achieved(r, rule),
+        // The figure the target rule reads, as the run ended.
+        achieved: target_error(&r.layout, &r.maps, &r.stats, &r.map_batches, Some(0), rule),
         map_error,
         cell_error,
         chi2,
-    }
-}
-
-/// The figure the target rule reads, as the run ended.
-fn achieved(r: &RunResult, rule: &str) -> f64 {
-    let (m, s) = cells(r);
-    match rule {
-        "map" => {
-            let n = m.len() as f64;
-            (s.iter().map(|x| x * x).sum::<f64>() / n).sqrt() / (m.iter().sum::<f64>() / n)
-        }
-        "cells" => m
-            .iter()
-            .zip(&s)
-            .filter(|(a, _)| **a > 0.0)
-            .map(|(a, b)| b / a)
-            .fold(0.0, f64::max),
-        _ => {
-            let u = crate::results::uniformity::uniformity(&r.maps[0], r, 0);
-            u.vesa_9_point.std_err / u.vesa_9_point.mean
-        }
     }
 }
 
@@ -255,16 +222,17 @@ pub fn run_study(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study
         say(&format!("time to target: slab σ_s {s}: reference"));
         let reference = windowed_reference(s, p.ref_batches, threads)?;
         let case = format!("slab σ_s {s}");
-        for (rule, name) in [(MapError::Map, "map"), (MapError::Cells, "cells")] {
+        for rule in [MapError::Map, MapError::Cells] {
             say(&format!(
-                "time to target: slab σ_s {s}: {name}:top {}",
+                "time to target: slab σ_s {s}: {}:top {}",
+                rule.name(),
                 p.target
             ));
             let r = run(
                 &slab(s, 200_000, 20, 1),
                 &target_opts(threads, "top", rule, p.target, p.cap_s),
             )?;
-            rows.push(row(&case, name, p.target, &r, Some(&reference)));
+            rows.push(row(&case, rule, p.target, &r, Some(&reference)));
         }
     }
     if let Some(t) = p.panel_target {
@@ -279,7 +247,7 @@ pub fn run_study(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study
                 p.cap_s * 2.5,
             ),
         )?;
-        rows.push(row("edge-lit panel", "9-point", t, &r, None));
+        rows.push(row("edge-lit panel", MapError::NinePoint, t, &r, None));
     }
     Ok(render(&rows, &p, threads))
 }

@@ -151,14 +151,12 @@ fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
             output: match t {
                 None | Some("efficiency") => crate::run::TargetOutput::Efficiency,
                 Some(x) => {
-                    use crate::run::MapError;
-                    let (name, rule) = if let Some(n) = x.strip_prefix("map:") {
-                        (n, MapError::Map)
-                    } else if let Some(n) = x.strip_prefix("cells:") {
-                        (n, MapError::Cells)
-                    } else if let Some(n) = x.strip_prefix("9-point:") {
-                        (n, MapError::NinePoint)
-                    } else {
+                    let found = crate::run::MapError::ALL.into_iter().find_map(|rule| {
+                        x.strip_prefix(rule.name())
+                            .and_then(|n| n.strip_prefix(':'))
+                            .map(|n| (n, rule))
+                    });
+                    let Some((name, rule)) = found else {
                         return Err(Error::Output(format!(
                             "--target {x:?}: use efficiency, map:NAME, cells:NAME or 9-point:NAME"
                         )));

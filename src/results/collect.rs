@@ -193,7 +193,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
             truncated_rays: r.counters.truncated_rays,
             leaked_rays: r.counters.leaks,
             deposits: r.counters.deposits,
-            backward_paths: r.counters.queries,
+            backward_paths: r.counters.backward_paths,
         },
         far_field: far_fields(device, r),
         geometry: geometry(device, scene),

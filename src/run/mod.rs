@@ -11,6 +11,7 @@ mod stop;
 
 use schedule::Schedule;
 use stop::StopRules;
+pub use stop::target_error;
 
 use crate::checkpoint::{BatchRecord, Checkpoint};
 use crate::device::Device;
@@ -79,6 +80,19 @@ pub enum MapError {
     /// `9-point:NAME`: the relative SE of the map's 9-point uniformity
     /// (min/max over the VESA points; jackknife over batches).
     NinePoint,
+}
+
+impl MapError {
+    pub const ALL: [MapError; 3] = [MapError::Map, MapError::Cells, MapError::NinePoint];
+
+    /// Its prefix in `--target RULE:NAME` and its name in the outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapError::Map => "map",
+            MapError::Cells => "cells",
+            MapError::NinePoint => "9-point",
+        }
+    }
 }
 
 pub struct RunResult {

@@ -248,7 +248,7 @@ fn work_s(c: &Counters, maps: &[MapGeom], batches: u32) -> f64 {
     };
     (seg * c.segments as f64
         + NS_PER_DEPOSIT * c.deposits as f64
-        + NS_PER_BACKWARD_PATH * c.queries as f64)
+        + NS_PER_BACKWARD_PATH * c.backward_paths as f64)
         * 1e-9
         / f64::from(batches)
 }
@@ -377,11 +377,7 @@ fn tune_queries(trials: &Trials, setup: &mut Setup, m: usize, rule: MapError, op
     let va = relative_variance(&ba, &mean, rule, g.cells);
     let vb = relative_variance(&bb, &mean, rule, g.cells);
     let f = fit(q_a, va, ta, q_b, vb, tb, q_max);
-    let rule_name = match rule {
-        MapError::Map => "map",
-        MapError::Cells => "cells",
-        MapError::NinePoint => "9-point",
-    };
+    let rule_name = rule.name();
     let why = format!(
         "map {}: {} queries per cell per batch (default {q_a}; {} with {PILOT_BATCHES} batches each at {q_a} and {q_b} from batch {first}: relative variance per batch {:.3e} and {:.3e} of the {rule_name} figure, modelled work {:.3} and {:.3} s; a/Q + b with a = {:.3e}, b = {:.3e}, t0 + t1·Q with t0 = {:.3} s, t1 = {:.4} s; {}; modelled efficiency {:.2}× the default's); the pilot's batches are not in the result",
         g.name,

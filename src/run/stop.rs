@@ -34,6 +34,55 @@ fn nine_point_rel_err(batches: &[Vec<f64>], nu: usize, nv: usize) -> f64 {
     }
 }
 
+/// The relative standard error a target is on (NaN: it has none, the
+/// output being zero): map `map`'s figure by `rule`, or the efficiency's.
+/// What a run stops on, and what the bench reports as reached.
+pub fn target_error(
+    layout: &Layout,
+    maps: &[MapGeom],
+    stats: &BatchStats,
+    map_batches: &[Vec<Vec<f64>>],
+    map: Option<usize>,
+    rule: MapError,
+) -> f64 {
+    match map {
+        Some(m) if rule == MapError::NinePoint => {
+            let [nu, nv] = maps[m].cells;
+            nine_point_rel_err(&map_batches[m], nu, nv)
+        }
+        Some(m) => {
+            let g = &maps[m];
+            let e = g.estimators.primary();
+            let cells = g.cells[0] * g.cells[1];
+            let lit: Vec<_> = (0..cells)
+                .map(|c| stats.get(layout.map(m, e, Unit::Lm, c)))
+                .filter(|x| x.mean > 0.0)
+                .collect();
+            if lit.is_empty() {
+                return f64::NAN; // every cell dark: no relative error exists
+            }
+            match rule {
+                MapError::Map => {
+                    let n = cells as f64;
+                    let se2 = lit.iter().map(|x| x.std_err * x.std_err).sum::<f64>() / n;
+                    let mean = lit.iter().map(|x| x.mean).sum::<f64>() / n;
+                    se2.sqrt() / mean
+                }
+                MapError::Cells => lit.iter().map(|x| x.std_err / x.mean).fold(0.0, f64::max),
+                MapError::NinePoint => unreachable!("resolved above"),
+            }
+        }
+        None => {
+            let x = stats.get(layout.efficiency(Unit::W));
+            if x.mean > 0.0 {
+                x.std_err / x.mean
+            } else {
+                f64::NAN // zero efficiency: no relative error exists
+            }
+        }
+    }
+}
+
 /// A run's stop rules, resolved against its maps.
 pub struct StopRules<'a> {
     target: Option<(&'a Target, Option<usize>)>,
@@ -80,54 +129,6 @@ impl<'a> StopRules<'a> {
         })
     }
 
-    /// The relative standard error the target is on (NaN: it has none, the
-    /// output being zero).
-    fn achieved(
-        &self,
-        stats: &BatchStats,
-        map_batches: &[Vec<Vec<f64>>],
-        map: Option<usize>,
-        rule: MapError,
-    ) -> f64 {
-        let layout = self.layout;
-        match map {
-            Some(m) if rule == MapError::NinePoint => {
-                let [nu, nv] = self.maps[m].cells;
-                nine_point_rel_err(&map_batches[m], nu, nv)
-            }
-            Some(m) => {
-                let g = &self.maps[m];
-                let e = g.estimators.primary();
-                let cells = g.cells[0] * g.cells[1];
-                let lit: Vec<_> = (0..cells)
-                    .map(|c| stats.get(layout.map(m, e, Unit::Lm, c)))
-                    .filter(|x| x.mean > 0.0)
-                    .collect();
-                if lit.is_empty() {
-                    return f64::NAN; // every cell dark: no relative error exists
-                }
-                match rule {
-                    MapError::Map => {
-                        let n = cells as f64;
-                        let se2 = lit.iter().map(|x| x.std_err * x.std_err).sum::<f64>() / n;
-                        let mean = lit.iter().map(|x| x.mean).sum::<f64>() / n;
-                        se2.sqrt() / mean
-                    }
-                    MapError::Cells => lit.iter().map(|x| x.std_err / x.mean).fold(0.0, f64::max),
-                    MapError::NinePoint => unreachable!("resolved above"),
-                }
-            }
-            None => {
-                let x = stats.get(layout.efficiency(Unit::W));
-                if x.mean > 0.0 {
-                    x.std_err / x.mean
-                } else {
-                    f64::NAN // zero efficiency: no relative error exists
-                }
-            }
-        }
-    }
-
     /// Why the run stops after `batches` batches, if it does.
     pub fn check(
         &self,
@@ -142,7 +143,7 @@ impl<'a> StopRules<'a> {
                     TargetOutput::Map { rule, .. } => *rule,
                     TargetOutput::Efficiency => MapError::Map,
                 };
-                let a = self.achieved(stats, map_batches, map, rule);
+                let a = target_error(self.layout, self.maps, stats, map_batches, map, rule);
                 if a.is_nan() {
                     return Some(format!(
                         "target error undefined: {} is zero after {batches} batches, so it has no relative error",

@@ -47,9 +47,9 @@ pub struct Counters {
     pub backward_ns: u64,
     /// Query deposits made by the forward rays (RayTally::deposits).
     pub deposits: u64,
-    /// Query records the backward pass left (volume points, surface
-    /// queries and observer rays).
-    pub queries: u64,
+    /// Backward paths the batch started (queries per cell × cells of each
+    /// observer that takes queries).
+    pub backward_paths: u64,
 }
 
 impl Counters {
@@ -60,7 +60,7 @@ impl Counters {
         self.leaks += o.leaks;
         self.backward_ns += o.backward_ns;
         self.deposits += o.deposits;
-        self.queries += o.queries;
+        self.backward_paths += o.backward_paths;
     }
 }
 

@@ -27,7 +27,7 @@ pub fn trace_batch(fwd: &Forward, seed: u64, batch: u64, n_rays: u64) -> (Vec<f6
     let (v, mut c) = fwd.run_batch(seed, batch, n_rays, &vis);
     c.backward_ns = backward_ns;
     // Backward paths started: the backward pass's work (run/pilot.rs).
-    c.queries = fwd
+    c.backward_paths = fwd
         .maps
         .iter()
         .filter(|g| g.estimators.needs_queries())

@@ -31,10 +31,11 @@ pub const MIN_CENTRE: f64 = 1e-3;
 pub struct WeightWindow {
     /// The region (the map's body) photons are windowed in.
     pub region: u32,
-    /// The map's face rectangle: origin and full-extent axes (mm).
+    /// The map's face rectangle: its origin, and its full-extent axes over
+    /// their squared lengths (p − origin)·du is the fraction along u.
     pub origin: DVec3,
-    pub u: DVec3,
-    pub v: DVec3,
+    pub du: DVec3,
+    pub dv: DVec3,
     pub cells: [usize; 2],
     /// Per cell (first index fastest): r_c in [MIN_CENTRE, 1].
     pub centre: Vec<f64>,
@@ -73,8 +74,8 @@ impl WeightWindow {
         Some(WeightWindow {
             region,
             origin,
-            u,
-            v,
+            du: u / u.length_squared(),
+            dv: v / v.length_squared(),
             cells,
             centre: l.iter().map(|x| (x / max).clamp(MIN_CENTRE, 1.0)).collect(),
         })
@@ -84,8 +85,7 @@ impl WeightWindow {
     #[inline]
     pub fn centre_at(&self, p: DVec3) -> f64 {
         let rel = p - self.origin;
-        let fu = rel.dot(self.u) / self.u.length_squared();
-        let fv = rel.dot(self.v) / self.v.length_squared();
+        let (fu, fv) = (rel.dot(self.du), rel.dot(self.dv));
         let i = ((fu * self.cells[0] as f64).max(0.0) as usize).min(self.cells[0] - 1);
         let j = ((fv * self.cells[1] as f64).max(0.0) as usize).min(self.cells[1] - 1);
         self.centre[j * self.cells[0] + i]
