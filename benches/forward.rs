@@ -218,7 +218,7 @@ fn main() {
     // and off, 1 thread, side by side (HG: Fresnel Mueller chains only;
     // Rayleigh: the phase matrix too).
     use lightguide::device::PolarizationMode;
-    use lightguide::media::Phase;
+    use lightguide::media::{MediumOptics, Phase};
     for (name, rayleigh) in [
         ("bare-slab", false),
         ("bare-slab", true),
@@ -232,7 +232,9 @@ fn main() {
                 d.simulation.polarization = mode;
                 if rayleigh {
                     for m in d.media.iter_mut() {
-                        m.phase = Phase::Rayleigh;
+                        if let MediumOptics::Given { phase, .. } = &mut m.optics {
+                            *phase = Phase::Rayleigh;
+                        }
                     }
                 }
             });

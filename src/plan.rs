@@ -36,6 +36,12 @@ pub struct Plan {
     pub film_stacks: Vec<String>,
     /// Each face with printed dots: a coverage table or dots one by one.
     pub printed: Vec<String>,
+    /// Each ray-file source: its file, rays, flux and what of it is used.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub ray_files: Vec<String>,
+    /// Each face with an ABg scatter finish: its model and TIS.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scatter: Vec<String>,
     /// What a target run's pilot chose (run/pilot.rs); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pilot: Option<Pilot>,
@@ -259,6 +265,7 @@ impl Plan {
                 }
             }
         }
+        let ray_files = ray_file_lines(device, &mut notes);
         if device.emitting_face.is_none() {
             notes.push("no emitting_face given: efficiency is not computed".into());
         }
@@ -314,11 +321,63 @@ impl Plan {
                     ),
                 })
                 .collect(),
+            ray_files,
+            scatter: scene
+                .faces
+                .iter()
+                .filter_map(|f| match f.finish {
+                    Finish::Scatter { model } => Some(format!(
+                        "{}: {}",
+                        f.name,
+                        scene.scatter[model as usize].describe()
+                    )),
+                    _ => None,
+                })
+                .collect(),
             pilot: None,
             weight_window: None,
             notes,
         }
     }
+}
+
+/// The plan's line for each ray-file source; a note where the file's header
+/// and its rays disagree on the total flux.
+fn ray_file_lines(device: &Device, notes: &mut Vec<String>) -> Vec<String> {
+    let mut out = Vec::new();
+    for s in &device.sources {
+        let crate::sources::Emitter::RayFile { rays, .. } = &s.emitter else {
+            continue;
+        };
+        let unit = rays.flux_unit.name();
+        let stated = match rays.header_flux {
+            Some(h) => format!("header {h:.6} {unit}, rays {:.6} {unit}", rays.rays_flux),
+            None => format!("rays {:.6} {unit}, header states none", rays.rays_flux),
+        };
+        let mut line = format!(
+            "{}: {} ({} file, {} rays; {stated}; emits {:.6} W, {:.4} lm per copy), drawn with replacement ∝ flux; spectrum: {}",
+            s.name,
+            rays.file,
+            rays.format.name(),
+            rays.len(),
+            s.power_w,
+            s.power_w * s.luminous_efficacy(),
+            rays.spectral
+        );
+        if !rays.ignored.is_empty() {
+            line.push_str(&format!("; not used: {}", rays.ignored.join(", ")));
+        }
+        out.push(line);
+        if let Some(h) = rays.header_flux
+            && (h - rays.rays_flux).abs() > 0.01 * h
+        {
+            notes.push(format!(
+                "source {:?}: the ray file's header states {h} {unit} but its rays sum to {} {unit}; the header's total is emitted unless flux is given",
+                s.name, rays.rays_flux
+            ));
+        }
+    }
+    out
 }
 
 /// The run plan's line for each luminance map and camera: cells, queries,
@@ -426,6 +485,12 @@ impl std::fmt::Display for Plan {
         )?;
         for p in &self.printed {
             writeln!(f, "  printed dots      {p}")?;
+        }
+        for r in &self.ray_files {
+            writeln!(f, "  ray file          {r}")?;
+        }
+        for r in &self.scatter {
+            writeln!(f, "  scatter           {r}")?;
         }
         for st in &self.film_stacks {
             writeln!(f, "  film stack        {st}")?;

@@ -135,9 +135,36 @@ pub fn run_warnings(device: &Device, r: &RunResult) -> Vec<String> {
     out
 }
 
+/// Light leaving a map's face that met no medium collision and no diffuse
+/// bounce since its source (straight from an LED, or through mirrors, films
+/// and scattering finishes only): no backward path can meet it, so the
+/// bidirectional estimates of that face miss it (docs/method.md §9).
+pub fn direct_light_warnings(device: &Device, scene: &Scene, r: &RunResult) -> Vec<String> {
+    let l = &r.layout;
+    device
+        .luminance_maps
+        .iter()
+        .filter_map(|def| {
+            let f = scene.face_id(def.face) as usize;
+            let escaped = r.stats.get(l.escaped(Unit::W, f)).mean;
+            let direct = r.stats.get(l.escaped_direct(Unit::W, f));
+            (escaped > 0.0 && direct.mean > LOST_FRACTION * escaped).then(|| {
+                format!(
+                    "map {:?}: {:.2} ± {:.2} % of the light leaving {} came straight from a source or through mirrors, films and scattering finishes only (no medium collision, no diffuse bounce); the bidirectional estimates (point, beam, ray, column) cannot see that light and read low by up to that much — the forward-only estimate (forward_cone_deg) sees it",
+                    def.name,
+                    100.0 * direct.mean / escaped,
+                    100.0 * direct.std_err / escaped,
+                    scene.faces[f].name
+                )
+            })
+        })
+        .collect()
+}
+
 /// Every warning of a run: the load-time ones, then the run's own.
 pub fn all(device: &Device, scene: &Scene, r: &RunResult) -> Vec<String> {
     let mut w = load_warnings(scene, &check_sources(scene));
     w.extend(run_warnings(device, r));
+    w.extend(direct_light_warnings(device, scene, r));
     w
 }

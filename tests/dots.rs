@@ -184,6 +184,38 @@ fn dot_layout_prints_the_coverage_the_table_asks_for() {
         let svg = std::fs::read_to_string(out.join("dots.svg")).unwrap();
         assert_eq!(svg.matches("<circle").count(), rows.len(), "{grid}");
         assert!(svg.contains(r#"width="40mm" height="20mm""#), "true scale");
+        // The DXF, read by an independent reader: millimetres, the outline,
+        // and one circle per row of dots.csv at its centre and radius.
+        let drawing = dxf::Drawing::load_file(out.join("dots.dxf")).expect("dxf reads dots.dxf");
+        assert_eq!(
+            drawing.header.default_drawing_units,
+            dxf::enums::Units::Millimeters
+        );
+        let (mut circles, mut lines) = (Vec::new(), 0);
+        for e in drawing.entities() {
+            match &e.specific {
+                dxf::entities::EntityType::Circle(c) => {
+                    circles.push((c.center.x, c.center.y, c.radius))
+                }
+                dxf::entities::EntityType::Line(l) => {
+                    lines += 1;
+                    assert!(l.p1.x.max(l.p2.x) <= 40.0 + 1e-9 && l.p1.y.max(l.p2.y) <= 20.0 + 1e-9);
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(lines, 4, "the face's outline");
+        assert_eq!(circles.len(), rows.len(), "{grid}: a circle per dot");
+        for (c, r) in circles.iter().zip(&rows) {
+            let (u, v, d): (f64, f64, f64) = (
+                r["u_mm"].parse().unwrap(),
+                r["v_mm"].parse().unwrap(),
+                r["diameter_mm"].parse().unwrap(),
+            );
+            assert!(
+                (c.0 - u).abs() < 1e-5 && (c.1 - v).abs() < 1e-5 && (c.2 - 0.5 * d).abs() < 1e-5
+            );
+        }
         let area: f64 = rows
             .iter()
             .map(|r| {

@@ -332,3 +332,164 @@ fn spectral_coefficients_are_read_at_each_rays_wavelength() {
         "{e}"
     );
 }
+
+/// A measured film (BTDF and BRDF tables) that transmits τ and reflects ρ,
+/// both Lambertian (f = τ/π, ρ/π), over a black-floored cavity: the upward
+/// LED's light meets it once, so τ of the watt leaves the top, with the
+/// cosine law in the far field; over a white floor, the luminance map of the
+/// top read backward through the film (its BTDF sampled by the path) agrees
+/// with the forward-only estimate, which a Lambertian exit makes unbiased.
+#[test]
+fn a_measured_lambertian_film_transmits_tau_with_the_cosine_law() {
+    let dir = tempfile::tempdir().unwrap();
+    let (tau, rho) = (0.55, 0.3);
+    let table = |f: f64| {
+        let mut s = String::from("theta_in_deg,theta_out_deg,dphi_deg,brdf_per_sr\n");
+        for a in [0.0, 30.0, 60.0, 89.0] {
+            for b in [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0] {
+                for p in [0.0, 90.0, 180.0] {
+                    s.push_str(&format!("{a},{b},{p},{}\n", f / std::f64::consts::PI));
+                }
+            }
+        }
+        s
+    };
+    std::fs::write(dir.path().join("t.csv"), table(tau)).unwrap();
+    std::fs::write(dir.path().join("r.csv"), table(rho)).unwrap();
+    let film = r#"[ { "type": "measured", "btdf": "t.csv", "brdf": "r.csv" } ]"#;
+    let json = cavity(r#"{ "type": "absorber" }"#, film, None, 200_000, "");
+    let run = run_json_in(&json, dir.path(), Default::default());
+    let top = run.escaped("cavity.+z");
+    assert!(
+        (top.mean - tau).abs() <= 4.0 * top.std_err + 1e-9,
+        "{top:?} vs τ = {tau}"
+    );
+    let bins = &run.result.far_fields[0];
+    for b in (0..bins.len()).step_by(bins.n_phi) {
+        let j = b / bins.n_phi;
+        let exact = tau * cosine_share(bins, b, 10.0);
+        let sim = run.result.stats.get(run.result.layout.far_field(
+            0,
+            lightguide::tally::Unit::W,
+            b,
+        ));
+        assert!(
+            (sim.mean - exact).abs() <= 4.0 * sim.std_err + 1e-9,
+            "ring {j}: {sim:?} vs {exact}"
+        );
+    }
+    // A white floor lit by a downward LED under the film (so that all the
+    // light the film sees has left the floor: backward paths cannot see a
+    // source directly), a map of the top: backward (the floor's surface
+    // queries, reached through the film's BTDF) against forward-only, over
+    // the whole face.
+    let map = r#""observers": [ { "type": "luminance_map", "name": "top", "face": "cavity.+z", "cells": [4, 4], "queries_per_cell": 16, "forward_cone_deg": 10 } ]"#;
+    let down = r#"{ "type": "led", "name": "led", "position": [0, 0, 0.9], "direction": [0, 0, -1], "up": [0, 1, 0], "size": [2, 2],
+       "pattern": { "type": "lambertian" }, "spectrum": { "type": "monochromatic", "wavelength_nm": 550 }, "flux": { "w": 1 } }"#;
+    let json = cavity(r#"{ "type": "lambertian", "reflectance": 0.8 }"#, film, Some(down), 400_000, "")
+        .replace(r#""observers": [ { "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 } ]"#, map);
+    let run = run_json_in(&json, dir.path(), Default::default());
+    let mean = |e: lightguide::tally::Estimator| {
+        let (mut m, mut v) = (0.0, 0.0);
+        for c in 0..16 {
+            let x =
+                run.result
+                    .stats
+                    .get(run.result.layout.map(0, e, lightguide::tally::Unit::W, c));
+            m += x.mean / 16.0;
+            v += x.std_err.powi(2) / 256.0;
+        }
+        (m, v.sqrt())
+    };
+    let est = run.result.plan.luminance_maps[0].clone();
+    let (b, f) = (
+        mean(lightguide::tally::Estimator::Point),
+        mean(lightguide::tally::Estimator::Forward),
+    );
+    let (b, f) = if est.contains("surface") || est.contains("point") {
+        (b, f)
+    } else {
+        (b, f)
+    };
+    assert!(
+        (b.0 - f.0).abs() <= 4.0 * (b.1 * b.1 + f.1 * f.1).sqrt(),
+        "face mean backward {b:?} vs forward-only {f:?} ({est})"
+    );
+    assert!(b.1 < 0.03 * b.0 && f.1 < 0.03 * f.0, "{b:?} {f:?}");
+    // A film that would send out more than it receives is refused by path.
+    std::fs::write(dir.path().join("big.csv"), table(0.8)).unwrap();
+    let bad = cavity(
+        r#"{ "type": "absorber" }"#,
+        r#"[ { "type": "measured", "btdf": "big.csv", "brdf": "r.csv" } ]"#,
+        None,
+        1000,
+        "",
+    );
+    let p = dir.path().join("bad.json");
+    std::fs::write(&p, bad).unwrap();
+    let o = lg(&["check", p.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success()
+            && err.contains("bodies[0].films.+z[0]")
+            && err.contains("more than arrives"),
+        "{err}"
+    );
+}
+
+/// Light a backward path cannot meet (straight from the LED through the
+/// film, no medium, no diffuse bounce) is measured and warned of: with the
+/// LED facing the diffuser film, the backward map of the top reads low by
+/// just that share against the forward-only estimate.
+#[test]
+fn light_no_backward_path_can_see_is_measured_and_warned_of() {
+    let film = r#"[ { "type": "diffuser", "thickness_mm": 0.1, "sigma_s": 20, "g": 0.0 } ]"#;
+    let map = r#""observers": [ { "type": "luminance_map", "name": "top", "face": "cavity.+z", "cells": [4, 4], "queries_per_cell": 16, "forward_cone_deg": 10 } ]"#;
+    let json = cavity(r#"{ "type": "lambertian", "reflectance": 0.8 }"#, film, None, 400_000, "").replace(
+        r#""observers": [ { "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 } ]"#,
+        map,
+    );
+    let run = run_json(&json, 0);
+    let w = lightguide::warnings::direct_light_warnings(&run.device, &run.scene, &run.result);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("map \"top\"") && w[0].contains("forward-only"),
+        "{}",
+        w[0]
+    );
+    let l = &run.result.layout;
+    let f = run.face("cavity.+z");
+    let escaped = run
+        .result
+        .stats
+        .get(l.escaped(lightguide::tally::Unit::W, f))
+        .mean;
+    let direct = run
+        .result
+        .stats
+        .get(l.escaped_direct(lightguide::tally::Unit::W, f));
+    let share = direct.mean / escaped;
+    let mean = |e: lightguide::tally::Estimator| {
+        let (mut m, mut v) = (0.0, 0.0);
+        for c in 0..16 {
+            let x = run
+                .result
+                .stats
+                .get(l.map(0, e, lightguide::tally::Unit::W, c));
+            m += x.mean / 16.0;
+            v += x.std_err.powi(2) / 256.0;
+        }
+        (m, v.sqrt())
+    };
+    let (b, fw) = (
+        mean(lightguide::tally::Estimator::Point),
+        mean(lightguide::tally::Estimator::Forward),
+    );
+    let deficit = 1.0 - b.0 / fw.0;
+    let se = (b.0 / fw.0) * ((b.1 / b.0).powi(2) + (fw.1 / fw.0).powi(2)).sqrt();
+    assert!(share > 0.3, "the LED faces the film: {share}");
+    assert!(
+        (deficit - share).abs() <= 4.0 * se + 4.0 * direct.std_err / escaped,
+        "backward reads {deficit:.4} low, the unseen share is {share:.4} (± {se:.4})"
+    );
+}

@@ -211,3 +211,28 @@ fn report_shows_film_stacks() {
         assert!(html.contains(want), "report lacks {want:?}");
     }
 }
+
+/// A measured source: its ray file in the sources table and the plan; a
+/// face's conoscope picture.
+#[test]
+fn report_shows_a_ray_file_source() {
+    let rays = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("devices/rays/white-side-led.tm25ray");
+    let (_t, _out, html) = simulate_with_report(&format!(
+        r#"{{ "name": "measured", "ambient": "air",
+  "bodies": [ {{ "name": "guide", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [20, 20, 2] }}, "material": "pmma" }} ],
+  "sources": [ {{ "type": "ray_file", "name": "led", "file": {:?}, "position": [-10.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1] }} ],
+  "observers": [ {{ "type": "far_field", "name": "ff", "theta_step_deg": 10, "phi_step_deg": 30 }},
+                 {{ "type": "far_field", "name": "top", "face": "guide.+z", "theta_step_deg": 10, "phi_step_deg": 30, "conoscope": true }} ],
+  "simulation": {{ "rays": 20000, "batches": 10, "seed": 5 }} }}"#,
+        rays.to_str().unwrap()
+    ));
+    for want in [
+        "conoscope: luminance in every bin out to 80° (guide.+z; data: conoscope-top.csv)",
+        "white-side-led.tm25ray (TM-25, 20000 rays)",
+        "drawn with replacement ∝ flux",
+        "a wavelength per ray",
+    ] {
+        assert!(html.contains(want), "report lacks {want:?}");
+    }
+}

@@ -119,16 +119,7 @@ fn lambertian_emitter_far_field_is_cosine() {
             .get(run.result.layout.far_field(0, Unit::W, b))
             .scaled(1.0 / omega);
         // Exact bin average of Φ cosθ/π over the bin's θ range.
-        let j = b / bins.n_phi;
-        let lo = ((j as f64 - 0.5) * 10f64).max(0.0).to_radians();
-        let hi = ((j as f64 + 0.5) * 10f64).min(90.0).to_radians();
-        let exact = if lo >= hi {
-            0.0
-        } else {
-            (hi.sin().powi(2) - lo.sin().powi(2)) / 2.0 * bins.phi_step
-                / std::f64::consts::PI
-                / omega
-        };
+        let exact = cosine_share(bins, b, 10.0) / omega;
         assert!(
             (sim.mean - exact).abs() <= 4.0 * sim.std_err + 1e-9,
             "θ={th}: {} ± {} vs {exact}",

@@ -97,3 +97,85 @@ fn a_spot_reads_the_luminance_of_its_own_disc() {
         "{e}"
     );
 }
+
+/// The conoscope (`conoscope: true`) of the same Lambertian face: every bin
+/// out to 80°, not only the two planes, reads ρΦ/(πA) (χ² per bin near 1),
+/// its colour is the source's everywhere, and its files are written.
+#[test]
+fn a_lambertian_face_fills_the_conoscope_evenly() {
+    let json = PLATE.replace(
+        r#""theta_step_deg": 5, "phi_step_deg": 15 }"#,
+        r#""theta_step_deg": 10, "phi_step_deg": 30, "conoscope": true }"#,
+    );
+    let run = run_json(&json, 2);
+    let r = &run.result;
+    let v = viewing_angle(&run.device, r, 0).expect("a face's far field");
+    let c = v.conoscope.as_ref().expect("asked for");
+    assert_eq!(
+        c.theta_deg,
+        vec![0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
+    );
+    assert_eq!(c.phi_deg.len(), 12);
+    let lm = r
+        .stats
+        .get(r.layout.emitted(lightguide::tally::Unit::Lm))
+        .mean;
+    let closed = 0.8 * 0.5 * lm / (std::f64::consts::PI * 800e-6);
+    let (normal_u, normal_v) = (c.u_prime[0][0].mean, c.v_prime[0][0].mean);
+    let (mut chi2, mut n) = (0.0, 0);
+    for j in 0..c.theta_deg.len() {
+        for k in 0..c.phi_deg.len() {
+            let l = c.luminance_cd_m2[j][k];
+            let z = (l.mean - closed) / l.std_err;
+            assert!(
+                z.abs() < 5.0,
+                "θ {}°, φ {}°: {l:?} against {closed}",
+                c.theta_deg[j],
+                c.phi_deg[k]
+            );
+            if j > 0 || k == 0 {
+                chi2 += z * z;
+                n += 1;
+            }
+            // One white beam, a grey reflector: one colour everywhere.
+            let du = (c.u_prime[j][k].mean - normal_u).abs();
+            let dv = (c.v_prime[j][k].mean - normal_v).abs();
+            assert!(
+                du < 5.0 * c.u_prime[j][k].std_err + 1e-9
+                    && dv < 5.0 * c.v_prime[j][k].std_err + 1e-9
+            );
+        }
+    }
+    let per = chi2 / n as f64;
+    assert!(
+        (per - 1.0).abs() < 4.0 * (2.0 / n as f64).sqrt(),
+        "χ² per bin {per} over {n}"
+    );
+    // The CLI writes the CSV (a row per bin) and the picture.
+    let t = tempfile::tempdir().unwrap();
+    let dev = t.path().join("d.json");
+    std::fs::write(&dev, &json).unwrap();
+    let out = t.path().join("out");
+    ok(&[
+        "simulate",
+        dev.to_str().unwrap(),
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let rows = read_csv(&out.join("conoscope-va.csv"));
+    assert_eq!(rows.len(), 9 * 12);
+    assert!(out.join("conoscope-va.png").exists());
+    // A conoscope without a face is refused by path.
+    let bad = PLATE.replace(r#""face": "plate.+z", "#, "").replace(
+        r#""phi_step_deg": 15 }"#,
+        r#""phi_step_deg": 15, "conoscope": true }"#,
+    );
+    std::fs::write(&dev, bad).unwrap();
+    let o = lg(&["check", dev.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("observers[0].conoscope"),
+        "{err}"
+    );
+}

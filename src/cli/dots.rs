@@ -1,6 +1,6 @@
 //! `lightguide dots DEVICE --face BODY.FACE --pitch-mm P`: the printable dot
 //! layout of a face's printed-dot coverage (optics/dot_layout.rs), written as
-//! dots.csv and a true-scale dots.svg.
+//! dots.csv, a true-scale dots.svg and dots.dxf (millimetres).
 
 use std::path::PathBuf;
 
@@ -163,6 +163,10 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
             "dots.svg".to_string(),
             crate::report::dot_layout::svg(&a.face, &l),
         ),
+        (
+            "dots.dxf".to_string(),
+            crate::report::dot_layout::dxf(&a.face, &l),
+        ),
     ];
     let out = a
         .out
@@ -175,7 +179,7 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     println!(
-        "{} dots on {} ({method}; {} sites left empty below the smallest diameter, {} clamped); coverage printed {:.4}, asked by the sites {:.4}, the table's mean {:.4}; worst table cell {:.4} off what its sites ask; wrote dots.csv, dots.svg into {}",
+        "{} dots on {} ({method}; {} sites left empty below the smallest diameter, {} clamped); coverage printed {:.4}, asked by the sites {:.4}, the table's mean {:.4}; worst table cell {:.4} off what its sites ask; wrote dots.csv, dots.svg, dots.dxf into {}",
         l.dots.len(),
         a.face,
         l.dropped,

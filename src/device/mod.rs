@@ -117,6 +117,8 @@ pub struct FarFieldDef {
     /// Within the face, only light leaving through this disc (centre,
     /// radius mm); the face's area above is then the disc's.
     pub spot: Option<(DVec3, f64)>,
+    /// With `face`: the whole conoscope (every bin to 80°) besides the planes.
+    pub conoscope: bool,
 }
 
 /// Which volume estimators a luminance map runs (docs/method.md §3, eqs. 3–4).
@@ -231,6 +233,11 @@ pub struct Device {
     pub simulation: Simulation,
     /// Printed-dot coverage of the faces whose finish is `Dots`.
     pub patterns: Vec<crate::optics::Printing>,
+    /// The finishes' spectral reflectance tables (λ nm, ρ), indexed by
+    /// `Reflectance::table`.
+    pub reflectances: Vec<Vec<(f64, f64)>>,
+    /// The finishes' scatter models, indexed by `Finish::Scatter::model`.
+    pub scatter: Vec<crate::optics::scatter::Scatter>,
 }
 
 impl Device {

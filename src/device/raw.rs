@@ -218,6 +218,7 @@ impl RawFilm {
     pub fn enabled(&self) -> bool {
         let e = match self {
             RawFilm::Diffuser { enabled, .. }
+            | RawFilm::Measured { enabled, .. }
             | RawFilm::Prism { enabled, .. }
             | RawFilm::ReflectivePolarizer { enabled, .. }
             | RawFilm::AbsorbingPolarizer { enabled, .. } => enabled,
@@ -230,6 +231,16 @@ impl RawFilm {
 #[derive(Debug, Deserialize, Clone, JsonSchema)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawFilm {
+    /// A film measured on a scatterometer: its BTDF and (optionally) BRDF as
+    /// tables (the `bsdf` finish's CSV layout, θ_out from the normal on the
+    /// side the light leaves, Δφ 0 straight through / on the specular side).
+    Measured {
+        btdf: String,
+        #[serde(default)]
+        brdf: Option<String>,
+        #[serde(default)]
+        enabled: Option<bool>,
+    },
     /// A diffuser sheet: Henyey–Greenstein scatterers in a layer of its own
     /// index (a material name, default "pc").
     Diffuser {
@@ -313,17 +324,34 @@ pub enum RawShape {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RawFinish {
     Fresnel,
+    /// `reflectance`: a number, or {"lambda_nm": [...], "values": [...]}.
     Mirror {
-        reflectance: f64,
+        reflectance: RawFraction,
     },
     Lambertian {
-        reflectance: f64,
+        reflectance: RawFraction,
     },
     Absorber,
+    /// ABg scatter (LightTools/TracePro/Zemax): BSDF = a / (b + |β − β₀|^g)
+    /// 1/sr, β the direction projected on the face, β₀ the specular one's;
+    /// `specular` more reflected as a mirror (default 0), the rest absorbed.
+    Abg {
+        a: f64,
+        b: f64,
+        g: f64,
+        #[serde(default)]
+        specular: Option<f64>,
+    },
+    /// A measured isotropic BRDF: a CSV with columns theta_in_deg,
+    /// theta_out_deg, dphi_deg (0: the specular side … 180), brdf_per_sr on a
+    /// full grid (θ_in from 0, θ_out 0…90, Δφ 0…180).
+    Bsdf {
+        file: String,
+    },
     /// White printed dots on a smooth (fresnel) box face: coverage is the
     /// fraction of the face they cover, a number or a table over the face.
     Dots {
-        reflectance: f64,
+        reflectance: RawFraction,
         coverage: RawCoverage,
     },
 }
@@ -408,6 +436,17 @@ pub enum RawPattern {
     },
 }
 
+#[derive(Debug, Deserialize, JsonSchema, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+pub enum RawRayFormat {
+    /// IES TM-25-13.
+    Tm25,
+    /// Zemax OpticStudio binary source file.
+    Zemax,
+    /// CSV: x_mm, y_mm, z_mm, kx, ky, kz, flux_w or flux_lm, optional wavelength_nm.
+    Text,
+}
+
 #[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawArray {
@@ -431,6 +470,33 @@ pub enum RawSource {
         pattern: RawPattern,
         spectrum: RawSpectrum,
         flux: RawFlux,
+        #[serde(default)]
+        array: Option<RawArray>,
+        #[serde(default)]
+        polarization: Option<RawPolarization>,
+    },
+    /// A measured source: rays read from a TM-25, Zemax binary or text ray
+    /// file, drawn with replacement ∝ their flux.
+    RayFile {
+        name: String,
+        /// The ray file (relative to the device file).
+        file: String,
+        /// Default: from the extension (.tm25ray, .dat/.ray, .csv/.txt).
+        #[serde(default)]
+        format: Option<RawRayFormat>,
+        /// Where the file's origin sits (mm).
+        position: Vec3,
+        /// Where the file's +z axis points.
+        direction: Vec3,
+        /// Where the file's +y axis points (default +z, or +y along ±z).
+        #[serde(default)]
+        up: Option<Vec3>,
+        /// Required when the file carries no spectral data; refused when it does.
+        #[serde(default)]
+        spectrum: Option<RawSpectrum>,
+        /// Default: the file's total (its header's, else the rays' sum).
+        #[serde(default)]
+        flux: Option<RawFlux>,
         #[serde(default)]
         array: Option<RawArray>,
         #[serde(default)]
@@ -576,6 +642,10 @@ pub enum RawObserver {
         /// VESA point).
         #[serde(default)]
         spot: Option<RawSpot>,
+        /// With `face`: also the whole conoscope — luminance and colour in
+        /// every far-field bin out to θ = 80°, as a CSV and a polar picture.
+        #[serde(default)]
+        conoscope: bool,
     },
 }
 

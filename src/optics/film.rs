@@ -17,6 +17,7 @@
 //! reflected is absorbed in the sheet.
 
 use super::IndexModel;
+use super::bsdf_table::BsdfTable;
 
 /// A fraction that may vary with wavelength: a number, or a table over λ
 /// (nm, strictly increasing; linear between points, held outside them).
@@ -123,6 +124,14 @@ pub enum Film {
         material: String,
         index: IndexModel,
     },
+    /// A film measured on a scatterometer: its BRDF (none: it reflects
+    /// nothing) and BTDF tables (optics/bsdf_table.rs, θ_out from the normal
+    /// on the side the light leaves, Δφ from the straight-through azimuth),
+    /// traced as one scattering event at the film (its thickness neglected).
+    Measured {
+        brdf: Option<BsdfTable>,
+        btdf: BsdfTable,
+    },
     /// A prism film (BEF): a flat substrate under a periodic array of
     /// straight prisms pointing away from the face, one index throughout,
     /// traced as exact geometry in one period (transport/prism.rs).
@@ -200,7 +209,7 @@ impl Film {
     pub fn polarizer(&self) -> Option<&Polarizer> {
         match self {
             Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => Some(s),
-            Film::Diffuser { .. } | Film::Prism(_) => None,
+            Film::Diffuser { .. } | Film::Prism(_) | Film::Measured { .. } => None,
         }
     }
 
@@ -215,6 +224,11 @@ impl Film {
                 ..
             } => format!(
                 "diffuser ({material}, {thickness_mm} mm, σ_s {sigma_s} /mm, σ_a {sigma_a} /mm, HG g {g})"
+            ),
+            Film::Measured { brdf, btdf } => format!(
+                "measured film (BTDF {}; BRDF {})",
+                btdf.describe(),
+                brdf.as_ref().map_or("none".into(), |t| t.describe())
             ),
             Film::Prism(p) => format!(
                 "prism film ({}, apex {}°{}, pitch {} µm, grooves at {}°)",
@@ -280,7 +294,7 @@ impl FilmStack {
                 match f {
                     Film::ReflectivePolarizer(s) | Film::AbsorbingPolarizer(s) => at(s.axis_deg),
                     Film::Prism(p) => at(p.groove_deg + 90.0),
-                    Film::Diffuser { .. } => glam::DVec3::ZERO,
+                    Film::Diffuser { .. } | Film::Measured { .. } => glam::DVec3::ZERO,
                 }
             })
             .collect();

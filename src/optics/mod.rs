@@ -1,7 +1,9 @@
 //! Surface optics: Fresnel coefficients at smooth dielectric interfaces and
-//! the surface finishes (mirror, Lambertian, absorber, printed dots), and
-//! the films stacked over a face.
+//! the surface finishes (mirror, Lambertian, ABg scatter, absorber, printed
+//! dots), and the films stacked over a face.
 
+pub mod abg;
+pub mod bsdf_table;
 pub mod coverage;
 pub mod dot_layout;
 pub mod film;
@@ -9,9 +11,10 @@ pub mod finish;
 pub mod fresnel;
 pub mod index;
 pub mod printed_dots;
+pub mod scatter;
 
 pub use coverage::{CoveragePattern, Printing};
-pub use finish::Finish;
+pub use finish::{Finish, NO_TABLE, Reflectance};
 pub use fresnel::{Fresnel, fresnel, refract};
 pub use index::IndexModel;
 pub use printed_dots::PrintedDots;

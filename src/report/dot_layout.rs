@@ -1,7 +1,9 @@
 //! A dot layout's files (optics/dot_layout.rs): dots.csv (each dot's centre
 //! in the world and on the face, its diameter and the coverage it was sized
-//! for) and dots.svg at true scale (millimetres, the face's u axis to the
-//! right and v up the page, as the luminance maps draw the face).
+//! for), dots.svg at true scale (millimetres, the face's u axis to the
+//! right and v up the page, as the luminance maps draw the face) and
+//! dots.dxf for CAD and print tooling (R12 ASCII, millimetres, u along x and
+//! v along y: the face's outline on layer OUTLINE, a CIRCLE per dot on DOTS).
 
 use std::fmt::Write;
 
@@ -79,5 +81,61 @@ pub fn svg(face: &str, l: &DotLayout) -> Vec<u8> {
         );
     }
     s.push_str("</svg>\n");
+    s.into_bytes()
+}
+
+/// The layout as an AutoCAD R12 ASCII DXF (AC1009): group-code/value line
+/// pairs; a HEADER (version, millimetres: $INSUNITS 4, $MEASUREMENT 1) and
+/// the ENTITIES: the face's outline as four LINEs, each dot a CIRCLE
+/// (10/20/30 centre, 40 radius). Coordinates in mm from the face's origin.
+pub fn dxf(face: &str, l: &DotLayout) -> Vec<u8> {
+    let [wu, hv] = l.size_mm;
+    let mut s = String::with_capacity(200 + 90 * l.dots.len());
+    let pair = |s: &mut String, code: i32, value: &str| {
+        let _ = writeln!(s, "{code:>3}\n{value}");
+    };
+    pair(
+        &mut s,
+        999,
+        &format!("dot layout for {face}: {} dots, mm", l.dots.len()),
+    );
+    for (code, value) in [
+        (0, "SECTION"),
+        (2, "HEADER"),
+        (9, "$ACADVER"),
+        (1, "AC1009"),
+        (9, "$INSUNITS"),
+        (70, "4"),
+        (9, "$MEASUREMENT"),
+        (70, "1"),
+        (0, "ENDSEC"),
+        (0, "SECTION"),
+        (2, "ENTITIES"),
+    ] {
+        pair(&mut s, code, value);
+    }
+    let corners = [(0.0, 0.0), (wu, 0.0), (wu, hv), (0.0, hv)];
+    for k in 0..4 {
+        let ((x0, y0), (x1, y1)) = (corners[k], corners[(k + 1) % 4]);
+        pair(&mut s, 0, "LINE");
+        pair(&mut s, 8, "OUTLINE");
+        for (code, v) in [(10, x0), (20, y0), (30, 0.0), (11, x1), (21, y1), (31, 0.0)] {
+            pair(&mut s, code, &format!("{v:.6}"));
+        }
+    }
+    for d in &l.dots {
+        pair(&mut s, 0, "CIRCLE");
+        pair(&mut s, 8, "DOTS");
+        for (code, v) in [
+            (10, d.u_mm),
+            (20, d.v_mm),
+            (30, 0.0),
+            (40, 0.5 * d.diameter_mm),
+        ] {
+            pair(&mut s, code, &format!("{v:.6}"));
+        }
+    }
+    pair(&mut s, 0, "ENDSEC");
+    pair(&mut s, 0, "EOF");
     s.into_bytes()
 }

@@ -198,16 +198,17 @@ fn device_section(h: &mut String, s: &Summary) {
             esc(b.medium.as_deref().unwrap_or("–"))
         );
     }
-    h.push_str("</table><table><tr><th>source</th><th>copies</th><th>flux (lm)</th><th>flux (W)</th><th>efficacy (lm/W)</th></tr>");
+    h.push_str("</table><table><tr><th>source</th><th>copies</th><th>flux (lm)</th><th>flux (W)</th><th>efficacy (lm/W)</th><th>ray file</th></tr>");
     for x in &s.sources {
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.4}</td><td>{:.1}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.4}</td><td>{:.1}</td><td>{}</td></tr>",
             esc(&x.name),
             x.copies,
             x.flux_lm,
             x.flux_w,
-            x.luminous_efficacy_lm_per_w
+            x.luminous_efficacy_lm_per_w,
+            esc(x.ray_file.as_deref().unwrap_or("–"))
         );
     }
     h.push_str("</table>");
@@ -535,6 +536,19 @@ fn far_field_section(h: &mut String, dir: &Path, ff: &FarFieldSummary) -> Result
     }
     if let Some(v) = &ff.viewing_angle {
         viewing_section(h, v);
+        if let Some(c) = &v.conoscope {
+            let png = c.file.replace(".csv", ".png");
+            if dir.join(&png).exists() {
+                h.push_str(&img(
+                    dir,
+                    &png,
+                    &format!(
+                        "conoscope: luminance in every bin out to 80° ({}; data: {})",
+                        v.face, c.file
+                    ),
+                )?);
+            }
+        }
     }
     Ok(())
 }

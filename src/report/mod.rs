@@ -66,6 +66,16 @@ pub fn write_all(
                 v.file.replace(".csv", ".png"),
                 viewing::png(&device.name, &v)?,
             ));
+            if let Some(c) = &v.conoscope {
+                outputs.push((
+                    c.file.clone(),
+                    viewing::conoscope_csv(&v, c, result.batches)?,
+                ));
+                outputs.push((
+                    c.file.replace(".csv", ".png"),
+                    viewing::conoscope_png(&device.name, &v, c)?,
+                ));
+            }
         }
         let phot = photometric::from_far_field(ff, &result.far_fields[k], result, k);
         let m = result.stats.means();

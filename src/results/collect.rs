@@ -6,7 +6,6 @@ use super::viewing::viewing_angle;
 use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::{BodyShape, Scene};
-use crate::sources::Emitter;
 use crate::tally::Unit;
 
 /// File stem of far-field observer k's outputs: "goniometric" for the first,
@@ -137,10 +136,7 @@ fn geometry(device: &Device, scene: &Scene) -> Geometry {
         .sources
         .iter()
         .map(|s| {
-            let n = match &s.source.emitter {
-                Emitter::Led { frame, .. } => frame.n,
-                Emitter::Beam { frame, .. } => frame.n,
-            };
+            let n = s.source.frame().n;
             SourcePlacement {
                 name: s.source.name.clone(),
                 centers_mm: s.source.centers.iter().map(|c| c.to_array()).collect(),
@@ -177,8 +173,17 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
                 name: src.name.clone(),
                 copies: src.centers.len(),
                 flux_w: src.total_power_w(),
-                flux_lm: src.total_power_w() * src.spectrum.luminous_efficacy(),
-                luminous_efficacy_lm_per_w: src.spectrum.luminous_efficacy(),
+                flux_lm: src.total_power_w() * src.luminous_efficacy(),
+                luminous_efficacy_lm_per_w: src.luminous_efficacy(),
+                ray_file: match &src.emitter {
+                    crate::sources::Emitter::RayFile { rays, .. } => Some(format!(
+                        "{} ({}, {} rays)",
+                        rays.file,
+                        rays.format.name(),
+                        rays.len()
+                    )),
+                    _ => None,
+                },
             })
             .collect(),
         flux: Flux::new(

@@ -59,6 +59,9 @@ pub struct SourceSummary {
     pub flux_w: f64,
     pub flux_lm: f64,
     pub luminous_efficacy_lm_per_w: f64,
+    /// A measured source's ray file: its path, format and ray count.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ray_file: Option<String>,
 }
 
 /// Per face (and "lost": no face), per body.

@@ -30,6 +30,23 @@ pub struct ViewingAngle {
     pub horizontal: PlaneCurve,
     pub vertical: PlaneCurve,
     pub method: String,
+    /// Every bin out to 80°, where the far field asks for it (`conoscope`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conoscope: Option<Conoscope>,
+}
+
+/// A face's conoscope: luminance and colour in every far-field bin from the
+/// normal out to THETA_MAX_DEG (each bin's average, as the planes'), ring
+/// j at θ = j·Δθ, bin k at φ = k·Δφ from phi_zero toward axis × phi_zero.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Conoscope {
+    pub file: String,
+    pub theta_deg: Vec<f64>,
+    pub phi_deg: Vec<f64>,
+    /// [ring][φ bin]; the normal's cap repeats its one value in every φ bin.
+    pub luminance_cd_m2: Vec<Vec<Estimate>>,
+    pub u_prime: Vec<Vec<Estimate>>,
+    pub v_prime: Vec<Vec<Estimate>>,
 }
 
 /// One plane: θ signed, negative on the half-plane at `phi_deg[0]`.
@@ -161,6 +178,44 @@ pub fn viewing_angle(device: &Device, r: &RunResult, k: usize) -> Option<Viewing
             half_luminance_deg: [half(0), half(1)],
         }
     };
+    let conoscope = def.conoscope.then(|| {
+        // L, u′, v′ of every bin of rings 0..=rings, ring by ring.
+        let proj = half_plane(ff, 0, rings).proj;
+        let n_phi = ff.n_phi;
+        let res = over_batches(
+            &r.far_field_batches[k],
+            |map| {
+                let mut out = Vec::with_capacity(3 * (rings + 1) * n_phi);
+                for (j, p) in proj.iter().enumerate() {
+                    for kk in 0..n_phi {
+                        let b = j * n_phi + kk;
+                        let (u, v) = uv1976([map[b], map[n + b], map[2 * n + b]])
+                            .unwrap_or((f64::NAN, f64::NAN));
+                        out.extend([map[n + b] / (area_mm2 * p) * 1e6, u, v]);
+                    }
+                }
+                out
+            },
+            None,
+        );
+        let grid = |q: usize| -> Vec<Vec<Estimate>> {
+            (0..=rings)
+                .map(|j| {
+                    (0..n_phi)
+                        .map(|kk| res.raw(3 * (j * n_phi + kk) + q))
+                        .collect()
+                })
+                .collect()
+        };
+        Conoscope {
+            file: format!("conoscope-{}.csv", def.name),
+            theta_deg: (0..=rings).map(|j| j as f64 * def.theta_step_deg).collect(),
+            phi_deg: (0..n_phi).map(|kk| kk as f64 * def.phi_step_deg).collect(),
+            luminance_cd_m2: grid(0),
+            u_prime: grid(1),
+            v_prime: grid(2),
+        }
+    });
     let face = match def.spot {
         None => face_name.to_string(),
         Some((c, radius)) => format!(
@@ -180,5 +235,6 @@ pub fn viewing_angle(device: &Device, r: &RunResult, k: usize) -> Option<Viewing
              direction); jackknife SE over batches",
             def.theta_step_deg, def.phi_step_deg
         ),
+        conoscope,
     })
 }

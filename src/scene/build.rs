@@ -56,6 +56,15 @@ fn check_resolution(device: &Device, bodies: &[Body]) -> Result<(), Refusal> {
                 feature(format!("sources[{i}].size"), size[0].min(size[1]))
             }
             Emitter::Beam { radius, .. } => feature(format!("sources[{i}].radius"), *radius),
+            // A ray file's start points span its emitter; a point source spans nothing.
+            Emitter::RayFile { rays, .. } => {
+                let [lo, hi] = rays.bbox;
+                let spans = (0..3).map(|k| hi[k] - lo[k]).filter(|&d| d > 0.0);
+                feature(
+                    format!("sources[{i}].file"),
+                    spans.fold(f64::INFINITY, f64::min),
+                )
+            }
         }
     }
     match smallest {
@@ -303,6 +312,8 @@ impl Scene {
             lambda_ref: LAMBDA_REF.clamp(lo, hi),
             stacks,
             patterns: device.patterns.clone(),
+            reflectances: device.reflectances.clone(),
+            scatter: device.scatter.clone(),
         };
         for (si, s) in device.sources.iter().enumerate() {
             let regions = scene.source_regions(si, s).map_err(err)?;
@@ -339,6 +350,16 @@ impl Scene {
                     c + frame.t * *radius,
                     c - frame.t * *radius,
                 ],
+                // The 8 corners of the start points' bounding box.
+                Emitter::RayFile { frame, rays } => {
+                    let [lo, hi] = rays.bbox;
+                    (0..8)
+                        .map(|k| {
+                            let p = |a: usize| if k >> a & 1 == 0 { lo[a] } else { hi[a] };
+                            c + frame.to_world(p(0), p(1), p(2))
+                        })
+                        .collect()
+                }
             };
             if corners.iter().any(|&p| self.region_of_point(p) != r) {
                 return Err((

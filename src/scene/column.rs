@@ -47,7 +47,12 @@ impl Scene {
         }
         if let Some(f) = (0..6)
             .map(|k| &self.faces[(body.face_base + k) as usize])
-            .find(|f| matches!(f.finish, Finish::Lambertian { .. } | Finish::Dots { .. }))
+            .find(|f| {
+                matches!(
+                    f.finish,
+                    Finish::Lambertian { .. } | Finish::Dots { .. } | Finish::Scatter { .. }
+                )
+            })
         {
             return Some(format!(
                 "sees specular chains only, and face {:?} is diffuse; use \"point\" or \"beam\"",

@@ -90,6 +90,10 @@ pub struct Scene {
     pub stacks: Vec<crate::optics::film::FilmStack>,
     /// Printed-dot coverage patterns (`Finish::Dots` indexes them).
     pub patterns: Vec<crate::optics::Printing>,
+    /// The finishes' spectral reflectance tables (`Reflectance::table`).
+    pub reflectances: Vec<Vec<(f64, f64)>>,
+    /// The finishes' scatter models (`Finish::Scatter`).
+    pub scatter: Vec<crate::optics::scatter::Scatter>,
 }
 
 /// The ray's optical surroundings at its wavelength, cached until it changes region.
@@ -149,6 +153,36 @@ impl Skip {
 }
 
 impl Scene {
+    /// The columns a backward path carries per query: one per medium (its
+    /// column M_k, mm), then one per spectral reflectance table (bounces off
+    /// it); a photon weighs them with `channel_depths` at its λ.
+    pub fn channels(&self) -> usize {
+        self.media.len() + self.reflectances.len()
+    }
+
+    /// Per channel, the depth per unit column at λ: σ_t,k(λ) for a medium,
+    /// −ln ρ_j(λ) for a reflectance table (so that e^(−Σ depth·column) is
+    /// the media's transmittance times Π ρ_j(λ)^bounces).
+    pub fn channel_depths(&self, lambda_nm: f64) -> Vec<f64> {
+        let mut d: Vec<f64> = self.media.iter().map(|m| m.at(lambda_nm).sigma_t).collect();
+        d.extend(
+            self.reflectances
+                .iter()
+                .map(|t| reflectance_depth(t, lambda_nm)),
+        );
+        d
+    }
+
+    /// A reflectance as a backward path takes it: (factor into β, None) for a
+    /// constant, (1, Some(channel)) for a table, counted there.
+    #[inline]
+    pub fn reflectance_split(&self, r: crate::optics::Reflectance) -> (f64, Option<usize>) {
+        if r.is_spectral() {
+            (1.0, Some(self.media.len() + r.table as usize))
+        } else {
+            (r.value, None)
+        }
+    }
     /// The global id of a device face (a box's local face, a mesh's one).
     pub fn face_id(&self, f: crate::device::FaceRef) -> u32 {
         self.bodies[f.body].face_base + f.local as u32
@@ -272,4 +306,13 @@ impl Scene {
         }
         best
     }
+}
+
+/// −ln ρ(λ) of a reflectance table, ρ floored at 1e-300 (a black band
+/// weighs e^(−690) per bounce, not NaN).
+#[inline]
+pub fn reflectance_depth(table: &[(f64, f64)], lambda_nm: f64) -> f64 {
+    -crate::spectral::table::interpolate(table, lambda_nm)
+        .max(1e-300)
+        .ln()
 }

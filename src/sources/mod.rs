@@ -1,8 +1,11 @@
 //! Light sources and emission sampling: LEDs (emitting rectangle, angular
-//! pattern, spectrum, rows) and collimated beams.
+//! pattern, spectrum, rows), measured ray files and collimated beams.
 
 pub mod cgamma;
 pub mod pattern;
+pub mod ray_file;
+
+use std::sync::Arc;
 
 use glam::DVec3;
 
@@ -22,6 +25,12 @@ pub enum Emitter {
     },
     /// Collimated along `frame.n` from a disc of `radius` (0: a pencil beam).
     Beam { frame: Frame, radius: f64 },
+    /// A measured ray set: the file's x, y, z axes along `frame.s`, `frame.t`,
+    /// `frame.n`, its origin at the copy's centre.
+    RayFile {
+        frame: Frame,
+        rays: Arc<ray_file::RaySet>,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -45,8 +54,26 @@ impl Source {
 
     /// The frame hint for the Stokes reference of emitted rays.
     pub fn reference_axis(&self) -> DVec3 {
+        self.frame().s
+    }
+
+    /// The emitter's frame (n: its axis).
+    pub fn frame(&self) -> &Frame {
         match &self.emitter {
-            Emitter::Led { frame, .. } | Emitter::Beam { frame, .. } => frame.s,
+            Emitter::Led { frame, .. }
+            | Emitter::Beam { frame, .. }
+            | Emitter::RayFile { frame, .. } => frame,
+        }
+    }
+
+    /// Luminous efficacy (lm/W) of what the source emits: exact over the
+    /// rays when a ray file fixes each ray's wavelength, else the spectrum's.
+    pub fn luminous_efficacy(&self) -> f64 {
+        match &self.emitter {
+            Emitter::RayFile { rays, .. } if rays.efficacy.is_some() => {
+                rays.efficacy.unwrap_or(0.0)
+            }
+            _ => self.spectrum.luminous_efficacy(),
         }
     }
 }
@@ -57,6 +84,9 @@ pub struct Emission {
     pub origin: DVec3,
     pub dir: DVec3,
     pub copy: usize,
+    /// The wavelength (nm) when the emitter fixes it (a ray file's ray);
+    /// None: sampled from the source's spectrum.
+    pub lambda: Option<f64>,
 }
 
 impl Source {
@@ -83,6 +113,7 @@ impl Source {
                     origin,
                     dir: frame.direction(cos_t, phi),
                     copy,
+                    lambda: None,
                 }
             }
             Emitter::Beam { frame, radius } => {
@@ -97,8 +128,30 @@ impl Source {
                     origin,
                     dir: frame.n,
                     copy,
+                    lambda: None,
                 }
             }
+            Emitter::RayFile { frame, rays } => ray_file_emission(frame, rays, c, copy, rng),
         }
+    }
+}
+
+/// A ray file's emission, kept out of line so that `Source::sample` stays
+/// small for the LEDs (measured: 0.15 % fewer instructions on the bare slab
+/// than inlined).
+#[inline(never)]
+fn ray_file_emission(
+    frame: &Frame,
+    rays: &ray_file::RaySet,
+    c: DVec3,
+    copy: usize,
+    rng: &mut Rng,
+) -> Emission {
+    let r = rays.sample(rng);
+    Emission {
+        origin: c + frame.to_world(r.pos.x, r.pos.y, r.pos.z),
+        dir: frame.to_world(r.dir.x, r.dir.y, r.dir.z).normalize(),
+        copy,
+        lambda: r.lambda,
     }
 }

@@ -219,6 +219,7 @@ mod tests {
             analysers: vec![],
             face: None,
             spot: None,
+            conoscope: false,
         };
         let b = FarFieldBins::new(&def, None);
         let total: f64 = (0..b.len()).map(|i| b.solid_angle(i)).sum();

@@ -105,7 +105,7 @@ impl Layout {
         let far_field_bins: Vec<usize> = far_fields.iter().map(|f| f.0).collect();
         let n_theta: Vec<usize> = far_fields.iter().map(|f| f.1).collect();
         let n_analysers: Vec<usize> = far_fields.iter().map(|f| f.2).collect();
-        let per_unit = FIXED + n_faces + 2 * n_bodies;
+        let per_unit = FIXED + 2 * n_faces + 2 * n_bodies;
         let mut base = Vec::new();
         let mut len = UNITS * per_unit;
         for f in &far_fields {
@@ -191,6 +191,13 @@ impl Layout {
     #[inline]
     pub fn escaped(&self, u: Unit, face: usize) -> usize {
         self.unit(u) + FIXED + face
+    }
+    /// Escaped through `face` having met no medium collision and no diffuse
+    /// bounce since the source: light no backward path can see (tallied in
+    /// W only).
+    #[inline]
+    pub fn escaped_direct(&self, u: Unit, face: usize) -> usize {
+        self.unit(u) + FIXED + self.n_faces + 2 * self.n_bodies + face
     }
     #[inline]
     pub fn absorbed_volume(&self, u: Unit, body: usize) -> usize {

@@ -79,6 +79,8 @@ pub struct QueryRecords {
 #[derive(Clone, Debug)]
 pub struct AtLambda {
     pub lambda: f64,
+    /// Per channel (Scene::channels): σ_t of each medium, then −ln ρ(λ) of
+    /// each spectral reflectance table.
     pub sigma_t: Vec<f64>,
     pub sigma_s: Vec<f64>,
     pub basis: [f64; BETA_NODES],

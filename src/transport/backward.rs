@@ -42,7 +42,7 @@ use glam::DVec3;
 
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::fresnel::reflection_amplitudes;
-use crate::optics::{Finish, fresnel, refract};
+use crate::optics::{Finish, Reflectance, fresnel, refract};
 use crate::polarization::{ObserverRow, PlaneMueller};
 use crate::sampling::Rng;
 use crate::scene::{AMBIENT, BodyShape, Hit, Scene, Skip};
@@ -77,6 +77,27 @@ pub(super) struct Path {
 }
 
 impl Path {
+    /// A mirror reflection off the face of normal `n_facing`, the observer's
+    /// row with it.
+    fn mirror(&mut self, n_facing: DVec3) {
+        let d_new = reflect(self.d, n_facing);
+        self.row_through(PlaneMueller::MIRROR, n_facing, d_new);
+        self.d = d_new;
+    }
+
+    /// A reflection off ρ: a constant into β; a tabulated one counted in its
+    /// channel, for the photon's own λ at the deposit.
+    fn reflect_off(&mut self, scene: &Scene, r: Reflectance) {
+        match scene.reflectance_split(r) {
+            (_, Some(c)) => self.columns[c] += 1.0,
+            (rho, None) => {
+                for b in self.beta.iter_mut() {
+                    *b *= rho;
+                }
+            }
+        }
+    }
+
     /// A path for `n_media` media; each backward ray then `start`s it anew
     /// (the columns' storage is reused, nothing is allocated per ray).
     fn with_media(n_media: usize, polarized: bool) -> Path {
@@ -221,7 +242,7 @@ pub fn visibility_maps(
     maps.iter()
         .enumerate()
         .map(|(m, g)| {
-            let n_media = scene.media.len();
+            let n_media = scene.channels();
             let mut radii = g.radii_at(batch);
             if !g.estimators.point {
                 // No volume kernel runs: the spheres' BVH need not reach further.
@@ -250,11 +271,7 @@ pub fn trace_queries(
         radii,
         polarized,
         rec: QueryRecords::default(),
-        sigma_ref: scene
-            .media
-            .iter()
-            .map(|m| m.at(scene.lambda_ref).sigma_t)
-            .collect(),
+        sigma_ref: scene.channel_depths(scene.lambda_ref),
         basis_ref: scene.nodes.basis(scene.lambda_ref),
     };
     match &g.view {
@@ -310,7 +327,7 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
     let [w, h] = cam.resolution;
     let aspect = w as f64 / h as f64;
     let w_q = 1.0 / g.queries as f64;
-    let mut path = Path::with_media(scene.media.len(), out.polarized);
+    let mut path = Path::with_media(scene.channels(), out.polarized);
     for j in 0..h {
         for i in 0..w {
             let cell = (j * w + i) as u32;
@@ -330,7 +347,7 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
     let body_index = def.body as u32;
     let body = &scene.bodies[def.body];
     let w_q = 1.0 / g.queries as f64;
-    let mut path = Path::with_media(scene.media.len(), out.polarized);
+    let mut path = Path::with_media(scene.channels(), out.polarized);
     let [nu, nv] = g.cells;
     for j in 0..nv {
         for i in 0..nu {
@@ -453,8 +470,9 @@ fn follow(
                 if c > 0.0 {
                     let area =
                         surface_kernel_area(&body.shape, h.local_face, path.pos, out.radii.area);
-                    let k = c * reflectance / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, k);
+                    let (rho, channel) = scene.reflectance_split(reflectance);
+                    let k = c * rho / std::f64::consts::PI / area;
+                    let q = surface_query(out, path, cell, face, k, channel);
                     out.rec.surface.push(q);
                 }
                 for b in path.beta.iter_mut() {
@@ -483,12 +501,8 @@ fn follow(
                 }
             }
             Finish::Mirror { reflectance } => {
-                let d_new = reflect(path.d, n_facing);
-                path.row_through(PlaneMueller::MIRROR, n_facing, d_new);
-                path.d = d_new;
-                for b in path.beta.iter_mut() {
-                    *b *= reflectance;
-                }
+                path.mirror(n_facing);
+                path.reflect_off(scene, reflectance);
             }
             Finish::Lambertian { reflectance } => {
                 if surface_bounces >= g.surface_depth {
@@ -497,8 +511,9 @@ fn follow(
                     // whole disc), so queries near an edge are not biased low.
                     let area =
                         surface_kernel_area(&body.shape, h.local_face, path.pos, out.radii.area);
-                    let k = reflectance / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, k);
+                    let (rho, channel) = scene.reflectance_split(reflectance);
+                    let k = rho / std::f64::consts::PI / area;
+                    let q = surface_query(out, path, cell, face, k, channel);
                     out.rec.surface.push(q);
                     return;
                 }
@@ -507,11 +522,32 @@ fn follow(
                 if let Some(row) = path.row.as_mut() {
                     row.depolarize(-path.d);
                 }
-                for b in path.beta.iter_mut() {
-                    *b *= reflectance;
-                }
+                path.reflect_off(scene, reflectance);
             }
             Finish::Absorber => return,
+            Finish::Scatter { model } => {
+                // The model is reciprocal: the path scatters as light would
+                // (β ×= TIS + specular at its incidence), and goes on.
+                let m = &scene.scatter[model as usize];
+                let keep = m.kept(path.d, n_facing);
+                if !(keep > 0.0) {
+                    return;
+                }
+                for b in path.beta.iter_mut() {
+                    *b *= keep;
+                }
+                if rng.uniform() * keep < m.specular() {
+                    path.mirror(n_facing);
+                } else {
+                    let Some(d_new) = m.scatter(path.d, n_facing, rng) else {
+                        return;
+                    };
+                    path.d = d_new;
+                    if let Some(row) = path.row.as_mut() {
+                        row.depolarize(-path.d);
+                    }
+                }
+            }
             Finish::Dots { .. } => {
                 unreachable!("dots are resolved to a dot or the bare face above")
             }
@@ -561,8 +597,16 @@ fn ray_query(scene: &Scene, out: &mut Queries, path: &Path, cell: u32, k: usize,
     });
 }
 
-/// A surface query at the path's position with its weight times k.
-fn surface_query(out: &mut Queries, path: &Path, cell: u32, face: u32, k: f64) -> SurfaceQuery {
+/// A surface query at the path's position with its weight times k (and one
+/// more bounce counted in `channel`, a spectral reflectance's).
+fn surface_query(
+    out: &mut Queries,
+    path: &Path,
+    cell: u32,
+    face: u32,
+    k: f64,
+    channel: Option<usize>,
+) -> SurfaceQuery {
     // The forward light is depolarized here: D·S = D_I S_I.
     let k = k * path.row_intensity();
     let mut beta = path.beta;
@@ -575,7 +619,7 @@ fn surface_query(out: &mut Queries, path: &Path, cell: u32, face: u32, k: f64) -
         face,
         region: path.region,
         beta,
-        col: out.push_columns(path, None),
+        col: out.push_columns(path, channel.map(|c| (c, 1.0))),
     }
 }
 

@@ -103,6 +103,21 @@ impl Walker for PathWalk<'_> {
         true
     }
 
+    fn redirect(&mut self, d_new: DVec3, keep: f64, _film: usize, _rng: &mut Rng) -> bool {
+        if !(keep > 0.0) {
+            return false;
+        }
+        let path = &mut *self.path;
+        for b in path.beta.iter_mut() {
+            *b *= keep;
+        }
+        path.d = d_new;
+        if let Some(row) = path.row.as_mut() {
+            row.depolarize(-path.d);
+        }
+        true
+    }
+
     #[inline]
     fn leave(&mut self, skip: Skip) {
         self.path.skip = skip;

@@ -92,6 +92,9 @@ pub(super) trait Walker {
     /// A diffuser's particle (single-scattering albedo, HG g) in `film`:
     /// false where the walker ends there, else it takes a new direction.
     fn scatter(&mut self, albedo: f64, g: f64, film: usize, rng: &mut Rng) -> bool;
+    /// A measured film's event: keep `keep` of the walker and send it along
+    /// `d_new`, depolarized; false where the walker ends there.
+    fn redirect(&mut self, d_new: DVec3, keep: f64, film: usize, rng: &mut Rng) -> bool;
     /// The walker leaves the stack's face event; `skip` for its next
     /// intersection.
     fn leave(&mut self, skip: Skip);
@@ -227,6 +230,37 @@ impl StackWalk<'_> {
             }
             Film::Prism(pr) => {
                 super::prism::prism_film(w, pr, st.axes[f], st.normal, gap, self.max_events, rng)
+            }
+            Film::Measured { brdf, btdf } => {
+                // Reflected into the BRDF's lobe or transmitted into the
+                // BTDF's (sampled as a reflection, then through the plane);
+                // both reciprocal between the equal gaps on either side.
+                let facing = if up { -st.normal } else { st.normal };
+                let d = w.dir();
+                let r = brdf.as_ref().map_or(0.0, |t| t.tis_along(d, facing));
+                let t = btdf.tis_along(d, facing);
+                let keep = r + t;
+                if !(keep > 0.0) {
+                    return Exit::Absorbed;
+                }
+                let reflected = rng.uniform() * keep < r;
+                let lobe = match (reflected, brdf) {
+                    (true, Some(b)) => b.scatter(d, facing, rng),
+                    _ => btdf
+                        .scatter(d, facing, rng)
+                        .map(|o| o - 2.0 * o.dot(facing) * facing),
+                };
+                let Some(d_new) = lobe else {
+                    return Exit::Absorbed;
+                };
+                if !w.redirect(d_new, keep, f, rng) {
+                    return Exit::Absorbed;
+                }
+                if d_new.dot(st.normal) > 0.0 {
+                    Exit::Up
+                } else {
+                    Exit::Down
+                }
             }
             Film::Diffuser {
                 thickness_mm,

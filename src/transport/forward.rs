@@ -105,8 +105,25 @@ pub(super) struct Ray<P> {
     pub(super) skip: Skip,
     /// The face of the last surface event (an escape's face).
     pub(super) last_face: Option<u32>,
-    /// Sent back by a film stack at least once (transport/films.rs).
-    pub(super) returned: bool,
+    /// RETURNED: sent back by a film stack at least once (transport/films.rs);
+    /// SEEN: collided in a medium or bounced off a diffuse surface since the
+    /// source, light a backward path can meet (tally: `escaped_direct`).
+    /// Bits of one byte: a second bool grew the ray, +2 % instructions.
+    pub(super) flags: u8,
+}
+
+pub(super) const RETURNED: u8 = 1;
+pub(super) const SEEN: u8 = 2;
+
+impl<P: PolState> Ray<P> {
+    /// A mirror reflection off the face of normal `n_facing`, the Stokes
+    /// vector with it.
+    #[inline(always)]
+    fn mirror(&mut self, n_facing: DVec3) {
+        let d_new = reflect(self.dir, n_facing);
+        self.pol.mirror(self.dir, n_facing, d_new);
+        self.dir = d_new;
+    }
 }
 
 /// A smooth dielectric interface with facing normal `n_facing` (on the
@@ -221,11 +238,12 @@ impl<'a> Forward<'a> {
             self.scene,
             P::POLARIZED,
         );
-        // The media at each ray's wavelength, for the queries' weights.
+        // The media (and spectral reflectances) at each ray's wavelength, for
+        // the queries' weights.
         let n_media = self.scene.media.len();
         let mut at = AtLambda {
             lambda: 0.0,
-            sigma_t: vec![0.0; n_media],
+            sigma_t: vec![0.0; self.scene.channels()],
             sigma_s: vec![0.0; n_media],
             basis: [0.0; crate::tally::visibility::BETA_NODES],
         };
@@ -243,8 +261,11 @@ impl<'a> Forward<'a> {
             let src = &self.scene.sources[s];
             let n_copies = src.source.centers.len() as f64;
             let u_lambda = (u_s * n_copies).fract();
-            let lambda = src.source.spectrum.sample(u_lambda);
             let e = src.source.sample(u_s, &mut rng);
+            // A ray file's ray may carry its own wavelength.
+            let lambda = e
+                .lambda
+                .unwrap_or_else(|| src.source.spectrum.sample(u_lambda));
             let region = src.regions[e.copy];
             if scorers.has_maps() {
                 at.lambda = lambda;
@@ -253,6 +274,9 @@ impl<'a> Forward<'a> {
                     let c = m.at(lambda);
                     at.sigma_t[k] = c.sigma_t;
                     at.sigma_s[k] = c.sigma_t * c.albedo;
+                }
+                for (j, t) in self.scene.reflectances.iter().enumerate() {
+                    at.sigma_t[n_media + j] = crate::scene::reflectance_depth(t, lambda);
                 }
             }
             let ray = Ray {
@@ -265,7 +289,7 @@ impl<'a> Forward<'a> {
                 here: self.scene.region_at(region, lambda),
                 skip: Skip::NONE,
                 last_face: None,
-                returned: false,
+                flags: 0,
             };
             self.trace(ray, &mut rng, &mut v, &mut c, &scorers, &at);
         }
@@ -390,6 +414,7 @@ impl<'a> Forward<'a> {
                     }
                     ray.pos += t_free * ray.dir;
                     events += 1;
+                    ray.flags |= SEEN;
                     if sc.scores_collisions() {
                         // Deposits before absorb/scatter, σ_t where the collision is.
                         let col = Collision {
@@ -472,6 +497,10 @@ impl<'a> Forward<'a> {
             None => l.lost(Unit::W),
         };
         t.add(iw, st, ray.w);
+        if let (Some(f), 0) = (ray.last_face, ray.flags & SEEN) {
+            // W only: what the warning reads.
+            t.v[l.escaped_direct(Unit::W, f as usize)] += ray.w;
+        }
         let e = Escape {
             pos: ray.pos,
             dir: ray.dir,
@@ -537,7 +566,7 @@ impl<'a> Forward<'a> {
                 }
                 let absorbed = l.absorbed_surface(Unit::W, bi);
                 if !self.absorb(
-                    reflectance,
+                    reflectance.at(&self.scene.reflectances, ray.lambda),
                     absorbed,
                     l.stride(),
                     &mut ray.w,
@@ -548,17 +577,42 @@ impl<'a> Forward<'a> {
                     return Next::End;
                 }
                 if lambertian {
+                    ray.flags |= SEEN;
                     ray.dir = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
                     ray.pol.depolarize(ray.dir);
                 } else {
-                    let d_new = reflect(ray.dir, n_facing);
-                    ray.pol.mirror(ray.dir, n_facing, d_new);
-                    ray.dir = d_new;
+                    ray.mirror(n_facing);
                 }
             }
             Finish::Absorber => {
                 t.add(l.absorbed_surface(Unit::W, bi), l.stride(), ray.w);
                 return Next::End;
+            }
+            Finish::Scatter { model } => {
+                // Kept: the TIS at this incidence plus the specular part.
+                let m = &self.scene.scatter[model as usize];
+                let keep = m.kept(ray.dir, n_facing);
+                let absorbed = l.absorbed_surface(Unit::W, bi);
+                if !self.absorb(
+                    keep,
+                    absorbed,
+                    l.stride(),
+                    &mut ray.w,
+                    rng,
+                    t,
+                    roulette_weight,
+                ) {
+                    return Next::End;
+                }
+                if rng.uniform() * keep < m.specular() {
+                    ray.mirror(n_facing);
+                } else if let Some(d_new) = m.scatter(ray.dir, n_facing, rng) {
+                    ray.dir = d_new;
+                    ray.pol.depolarize(d_new);
+                } else {
+                    t.add(absorbed, l.stride(), ray.w);
+                    return Next::End;
+                }
             }
             Finish::Dots { .. } => {
                 unreachable!("dots are resolved to a dot or the bare face above")

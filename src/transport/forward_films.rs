@@ -128,6 +128,16 @@ impl<P: PolState> Walker for RayWalk<'_, '_, '_, P> {
         true
     }
 
+    fn redirect(&mut self, d_new: DVec3, keep: f64, film: usize, rng: &mut Rng) -> bool {
+        if !self.keep(keep, film, rng) {
+            return false;
+        }
+        let ray = &mut *self.ray;
+        ray.dir = d_new;
+        ray.pol.depolarize(d_new);
+        true
+    }
+
     #[inline]
     fn leave(&mut self, skip: Skip) {
         self.ray.skip = skip;
@@ -139,15 +149,15 @@ impl<P: PolState> Walker for RayWalk<'_, '_, '_, P> {
             StackEvent::Entered { from_below: false } => self.flow(StackFlow::FromAbove),
             StackEvent::Top => {
                 self.flow(StackFlow::Top);
-                if self.ray.returned {
+                if self.ray.flags & super::forward::RETURNED != 0 {
                     self.flow(StackFlow::TopRecycled);
                 }
             }
             StackEvent::Bottom => {
                 self.flow(StackFlow::Returned);
-                if !self.ray.returned {
+                if self.ray.flags & super::forward::RETURNED == 0 {
                     self.flow(StackFlow::ReturnedFirst);
-                    self.ray.returned = true;
+                    self.ray.flags |= super::forward::RETURNED;
                 }
             }
             StackEvent::Analysing { film } => self.analysed(film),

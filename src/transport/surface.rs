@@ -22,7 +22,7 @@ pub struct Site<'s> {
 
 /// Printed dots met at a point: their reflectance and the local coverage.
 pub struct Dots {
-    pub reflectance: f64,
+    pub reflectance: crate::optics::Reflectance,
     pub coverage: f64,
 }
 

@@ -275,3 +275,158 @@ pub const GOOD: &str = r#"{
   "emitting_face": "guide.+z",
   "simulation": { "rays": 2000, "batches": 4 }
 }"#;
+
+// ---- scattering surfaces (tests/abg.rs, tests/bsdf_table.rs) ----
+
+/// A 400 mm plate with `finish` (JSON) at z = 0 in vacuum, lit by a 1 W
+/// pencil-like beam arriving `incidence_deg` off the normal travelling
+/// toward +x, and a far field about +z (phi_zero +x, 10° × 30° bins).
+pub fn beam_on_plate(finish: &str, incidence_deg: f64) -> String {
+    let inc = incidence_deg.to_radians();
+    format!(
+        r#"{{
+      "name": "plate", "ambient": "vacuum",
+      "bodies": [ {{ "name": "plate", "shape": {{ "type": "box", "center": [0, 0, -1], "size": [400, 400, 2] }}, "finish": {finish} }} ],
+      "sources": [ {{ "type": "beam", "name": "b", "position": [{x}, 0, {z}], "direction": [{dx}, 0, {dz}], "radius": 1,
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "far_field", "name": "ff", "axis": [0, 0, 1], "phi_zero": [1, 0, 0], "theta_step_deg": 10, "phi_step_deg": 30 }} ],
+      "simulation": {{ "rays": 1000000, "batches": 100, "seed": 7 }}
+    }}"#,
+        x = -50.0 * inc.sin(),
+        z = 50.0 * inc.cos(),
+        dx = inc.sin(),
+        dz = -inc.cos()
+    )
+}
+
+/// Every far-field bin of `run` (from `beam_on_plate`) holds the flux
+/// ∫ f(θ, φ) cos θ dω of the bin (midpoint rule, `m` × `m` per bin; a cap
+/// shared by its ring's φ bins) plus `extra(ring, φ bin)`: |z| < 5 each,
+/// χ² per bin near 1 (a cap counted once). Returns χ² per bin.
+pub fn assert_far_field_follows(
+    run: &Run,
+    f: impl Fn(f64, f64) -> f64,
+    extra: impl Fn(usize, usize) -> f64,
+    m: usize,
+) -> f64 {
+    let bins = &run.result.far_fields[0];
+    let (mut chi2, mut n) = (0.0, 0);
+    for j in 0..bins.n_theta {
+        let lo = ((j as f64 - 0.5) * 10f64).max(0.0).to_radians();
+        let hi = ((j as f64 + 0.5) * 10f64).min(90.0).to_radians();
+        for k in 0..bins.n_phi {
+            let bin = j * bins.n_phi + k;
+            let sim = run
+                .result
+                .stats
+                .get(run.result.layout.far_field(0, Unit::W, bin));
+            if lo >= hi {
+                assert_eq!(sim.mean, 0.0, "no light below the plate");
+                continue;
+            }
+            let (p_lo, p_hi) = if j == 0 {
+                (0.0, 2.0 * std::f64::consts::PI)
+            } else {
+                let c = (k as f64 * 30.0).to_radians();
+                (c - 15f64.to_radians(), c + 15f64.to_radians())
+            };
+            let (dt, dp) = ((hi - lo) / m as f64, (p_hi - p_lo) / m as f64);
+            let mut e = 0.0;
+            for u in 0..m {
+                let th = lo + (u as f64 + 0.5) * dt;
+                for v in 0..m {
+                    let ph = p_lo + (v as f64 + 0.5) * dp;
+                    e += f(th, ph) * th.cos() * th.sin() * dt * dp;
+                }
+            }
+            if j == 0 {
+                e /= bins.n_phi as f64;
+            }
+            e += extra(j, k);
+            let z = (sim.mean - e) / sim.std_err.max(1e-300);
+            assert!(
+                z.abs() < 5.0,
+                "bin θ {}°, φ {}°: {} ± {} vs {e}",
+                j * 10,
+                k * 30,
+                sim.mean,
+                sim.std_err
+            );
+            if j > 0 || k == 0 {
+                chi2 += z * z;
+                n += 1;
+            }
+        }
+    }
+    let per = chi2 / n as f64;
+    assert!(
+        (per - 1.0).abs() < 4.0 * (2.0 / n as f64).sqrt(),
+        "χ²/bin {per} over {n} bins"
+    );
+    per
+}
+
+/// A doped 40 × 20 × 3 mm guide over a sheet with `sheet` (JSON finish), lit
+/// from its −x edge; a map of the top (8 × 4 cells, point–point and a 10°
+/// forward cone) whose Lambertian bounces go `depth` deep before a surface
+/// query.
+pub fn guide_over_sheet(sheet: &str, depth: u32) -> String {
+    format!(
+        r#"{{
+      "name": "guide", "ambient": "air",
+      "media": {{ "m": {{ "sigma_s": 0.08, "sigma_a": 0.002, "phase": {{ "type": "hg", "g": 0.6 }} }} }},
+      "bodies": [
+        {{ "name": "guide", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [40, 20, 3] }}, "material": "pmma", "medium": "m" }},
+        {{ "name": "sheet", "shape": {{ "type": "box", "center": [0, 0, -1.8], "size": [44, 24, 0.4] }}, "finish": {sheet} }}
+      ],
+      "sources": [ {{ "type": "led", "name": "led", "position": [-20.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1], "size": [2, 1],
+                     "pattern": {{ "type": "lambertian" }}, "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+      "emitting_face": "guide.+z",
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "guide.+z", "cells": [8, 4], "estimator": "point", "queries_per_cell": 8, "forward_cone_deg": 10, "surface_depth": {depth} }} ],
+      "simulation": {{ "rays": 200000, "batches": 20, "seed": 11 }}
+    }}"#
+    )
+}
+
+/// Two runs of `guide_over_sheet` describe the same physics: the same
+/// efficiency (4 joint SE) and the same map cell by cell, point–point and
+/// forward-only (|z| < 5, χ² per cell near 1).
+pub fn assert_same_guide(a: &Run, b: &Run) {
+    use lightguide::tally::Estimator;
+    let eff = |r: &Run| r.result.stats.get(r.result.layout.efficiency(Unit::W));
+    let (e1, e2) = (eff(a), eff(b));
+    assert!(
+        (e1.mean - e2.mean).abs() <= 4.0 * (e1.std_err.powi(2) + e2.std_err.powi(2)).sqrt(),
+        "efficiency {e1:?} vs {e2:?}"
+    );
+    for est in [Estimator::Point, Estimator::Forward] {
+        let mut chi2 = 0.0;
+        for c in 0..32 {
+            let get = |r: &Run| r.result.stats.get(r.result.layout.map(0, est, Unit::W, c));
+            let (x, y) = (get(a), get(b));
+            let z2 = (x.mean - y.mean).powi(2) / (x.std_err.powi(2) + y.std_err.powi(2));
+            assert!(z2 < 25.0, "{est:?} cell {c}: {x:?} vs {y:?}");
+            chi2 += z2;
+        }
+        let per = chi2 / 32.0;
+        assert!(
+            (per - 1.0).abs() < 4.0 * (2.0f64 / 32.0).sqrt(),
+            "{est:?}: χ²/cell {per}"
+        );
+    }
+}
+
+/// A cosine (Lambertian) emitter's share of its flux in far-field bin `b`
+/// of `bins` (θ step `step_deg`, axis along the emitter's normal): the exact
+/// (sin²θ_hi − sin²θ_lo)/2 · Δφ/π over the bin's θ range (zero beyond 90°);
+/// a pole cap's share spread over its ring's φ bins is the same formula.
+pub fn cosine_share(bins: &lightguide::tally::FarFieldBins, b: usize, step_deg: f64) -> f64 {
+    let j = b / bins.n_phi;
+    let lo = ((j as f64 - 0.5) * step_deg).max(0.0).to_radians();
+    let hi = ((j as f64 + 0.5) * step_deg).min(90.0).to_radians();
+    if lo >= hi {
+        0.0
+    } else {
+        (hi.sin().powi(2) - lo.sin().powi(2)) / 2.0 * bins.phi_step / std::f64::consts::PI
+    }
+}

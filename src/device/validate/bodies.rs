@@ -44,16 +44,41 @@ impl Ctx {
         }
     }
 
-    pub(super) fn finish(&self, path: &str, f: &RawFinish) -> R<Finish> {
+    pub(super) fn finish(&self, path: &str, f: &RawFinish, tables: &mut Tables) -> R<Finish> {
         Ok(match f {
             RawFinish::Fresnel => Finish::Fresnel,
             RawFinish::Mirror { reflectance } => Finish::Mirror {
-                reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)?,
+                reflectance: self.reflectance(
+                    &format!("{path}.reflectance"),
+                    reflectance,
+                    tables,
+                )?,
             },
             RawFinish::Lambertian { reflectance } => Finish::Lambertian {
-                reflectance: self.reflectance(&format!("{path}.reflectance"), *reflectance)?,
+                reflectance: self.reflectance(
+                    &format!("{path}.reflectance"),
+                    reflectance,
+                    tables,
+                )?,
             },
             RawFinish::Absorber => Finish::Absorber,
+            RawFinish::Abg { a, b, g, specular } => {
+                let m = crate::optics::abg::Abg::new(*a, *b, *g, specular.unwrap_or(0.0))
+                    .or_else(|e| self.err(path, e))?;
+                tables.scatter.push(crate::optics::scatter::Scatter::Abg(m));
+                Finish::Scatter {
+                    model: (tables.scatter.len() - 1) as u32,
+                }
+            }
+            RawFinish::Bsdf { file } => {
+                let t = self.bsdf_file(&format!("{path}.file"), file)?;
+                tables
+                    .scatter
+                    .push(crate::optics::scatter::Scatter::Table(t));
+                Finish::Scatter {
+                    model: (tables.scatter.len() - 1) as u32,
+                }
+            }
             RawFinish::Dots { .. } => {
                 return self.err(path, "printed dots go on box faces (`faces`)");
             }
@@ -109,44 +134,29 @@ impl Ctx {
     /// u_mm, v_mm, diameter_mm by name, '#' lines skipped; every centre on
     /// the face (of edge vectors u, v), every diameter positive and finite.
     /// A mistake names the file and its line.
+    /// A measured BRDF table: columns theta_in_deg, theta_out_deg,
+    /// dphi_deg, brdf_per_sr on a full grid (optics/bsdf_table.rs).
+    pub(super) fn bsdf_file(
+        &self,
+        path: &str,
+        file: &str,
+    ) -> R<crate::optics::bsdf_table::BsdfTable> {
+        let (shown, rows) = self.named_csv(
+            path,
+            file,
+            &["theta_in_deg", "theta_out_deg", "dphi_deg", "brdf_per_sr"],
+        )?;
+        let rows: Vec<[f64; 4]> = rows.iter().map(|(_, r)| [r[0], r[1], r[2], r[3]]).collect();
+        crate::optics::bsdf_table::BsdfTable::new(&rows, file.to_string())
+            .or_else(|e| self.err(path, format!("{shown}: {e}")))
+    }
+
     fn dot_file(&self, path: &str, file: &str, u: DVec3, v: DVec3) -> R<Vec<Dot>> {
-        let (shown, bytes) = self.csv_bytes(path, file)?;
-        let mut rd = csv_reader(&bytes);
-        let head = rd
-            .headers()
-            .or_else(|e| self.err(path, format!("{shown}: {e}")))?
-            .clone();
-        let col = |name: &str| -> R<usize> {
-            match head.iter().position(|h| h == name) {
-                Some(k) => Ok(k),
-                None => self.err(
-                    path,
-                    format!(
-                        "{shown}: no column {name:?} (needs u_mm, v_mm, diameter_mm; found {})",
-                        head.iter().collect::<Vec<_>>().join(", ")
-                    ),
-                ),
-            }
-        };
-        let (cu, cv, cd) = (col("u_mm")?, col("v_mm")?, col("diameter_mm")?);
+        let (shown, rows) = self.named_csv(path, file, &["u_mm", "v_mm", "diameter_mm"])?;
         let size = [u.length(), v.length()];
         let mut dots = Vec::new();
-        for rec in rd.records() {
-            let rec = rec.or_else(|e| self.err(path, format!("{shown}: {e}")))?;
-            let line = rec.position().map_or(0, |p| p.line());
-            let num = |k: usize, what: &str| -> R<f64> {
-                match rec.get(k).map(str::parse::<f64>) {
-                    Some(Ok(x)) if x.is_finite() => Ok(x),
-                    _ => self.err(
-                        path,
-                        format!(
-                            "{shown} line {line}: {what} is not a finite number: {:?}",
-                            rec.get(k).unwrap_or("")
-                        ),
-                    ),
-                }
-            };
-            let (a, b, d) = (num(cu, "u_mm")?, num(cv, "v_mm")?, num(cd, "diameter_mm")?);
+        for (line, r) in rows {
+            let (a, b, d) = (r[0], r[1], r[2]);
             if !(d > 0.0) {
                 return self.err(
                     path,
@@ -173,9 +183,6 @@ impl Ctx {
                 v_mm: b,
                 radius_mm: 0.5 * d,
             });
-            if dots.len() > MAX_CSV_ROWS {
-                return self.err(path, format!("{shown}: more than {MAX_CSV_ROWS} dots"));
-            }
         }
         if dots.is_empty() {
             return self.err(path, format!("{shown}: no dots"));
@@ -189,13 +196,14 @@ impl Ctx {
         raw: &[RawBody],
         material: &dyn Fn(&str, &str) -> R<IndexModel>,
         medium_names: &[String],
-    ) -> R<(Vec<BodyDef>, Vec<Printing>)> {
+    ) -> R<(Vec<BodyDef>, Vec<Printing>, Tables)> {
         if raw.is_empty() {
             return self.err("bodies", "a device needs at least one body");
         }
         let mut seen = HashSet::new();
         let mut bodies = Vec::new();
         let mut patterns: Vec<Printing> = Vec::new();
+        let mut tables = Tables::default();
         for (i, b) in raw.iter().enumerate() {
             let path = format!("bodies[{i}]");
             if b.name.is_empty() || b.name.contains('.') {
@@ -222,7 +230,7 @@ impl Ctx {
                         "printed dots go on one box face: put them in `faces`, e.g. faces.-z",
                     );
                 }
-                Some(f) => self.finish(&format!("{path}.finish"), f)?,
+                Some(f) => self.finish(&format!("{path}.finish"), f, &mut tables)?,
                 None => Finish::Fresnel,
             };
             let mut finishes = vec![base; n_faces];
@@ -267,12 +275,15 @@ impl Ctx {
                             }
                         });
                         Finish::Dots {
-                            reflectance: self
-                                .reflectance(&format!("{fpath}.reflectance"), *reflectance)?,
+                            reflectance: self.reflectance(
+                                &format!("{fpath}.reflectance"),
+                                reflectance,
+                                &mut tables,
+                            )?,
                             pattern: (patterns.len() - 1) as u32,
                         }
                     }
-                    _ => self.finish(&fpath, f)?,
+                    _ => self.finish(&fpath, f, &mut tables)?,
                 };
             }
             let transmissive = finishes.iter().any(|f| !f.is_opaque());
@@ -346,6 +357,6 @@ impl Ctx {
                 films,
             });
         }
-        Ok((bodies, patterns))
+        Ok((bodies, patterns, tables))
     }
 }

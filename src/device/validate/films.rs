@@ -41,6 +41,28 @@ impl Ctx {
     ) -> R<Film> {
         let axis = |v: f64| self.finite(&format!("{path}.axis_deg"), v);
         Ok(match f {
+            RawFilm::Measured { btdf, brdf, .. } => {
+                let btdf = self.bsdf_file(&format!("{path}.btdf"), btdf)?;
+                let brdf = match brdf {
+                    Some(file) => Some(self.bsdf_file(&format!("{path}.brdf"), file)?),
+                    None => None,
+                };
+                // Reflected and transmitted together at most what arrives.
+                for deg in 0..90 {
+                    let a = (deg as f64).to_radians();
+                    let d = glam::DVec3::new(a.sin(), 0.0, -a.cos());
+                    let n = glam::DVec3::Z;
+                    let r = brdf.as_ref().map_or(0.0, |t| t.tis_along(d, n));
+                    let t = btdf.tis_along(d, n);
+                    if r + t > 1.0 + 1e-6 {
+                        return self.err(
+                            path,
+                            format!("reflects {r:.4} and transmits {t:.4} of the light arriving {deg}° off the normal: more than arrives"),
+                        );
+                    }
+                }
+                Film::Measured { brdf, btdf }
+            }
             RawFilm::Diffuser {
                 thickness_mm,
                 sigma_s,
@@ -189,7 +211,7 @@ impl Ctx {
     }
 
     /// A number in [0, 1], or a table of them over increasing wavelengths.
-    fn fraction(&self, path: &str, f: &RawFraction) -> R<Fraction> {
+    pub(super) fn fraction(&self, path: &str, f: &RawFraction) -> R<Fraction> {
         match f {
             RawFraction::Constant(v) => Ok(Fraction::Constant(self.fraction_value(path, *v)?)),
             RawFraction::Table(t) => {

@@ -27,7 +27,8 @@ use super::{
 use crate::geometry::{AaBox, BoxFace, Frame};
 use crate::media::particles::{ParticleIndex, Particles, SizeDistribution};
 use crate::media::{Coefficient, MediumDef, MediumOptics, ParticleSpec, Phase};
-use crate::optics::{Finish, IndexModel};
+use crate::optics::film::Fraction;
+use crate::optics::{Finish, IndexModel, Reflectance};
 use crate::sampling::AngularTable;
 use crate::sources::{Emitter, Pattern, Source};
 use crate::spectral::spectrum::Tabulated;
@@ -37,6 +38,12 @@ use num_complex::Complex64 as C;
 /// Most triangles a mesh may have (a guard against files that declare billions).
 /// Most rows a CSV table may have.
 const MAX_CSV_ROWS: usize = 1_000_000;
+/// What a device's finishes index: spectral reflectance tables and ABg models.
+#[derive(Default)]
+struct Tables {
+    reflectances: Vec<Vec<(f64, f64)>>,
+    scatter: Vec<crate::optics::scatter::Scatter>,
+}
 
 /// The CSV dialect of every referenced table: a header row, fields trimmed,
 /// '#' lines skipped.
@@ -194,11 +201,23 @@ impl Ctx {
         Ok(d / l)
     }
 
-    fn reflectance(&self, path: &str, r: f64) -> R<f64> {
-        if r.is_finite() && (0.0..=1.0).contains(&r) {
-            Ok(r)
-        } else {
-            self.err(path, format!("reflectance must be in [0, 1], got {r}"))
+    /// A finish's reflectance: a number in [0, 1], or a table of them over
+    /// increasing wavelengths, kept in `tables` (the scene's spectral
+    /// reflectances, indexed by `Reflectance::table`).
+    fn reflectance(&self, path: &str, r: &RawFraction, tables: &mut Tables) -> R<Reflectance> {
+        match self.fraction(path, r)? {
+            Fraction::Constant(v) => Ok(Reflectance::constant(v)),
+            Fraction::Tabulated(t) => {
+                if tables.reflectances.len() >= crate::optics::NO_TABLE as usize {
+                    return self.err(path, "too many tabulated reflectances in one device");
+                }
+                let value = crate::spectral::table::interpolate(&t, crate::spectral::LAMBDA_REF);
+                tables.reflectances.push(t);
+                Ok(Reflectance {
+                    value,
+                    table: (tables.reflectances.len() - 1) as u16,
+                })
+            }
         }
     }
 
@@ -227,6 +246,75 @@ impl Ctx {
         let bytes = super::files::read_capped(&full, super::files::MAX_TABLE_BYTES)
             .or_else(|e| self.err(path, format!("{shown}: {e}")))?;
         Ok((shown, bytes))
+    }
+
+    /// Where each of `names` is in a CSV's header line, or the error naming
+    /// the one missing and what the file has.
+    fn columns(
+        &self,
+        path: &str,
+        shown: &str,
+        head: &csv::StringRecord,
+        names: &[&str],
+    ) -> R<Vec<usize>> {
+        names
+            .iter()
+            .map(|name| match head.iter().position(|h| h == *name) {
+                Some(k) => Ok(k),
+                None => self.err(
+                    path,
+                    format!(
+                        "{shown}: no column {name:?} (needs {}; found {})",
+                        names.join(", "),
+                        head.iter().collect::<Vec<_>>().join(", ")
+                    ),
+                ),
+            })
+            .collect()
+    }
+
+    /// A CSV whose header names its columns: for each data line, its line
+    /// number and the values of `names` in that order, each a finite
+    /// number; errors name the file, the line and the column.
+    fn named_csv(
+        &self,
+        path: &str,
+        file: &str,
+        names: &[&str],
+    ) -> R<(String, Vec<(u64, Vec<f64>)>)> {
+        let (shown, bytes) = self.csv_bytes(path, file)?;
+        let mut rd = csv_reader(&bytes);
+        let head = rd
+            .headers()
+            .or_else(|e| self.err(path, format!("{shown}: {e}")))?
+            .clone();
+        let cols = self.columns(path, &shown, &head, names)?;
+        let mut rows = Vec::new();
+        for rec in rd.records() {
+            let rec = rec.or_else(|e| self.err(path, format!("{shown}: {e}")))?;
+            let line = rec.position().map_or(0, |p| p.line());
+            let mut row = Vec::with_capacity(names.len());
+            for (k, &c) in cols.iter().enumerate() {
+                match rec.get(c).map(str::parse::<f64>) {
+                    Some(Ok(x)) if x.is_finite() => row.push(x),
+                    _ => {
+                        return self.err(
+                            path,
+                            format!(
+                                "{shown} line {line}: {} is not a finite number: {:?}",
+                                names[k],
+                                rec.get(c).unwrap_or("")
+                            ),
+                        );
+                    }
+                }
+            }
+            rows.push((line, row));
+            if rows.len() > MAX_CSV_ROWS {
+                return self.err(path, format!("{shown}: more than {MAX_CSV_ROWS} rows"));
+            }
+        }
+        Ok((shown, rows))
     }
 
     fn csv2(&self, path: &str, file: &str) -> R<Vec<(f64, f64)>> {
@@ -285,7 +373,7 @@ impl Ctx {
         // Media are resolved after the sources (Mie tables need their wavelengths).
         let medium_names: Vec<String> = raw.media.keys().cloned().collect();
 
-        let (bodies, patterns) = self.bodies(&raw.bodies, &material, &medium_names)?;
+        let (bodies, patterns, tables) = self.bodies(&raw.bodies, &material, &medium_names)?;
 
         // Emitting face.
         let emitting_face = match &raw.emitting_face {
@@ -320,6 +408,8 @@ impl Ctx {
             emitting_face,
             simulation,
             patterns,
+            reflectances: tables.reflectances,
+            scatter: tables.scatter,
         })
     }
 }

@@ -350,6 +350,7 @@ impl Ctx {
             analysers_deg,
             face,
             spot,
+            conoscope,
         } = o
         else {
             return self.err(path, "internal: not a far field");
@@ -440,6 +441,12 @@ impl Ctx {
         if analysers.len() > 16 {
             return self.err(format!("{path}.analysers_deg"), "at most 16 analysers");
         }
+        if *conoscope && face.is_none() {
+            return self.err(
+                format!("{path}.conoscope"),
+                "a conoscope is a face's luminance over angle: give `face`",
+            );
+        }
         Ok(FarFieldDef {
             name: name.clone(),
             axis,
@@ -449,6 +456,7 @@ impl Ctx {
             analysers,
             face: face.map(|(r, _, area)| (r, area)),
             spot,
+            conoscope: *conoscope,
         })
     }
 

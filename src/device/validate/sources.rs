@@ -2,6 +2,7 @@
 //! spectra, fluxes, frames and polarization.
 
 use super::*;
+use crate::sources::ray_file::{self, FluxUnit, RayFormat, RaySet};
 
 impl Ctx {
     /// A measured C-γ table as an LED pattern: a table I(γ) when every
@@ -164,10 +165,14 @@ impl Ctx {
 
     /// Convert a flux spec to watts with the spectrum's luminous efficacy.
     pub(super) fn flux(&self, path: &str, f: &RawFlux, spectrum: &Spectrum) -> R<f64> {
+        self.flux_with_efficacy(path, f, spectrum.luminous_efficacy())
+    }
+
+    /// Convert a flux spec to watts at efficacy `k` (lm/W).
+    fn flux_with_efficacy(&self, path: &str, f: &RawFlux, k: f64) -> R<f64> {
         match (f.lm, f.w) {
             (Some(lm), None) => {
                 let lm = self.positive(&format!("{path}.lm"), lm)?;
-                let k = spectrum.luminous_efficacy();
                 if !(k > 0.0) {
                     return self.err(
                         format!("{path}.lm"),
@@ -249,24 +254,7 @@ impl Ctx {
                 };
                 let spectrum = self.spectrum(&format!("{path}.spectrum"), spectrum)?;
                 let power_w = self.flux(&format!("{path}.flux"), flux, &spectrum)?;
-                let centers = match array {
-                    None => vec![pos],
-                    Some(a) => {
-                        let ap = format!("{path}.array");
-                        if a.count == 0 || a.count > 100_000 {
-                            return self.err(format!("{ap}.count"), "must lie in 1..100000");
-                        }
-                        let pitch = self.positive(&format!("{ap}.pitch_mm"), a.pitch_mm)?;
-                        let axis = match a.axis {
-                            Some(x) => self.unit(&format!("{ap}.axis"), x)?,
-                            None => frame.s,
-                        };
-                        let mid = 0.5 * (a.count as f64 - 1.0);
-                        (0..a.count)
-                            .map(|k| pos + axis * (pitch * (k as f64 - mid)))
-                            .collect()
-                    }
-                };
+                let centers = self.centers(path, pos, &frame, array.as_ref())?;
                 Ok(Source {
                     name: name.clone(),
                     emitter: Emitter::Led {
@@ -277,6 +265,43 @@ impl Ctx {
                     spectrum,
                     power_w,
                     centers,
+                    stokes: self
+                        .polarization(&format!("{path}.polarization"), polarization.as_ref())?,
+                })
+            }
+            RawSource::RayFile {
+                name,
+                file,
+                format,
+                position,
+                direction,
+                up,
+                spectrum,
+                flux,
+                array,
+                polarization,
+            } => {
+                let pos = self.vec3(&format!("{path}.position"), *position)?;
+                let frame = self.emitter_frame(path, *direction, *up)?;
+                let (rays, spectrum) = self.ray_file(path, file, *format, spectrum.as_ref())?;
+                let power_w = match flux {
+                    Some(f) => {
+                        let k = rays
+                            .efficacy
+                            .unwrap_or_else(|| spectrum.luminous_efficacy());
+                        self.flux_with_efficacy(&format!("{path}.flux"), f, k)?
+                    }
+                    None => self.file_flux(path, &rays, &spectrum)?,
+                };
+                Ok(Source {
+                    name: name.clone(),
+                    emitter: Emitter::RayFile {
+                        frame,
+                        rays: std::sync::Arc::new(rays),
+                    },
+                    spectrum,
+                    power_w,
+                    centers: self.centers(path, pos, &frame, array.as_ref())?,
                     stokes: self
                         .polarization(&format!("{path}.polarization"), polarization.as_ref())?,
                 })
@@ -307,6 +332,126 @@ impl Ctx {
                 })
             }
         }
+    }
+
+    /// The centres of an emitter's copies: its position, or a row of `array`.
+    fn centers(
+        &self,
+        path: &str,
+        pos: DVec3,
+        frame: &Frame,
+        array: Option<&RawArray>,
+    ) -> R<Vec<DVec3>> {
+        let Some(a) = array else {
+            return Ok(vec![pos]);
+        };
+        let ap = format!("{path}.array");
+        if a.count == 0 || a.count > 100_000 {
+            return self.err(format!("{ap}.count"), "must lie in 1..100000");
+        }
+        let pitch = self.positive(&format!("{ap}.pitch_mm"), a.pitch_mm)?;
+        let axis = match a.axis {
+            Some(x) => self.unit(&format!("{ap}.axis"), x)?,
+            None => frame.s,
+        };
+        let mid = 0.5 * (a.count as f64 - 1.0);
+        Ok((0..a.count)
+            .map(|k| pos + axis * (pitch * (k as f64 - mid)))
+            .collect())
+    }
+
+    /// A ray file read and checked, and the source's spectrum: the file's, or
+    /// the device's where the file has none (exactly one of them).
+    fn ray_file(
+        &self,
+        path: &str,
+        file: &str,
+        format: Option<RawRayFormat>,
+        spectrum: Option<&RawSpectrum>,
+    ) -> R<(RaySet, Spectrum)> {
+        let fp = format!("{path}.file");
+        let full = self.resolve_file(file);
+        let shown = full.display().to_string();
+        let format = match format {
+            Some(RawRayFormat::Tm25) => RayFormat::Tm25,
+            Some(RawRayFormat::Zemax) => RayFormat::Zemax,
+            Some(RawRayFormat::Text) => RayFormat::Text,
+            None => match RayFormat::from_extension(&full) {
+                Some(f) => f,
+                None => {
+                    return self.err(
+                        format!("{path}.format"),
+                        format!("{shown}: the extension does not say the format; give format: tm25, zemax or text"),
+                    );
+                }
+            },
+        };
+        let data = crate::device::files::read_capped(&full, ray_file::MAX_RAY_FILE_BYTES)
+            .and_then(|bytes| ray_file::parse(&bytes, format))
+            .or_else(|e| self.err(&fp, format!("{shown} ({} ray file): {e}", format.name())))?;
+        let (set, own) =
+            RaySet::new(data, shown.clone()).or_else(|e| self.err(&fp, format!("{shown}: {e}")))?;
+        let sp = format!("{path}.spectrum");
+        let spectrum = match (own, spectrum) {
+            (Some(s), None) => s,
+            (None, Some(raw)) => self.spectrum(&sp, raw)?,
+            (Some(_), Some(_)) => {
+                return self.err(
+                    &sp,
+                    format!(
+                        "{shown} gives the rays' spectrum ({}); leave spectrum out",
+                        set.spectral
+                    ),
+                );
+            }
+            (None, None) => {
+                return self.err(
+                    &sp,
+                    format!("{shown} carries no spectral data: give the rays' spectrum"),
+                );
+            }
+        };
+        let (lo, hi) = spectrum.range();
+        if !(WAVELENGTH_NM.contains(&lo) && WAVELENGTH_NM.contains(&hi)) {
+            return self.err(
+                &fp,
+                format!(
+                    "{shown}: wavelengths {lo:.1}..{hi:.1} nm reach outside {}..{} nm, where the materials are defined",
+                    WAVELENGTH_NM.start(),
+                    WAVELENGTH_NM.end()
+                ),
+            );
+        }
+        Ok((set, spectrum))
+    }
+
+    /// A ray-file source's flux when the device leaves `flux` out: the total
+    /// the file's header states, else the sum over its rays; in lumens, over
+    /// the efficacy of what is emitted.
+    fn file_flux(&self, path: &str, rays: &RaySet, spectrum: &Spectrum) -> R<f64> {
+        let total = rays.header_flux.unwrap_or(rays.rays_flux);
+        let w = match rays.flux_unit {
+            FluxUnit::W => total,
+            FluxUnit::Lm => {
+                let k = rays
+                    .efficacy
+                    .unwrap_or_else(|| spectrum.luminous_efficacy());
+                if !(k > 0.0) {
+                    return self.err(
+                        format!("{path}.spectrum"),
+                        "the rays carry lumens but the spectrum has no visible light: give flux in w",
+                    );
+                }
+                total / k
+            }
+        };
+        if !(w > 0.0 && w <= MAX_SOURCE_W) {
+            return self.err(
+                format!("{path}.file"),
+                format!("the file's flux, {w:e} W, must lie in (0, {MAX_SOURCE_W:e}] W; give flux"),
+            );
+        }
+        Ok(w)
     }
 
     /// An emitter's frame: n = direction, t = `up` made orthogonal to it

@@ -61,6 +61,7 @@ fn reflect_at(
     d: DVec3,
     n_in: f64,
     n_out: f64,
+    lambda: f64,
 ) -> Option<(f64, PlaneMueller)> {
     let cos_i = d.dot(face.normal()).abs();
     match scene.faces[(cv.face_base + face as u32) as usize].finish {
@@ -70,7 +71,10 @@ fn reflect_at(
             let m = PlaneMueller::from_amplitudes(rp, rs);
             Some((m.m11, m))
         }
-        Finish::Mirror { reflectance } => Some((reflectance, PlaneMueller::MIRROR)),
+        Finish::Mirror { reflectance } => Some((
+            reflectance.at(&scene.reflectances, lambda),
+            PlaneMueller::MIRROR,
+        )),
         _ => None,
     }
 }
@@ -159,7 +163,7 @@ pub(super) fn score(
                     );
                 }
             }
-            let Some((r, _)) = reflect_at(scene, cv, face, d, n_in, n_out) else {
+            let Some((r, _)) = reflect_at(scene, cv, face, d, n_in, n_out, lambda) else {
                 break;
             };
             refl *= r;
@@ -205,8 +209,17 @@ fn chain_row(
         // The light arrived along −d_new and left along −d (reversed walk).
         let d_new = d - 2.0 * d.dot(face.normal()) * face.normal();
         let (light_out, light_in) = (-d, -d_new);
-        let m = reflect_at(scene, cv, face, light_in, n_in, n_out)
-            .map_or(PlaneMueller::MIRROR, |(_, m)| m);
+        // Only the Mueller matrix is read: a mirror's does not depend on λ.
+        let m = reflect_at(
+            scene,
+            cv,
+            face,
+            light_in,
+            n_in,
+            n_out,
+            crate::spectral::LAMBDA_REF,
+        )
+        .map_or(PlaneMueller::MIRROR, |(_, m)| m);
         let perp = plane(light_in, face.normal(), &row);
         row.back_through(&m.normalized(), perp, light_out, light_in);
         d = d_new;
