@@ -135,7 +135,7 @@ fn a_weight_window_keeps_the_map_and_feeds_the_dim_cells() {
     use lightguide::device::Device;
     use lightguide::run::{setup, simulate, simulate_with};
     use lightguide::scene::Scene;
-    use lightguide::transport::window::WeightWindow;
+    use lightguide::transport::window::{FIRST_LOOK_FLOOR, WeightWindow};
     let build = |json: &str| {
         let d = Device::from_json(json, "test.json", std::path::Path::new(".")).unwrap();
         let s = Scene::build(&d, "test.json").unwrap();
@@ -155,7 +155,7 @@ fn a_weight_window_keeps_the_map_and_feeds_the_dim_cells() {
     let g = ws.maps[0].face_grid().unwrap().clone();
     let l: Vec<f64> = column_cells(&look).iter().map(|e| e.mean).collect();
     let region = s.bodies[g.body].region;
-    ws.window = WeightWindow::from_map(region, g.origin, g.u, g.v, [10, 6], &l);
+    ws.window = WeightWindow::from_map(region, g.origin, g.u, g.v, [10, 6], &l, FIRST_LOOK_FLOOR);
     assert!(ws.window.is_some());
     let windowed = simulate_with(&d, &s, &opts, ws).unwrap();
     let (a, b) = (column_cells(&windowed), column_cells(&plain));

@@ -18,7 +18,7 @@ use serde_json::{Value, json};
 use super::Size;
 use crate::Error;
 use crate::run::{MapError, RunOptions, RunResult, Target, TargetOutput, simulate, target_error};
-use crate::transport::window::WeightWindow;
+use crate::transport::window::{FIRST_LOOK_FLOOR, WeightWindow};
 
 static PANEL: &str = include_str!("../../devices/edge-lit-panel.json");
 
@@ -129,8 +129,15 @@ fn windowed_reference(sigma_s: f64, batches: u32, threads: usize) -> Result<RunR
     let mut s = crate::run::setup(&device, &scene, &opts);
     if let Some(f) = s.maps[0].face_grid() {
         let region = scene.bodies[f.body].region;
-        s.window =
-            WeightWindow::from_map(region, f.origin, f.u, f.v, s.maps[0].cells, &cells(&look).0);
+        s.window = WeightWindow::from_map(
+            region,
+            f.origin,
+            f.u,
+            f.v,
+            s.maps[0].cells,
+            &cells(&look).0,
+            FIRST_LOOK_FLOOR,
+        );
     }
     crate::run::simulate_with(&device, &scene, &opts, s)
 }

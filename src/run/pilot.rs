@@ -41,7 +41,7 @@ use crate::scene::Scene;
 use crate::tally::map::MapGeom;
 use crate::tally::sample_points::sample_cells;
 use crate::tally::{Estimator, Unit};
-use crate::transport::window::{MAX_SPLIT, MIN_CENTRE, WeightWindow};
+use crate::transport::window::{FIRST_LOOK_FLOOR, MAX_SPLIT, MIN_CENTRE, WeightWindow};
 use crate::transport::{Counters, Forward, trace_batch};
 
 /// Batches per trial: 8 give the 9 points' variance to about ±20 % (63
@@ -294,8 +294,14 @@ pub fn tune(
     Ok(())
 }
 
-/// A per-cell target: the weight window from a first look at the map (its
-/// cells' luminance over `PILOT_BATCHES` batches at the device's queries).
+/// A per-cell target: the weight window from two looks at the map, each of
+/// `PILOT_BATCHES` batches at the device's queries. A plain first look
+/// knows the bright cells; its dim ones, thousands of times dimmer at high
+/// concentration, saw a few photons each, so its window is floored at
+/// `FIRST_LOOK_FLOOR`. A second look through that window sees every cell
+/// with about as many photons as the brightest (down to the floor), and the
+/// run's window is set from it, floored only at `MIN_CENTRE` — the
+/// iterated window generation of deep-penetration codes (Booth 1983).
 fn set_window(trials: &Trials, setup: &mut Setup, m: usize, progress: bool) {
     let start = std::time::Instant::now();
     let g = &setup.maps[m];
@@ -304,22 +310,31 @@ fn set_window(trials: &Trials, setup: &mut Setup, m: usize, progress: bool) {
     };
     if progress {
         eprintln!(
-            "pilot: map {}: {PILOT_BATCHES} batches for a weight window",
+            "pilot: map {}: 2 × {PILOT_BATCHES} batches for a weight window",
             g.name
         );
     }
-    let (batches, _) = trials.run(setup, m, g.queries, 0);
-    let mean = cell_means(&[&batches], g.cells[0] * g.cells[1]);
-    let body = &trials.scene.bodies[f.body];
-    let Some(w) = WeightWindow::from_map(body.region, f.origin, f.u, f.v, g.cells, &mean) else {
+    let cells = g.cells[0] * g.cells[1];
+    let region = trials.scene.bodies[f.body].region;
+    let window = |l: &[f64], floor: f64| {
+        WeightWindow::from_map(region, f.origin, f.u, f.v, g.cells, l, floor)
+    };
+    let (plain, _) = trials.run(setup, m, g.queries, 0);
+    let Some(first) = window(&cell_means(&[&plain], cells), FIRST_LOOK_FLOOR) else {
+        return;
+    };
+    let saved = setup.window.replace(first);
+    let (windowed, _) = trials.run(setup, m, g.queries, u64::from(PILOT_BATCHES));
+    setup.window = saved;
+    let Some(w) = window(&cell_means(&[&windowed], cells), MIN_CENTRE) else {
         return;
     };
     let floored = w.centre.iter().filter(|&&r| r <= MIN_CENTRE).count();
     let dimmest = w.centre.iter().copied().fold(1.0, f64::min);
     setup.plan.weight_window = Some(format!(
-        "map {}: forward photons in {} split where its cells are dim and rouletted where bright, about w₀·L_cell/L_max from {PILOT_BATCHES} pilot batches (dimmest cell {dimmest:.2e} of the brightest{}; ≤ {MAX_SPLIT} copies a split); every tally's expectation is kept ({:.1} s)",
+        "map {}: forward photons in {} split where its cells are dim and rouletted where bright, about w₀·L_cell/L_max from 2 × {PILOT_BATCHES} pilot batches (a plain look, then one through its window; dimmest cell {dimmest:.2e} of the brightest{}; ≤ {MAX_SPLIT} copies a split); every tally's expectation is kept ({:.1} s)",
         g.name,
-        body.name,
+        trials.scene.bodies[f.body].name,
         if floored > 0 {
             format!(", {floored} cells at the floor {MIN_CENTRE:e}")
         } else {

@@ -23,9 +23,16 @@ use glam::DVec3;
 /// Most copies one split makes.
 pub const MAX_SPLIT: u32 = 64;
 
-/// Smallest relative centre: a cell dimmer than this fraction of the
-/// brightest is windowed as if it were this bright (bounds the work).
-pub const MIN_CENTRE: f64 = 1e-3;
+/// Smallest relative centre of a window set from a plain (unwindowed) look
+/// at the map: its cells dimmer than this are known too poorly (a few
+/// photons each) to set a centre by, and a centre set low by their noise
+/// would split there without bound.
+pub const FIRST_LOOK_FLOOR: f64 = 1e-3;
+
+/// Smallest relative centre of a window set from a windowed look, whose dim
+/// cells are as well known as its bright ones: it only bounds the work where
+/// a cell saw nothing.
+pub const MIN_CENTRE: f64 = 1e-6;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct WeightWindow {
@@ -37,7 +44,7 @@ pub struct WeightWindow {
     pub du: DVec3,
     pub dv: DVec3,
     pub cells: [usize; 2],
-    /// Per cell (first index fastest): r_c in [MIN_CENTRE, 1].
+    /// Per cell (first index fastest): r_c in [floor, 1].
     pub centre: Vec<f64>,
 }
 
@@ -58,7 +65,7 @@ pub enum WindowAction {
 }
 
 impl WeightWindow {
-    /// From a map's cell luminances: r_c = L_c / max L, floored at MIN_CENTRE.
+    /// From a map's cell luminances: r_c = L_c / max L, floored at `floor`.
     pub fn from_map(
         region: u32,
         origin: DVec3,
@@ -66,6 +73,7 @@ impl WeightWindow {
         v: DVec3,
         cells: [usize; 2],
         l: &[f64],
+        floor: f64,
     ) -> Option<WeightWindow> {
         let max = l.iter().copied().fold(0.0, f64::max);
         if !(max > 0.0) {
@@ -77,7 +85,7 @@ impl WeightWindow {
             du: u / u.length_squared(),
             dv: v / v.length_squared(),
             cells,
-            centre: l.iter().map(|x| (x / max).clamp(MIN_CENTRE, 1.0)).collect(),
+            centre: l.iter().map(|x| (x / max).clamp(floor, 1.0)).collect(),
         })
     }
 
@@ -126,6 +134,7 @@ mod tests {
             DVec3::Y * 4.0,
             [2, 1],
             &[8.0, 0.08],
+            FIRST_LOOK_FLOOR,
         )
         .expect("lit")
     }
@@ -139,7 +148,16 @@ mod tests {
         // Outside the rectangle: the nearest cell.
         assert_eq!(w.centre_at(DVec3::new(12.0, 9.0, 0.0)), 0.01);
         assert!(
-            WeightWindow::from_map(1, DVec3::ZERO, DVec3::X, DVec3::Y, [1, 1], &[0.0]).is_none()
+            WeightWindow::from_map(
+                1,
+                DVec3::ZERO,
+                DVec3::X,
+                DVec3::Y,
+                [1, 1],
+                &[0.0],
+                MIN_CENTRE
+            )
+            .is_none()
         );
     }
 

@@ -31,7 +31,7 @@ use crate::optics::fresnel::{inner_view, reflection_amplitudes};
 use crate::optics::{Finish, fresnel};
 use crate::polarization::{ObserverRow, PlaneMueller};
 use crate::scene::Scene;
-use crate::tally::map::MapGeom;
+use crate::tally::map::{FaceGrid, MapGeom};
 use crate::tally::ray::RayTally;
 use crate::tally::{Estimator, Layout, Unit};
 
@@ -79,6 +79,64 @@ fn reflect_at(
     }
 }
 
+/// What one map's chains are at one wavelength: the inner view direction u,
+/// the exit's transmission and Mueller matrix, and each face's reflectance
+/// (a chain meets every face at the same |cos| = |u_a|: its direction is u
+/// with some components reversed). A photon's λ is kept for its whole path
+/// and most sources are narrow, so this is made once per λ, not per
+/// collision (Scorers keeps the last one per map).
+#[derive(Clone, Copy, Debug)]
+pub struct Chains {
+    pub lambda: f64,
+    /// None: no light leaves toward the view at this λ (u would be beyond
+    /// the critical angle).
+    view: Option<ChainView>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct ChainView {
+    u: DVec3,
+    n_in: f64,
+    n_out: f64,
+    m_exit: PlaneMueller,
+    /// T (n_out/n_in)² / (|u·N| A): the deposit per unit of the chain's weight.
+    scale: f64,
+    /// Per face (BoxFace order): its reflectance, None where light ends there.
+    reflectance: [Option<f64>; 6],
+    /// Some(a) when u lies along axis a (the view along the face normal, the
+    /// default): the chains are then summed in closed form (`axis_series`).
+    axis: Option<usize>,
+}
+
+impl Chains {
+    pub fn at(scene: &Scene, g: &MapGeom, cv: &ColumnView, lambda: f64) -> Chains {
+        let view = g.face_grid().and_then(|def| {
+            let (n_in, n_out) = (
+                scene.index_at(cv.region, lambda),
+                scene.index_at(cv.outside, lambda),
+            );
+            // The inner direction u that refracts into v (at this λ).
+            let u = inner_view(def.view, def.normal, n_in, n_out)?;
+            let cos_u = u.dot(def.normal);
+            let exit = fresnel(cos_u, n_in, n_out);
+            let t_exit = 1.0 - exit.r_unpolarized();
+            // The masks' rule: a component under 1e-12 is not reversed.
+            let along: Vec<usize> = (0..3).filter(|&a| u[a].abs() >= 1e-12).collect();
+            Some(ChainView {
+                axis: (along.len() == 1).then(|| along[0]),
+                u,
+                n_in,
+                n_out,
+                m_exit: PlaneMueller::from_amplitudes(exit.tp.into(), exit.ts.into()),
+                scale: t_exit * (n_out / n_in).powi(2) / (cos_u * g.cell_area),
+                reflectance: BoxFace::ALL
+                    .map(|f| reflect_at(scene, cv, f, u, n_in, n_out, lambda).map(|(r, _)| r)),
+            })
+        });
+        Chains { lambda, view }
+    }
+}
+
 // Not inlined: a chain walk is long beside a call, and inlined into the
 // forward loop it slowed the passes that never score it (−6 % on a
 // forward-cone-only map, measured).
@@ -89,6 +147,7 @@ pub(super) fn score(
     m: usize,
     g: &MapGeom,
     cv: &ColumnView,
+    chains: &Chains,
     scene: &Scene,
     polarized: bool,
     t: &mut RayTally,
@@ -106,22 +165,45 @@ pub(super) fn score(
     if !(sigma_t > 0.0) {
         return;
     }
-    let lambda = e.at.lambda;
-    let (n_in, n_out) = (
-        scene.index_at(cv.region, lambda),
-        scene.index_at(cv.outside, lambda),
-    );
-    // The inner direction u that refracts into v (at this λ).
-    let Some(u) = inner_view(def.view, def.normal, n_in, n_out) else {
+    let Some(ChainView {
+        u,
+        n_in,
+        n_out,
+        m_exit,
+        scale,
+        reflectance,
+        axis,
+    }) = chains.view
+    else {
         return;
     };
-    let cos_u = u.dot(def.normal);
-    let exit = fresnel(cos_u, n_in, n_out);
-    let m_exit = PlaneMueller::from_amplitudes(exit.tp.into(), exit.ts.into());
-    let t_exit = 1.0 - exit.r_unpolarized();
-    let k0 = e.w * (sigma_s / sigma_t) * t_exit * (n_out / n_in).powi(2) / (cos_u * g.cell_area);
+    let k0 = e.w * (sigma_s / sigma_t) * scale;
     let profile = scene.media[k].profile.as_ref();
     let [nu, nv] = g.cells;
+    let column = |p: DVec3, d: DVec3, s: f64| profile.map_or(s, |pr| pr.column(p, d, s));
+    if let (Some(_), false) = (axis, polarized) {
+        // u along an axis: the two chains (toward the map face and away from
+        // it) stay on the line through the collision, summed in closed form.
+        let (s_near, near) = cv.bx.exit(e.pos, u);
+        let (s_far, far) = cv.bx.exit(e.pos, -u);
+        let (Some(r_near), r_far) = (reflectance[near as usize], reflectance[far as usize]) else {
+            return;
+        };
+        let at_face = e.pos + s_near * u;
+        let Some(cell) = cell_of(def, nu, nv, at_face) else {
+            return;
+        };
+        let e_near = (-sigma_t * column(e.pos, u, s_near)).exp();
+        let e_far = (-sigma_t * column(e.pos, -u, s_far)).exp();
+        let [toward, away] = axis_series(e_near, e_far, r_near, r_far.unwrap_or(0.0));
+        let c = k0 * (toward * phase(u, None) + away * phase(-u, None));
+        t.add(
+            l.map(m, Estimator::Column, Unit::W, cell),
+            l.map_cells[m],
+            c,
+        );
+        return;
+    }
     for mask in 0..8u32 {
         // w₀: u with the components of `mask` reversed (each distinct once).
         if (0..3).any(|a| mask & (1 << a) != 0 && u[a].abs() < 1e-12) {
@@ -136,26 +218,21 @@ pub(super) fn score(
         };
         let w0 = flip(u);
         let (mut p, mut d) = (e.pos, w0);
-        let (mut column, mut refl) = (0.0, 1.0);
+        let (mut col, mut refl) = (0.0, 1.0);
         for bounce in 0..=MAX_REFLECTIONS {
             let (s, face) = cv.bx.exit(p, d);
-            column += profile.map_or(s, |pr| pr.column(p, d, s));
+            col += column(p, d, s);
             p += s * d;
-            let weight = refl * (-sigma_t * column).exp();
+            let weight = refl * (-sigma_t * col).exp();
             if weight < NEGLIGIBLE || bounce == MAX_REFLECTIONS {
                 break;
             }
             if face == cv.face && d.dot(u) > 1.0 - 1e-12 {
                 // Leaves toward the observer from the cell holding p.
-                let rel = p - def.origin;
-                let a = rel.dot(def.u) / def.u.length_squared();
-                let b = rel.dot(def.v) / def.v.length_squared();
-                let (i, j) = ((a * nu as f64).floor(), (b * nv as f64).floor());
-                if i >= 0.0 && j >= 0.0 && (i as usize) < nu && (j as usize) < nv {
+                if let Some(cell) = cell_of(def, nu, nv, p) {
                     let row =
                         polarized.then(|| chain_row(scene, cv, p, u, bounce, m_exit, n_in, n_out));
                     let c = k0 * weight * phase(w0, row.as_ref());
-                    let cell = j as usize * nu + i as usize;
                     t.add(
                         l.map(m, Estimator::Column, Unit::W, cell),
                         l.map_cells[m],
@@ -163,13 +240,42 @@ pub(super) fn score(
                     );
                 }
             }
-            let Some((r, _)) = reflect_at(scene, cv, face, d, n_in, n_out, lambda) else {
+            let Some(r) = reflectance[face as usize] else {
                 break;
             };
             refl *= r;
             d -= 2.0 * d.dot(face.normal()) * face.normal();
         }
     }
+}
+
+/// The map cell holding a point p of its face (None: outside the map).
+#[inline]
+fn cell_of(def: &FaceGrid, nu: usize, nv: usize, p: DVec3) -> Option<usize> {
+    let rel = p - def.origin;
+    let a = rel.dot(def.u) / def.u.length_squared() * nu as f64;
+    let b = rel.dot(def.v) / def.v.length_squared() * nv as f64;
+    // Truncation is floor here (a, b ≥ 0), and needs no libm call.
+    (a >= 0.0 && b >= 0.0 && (a as usize) < nu && (b as usize) < nv)
+        .then(|| b as usize * nu + a as usize)
+}
+
+/// The weights of the two chains on one axis, summed over their bounces:
+/// toward the map face (e_n, then once more for every round trip) and away
+/// from it (reflected at the far face first). With e_n, e_f the
+/// transmissions e^(−σ_t M) from the collision to the near and far faces and
+/// R_n, R_f their reflectances, a round trip weighs q = R_n R_f (e_n e_f)²
+/// and the geometric series gives
+///
+///   toward = e_n / (1 − q),   away = R_f e_f² e_n / (1 − q),
+///
+/// what the bounce-by-bounce walk adds up (unit test), without its 1e-7 cut.
+#[inline]
+fn axis_series(e_near: f64, e_far: f64, r_near: f64, r_far: f64) -> [f64; 2] {
+    let trip = e_near * e_far;
+    let q = r_near * r_far * trip * trip;
+    let sum = 1.0 / (1.0 - q);
+    [e_near * sum, r_far * e_far * trip * sum]
 }
 
 /// The observer's row of the chain that leaves the map face at `exit`
@@ -225,4 +331,51 @@ fn chain_row(
         d = d_new;
     }
     row
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed form against the bounces walked one by one: a chain from
+    /// depth z in a slab of thickness h toward the map face at z = h
+    /// deposits there each time it arrives going up.
+    #[test]
+    fn the_axis_series_is_the_sum_of_the_bounces() {
+        for (z, h, sigma, r_near, r_far) in [
+            (1.0, 4.0, 0.3, 0.0387, 0.0387),
+            (3.9, 4.0, 0.01, 0.5, 0.9),
+            (0.5, 2.0, 2.0, 0.2, 1.0),
+            (2.0, 4.0, 0.001, 0.99, 0.0),
+        ] {
+            let t = |s: f64| (-sigma * s).exp();
+            let walk = |up: bool| {
+                let (mut zz, mut going_up, mut w, mut sum) = (z, up, 1.0, 0.0);
+                for _ in 0..100_000 {
+                    if going_up {
+                        w *= t(h - zz);
+                        zz = h;
+                        sum += w;
+                        w *= r_near;
+                    } else {
+                        w *= t(zz);
+                        zz = 0.0;
+                        w *= r_far;
+                    }
+                    going_up = !going_up;
+                    if w < 1e-300 {
+                        break;
+                    }
+                }
+                sum
+            };
+            let [toward, away] = axis_series(t(h - z), t(z), r_near, r_far);
+            for (closed, walked) in [(toward, walk(true)), (away, walk(false))] {
+                assert!(
+                    (closed - walked).abs() <= 1e-12 * walked.max(1e-300),
+                    "z {z}: closed {closed}, walked {walked}"
+                );
+            }
+        }
+    }
 }

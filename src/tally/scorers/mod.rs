@@ -10,6 +10,8 @@ mod point;
 mod ray;
 mod surface;
 
+use std::cell::RefCell;
+
 use glam::DVec3;
 
 use super::illuminance::IlluminanceTarget;
@@ -91,6 +93,9 @@ pub struct Scorers<'a> {
     /// (point–point, ray, column).
     beam: bool,
     point: bool,
+    /// Per map, the column estimator's chains at the last wavelength it
+    /// scored (column::Chains; None: not yet, or no column estimator).
+    chains: RefCell<Vec<Option<column::Chains>>>,
 }
 
 impl<'a> Scorers<'a> {
@@ -117,6 +122,7 @@ impl<'a> Scorers<'a> {
             point: maps
                 .iter()
                 .any(|g| g.estimators.point || g.estimators.ray || g.estimators.column.is_some()),
+            chains: RefCell::new(vec![None; maps.len()]),
         }
     }
 
@@ -161,11 +167,18 @@ impl<'a> Scorers<'a> {
                 ray::score(self.layout, m, &self.vis[m], self.scene, t, e, &phase);
             }
             if let Some(cv) = &g.estimators.column {
+                let mut chains = self.chains.borrow_mut();
+                let lambda = e.at.lambda;
+                let c = match &mut chains[m] {
+                    Some(c) if c.lambda == lambda => c,
+                    slot => slot.insert(column::Chains::at(self.scene, g, cv, lambda)),
+                };
                 column::score(
                     self.layout,
                     m,
                     g,
                     cv,
+                    c,
                     self.scene,
                     self.polarized,
                     t,
