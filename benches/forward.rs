@@ -205,14 +205,32 @@ fn main() {
                 rn / r1
             );
         }
-        if name == "bare-slab" {
-            println!(
-                "{:>15}  full tracer / minimal kernel (segments/s, 1 thread): {:.2}",
-                "",
-                s1 / kernel
-            );
-        }
     }
+
+    // The tracer against the kernel, paired: each repeat runs one after the
+    // other on the same rays' count, so the machine's drift (±20 % between
+    // minutes here) falls out of the ratio; medians of the repeats' ratios.
+    // The tracer counts two segments per ray the kernel does not (the gap
+    // from the emitter to the face, and the escape to infinity), so the
+    // ratio of rays/s is given too: it is the fairer one.
+    let path = root.join("devices").join("bare-slab.json");
+    let rays = 200_000 * scale as u64;
+    let (mut by_seg, mut by_ray) = (Vec::new(), Vec::new());
+    for rep in 0..3 * reps {
+        let t = Instant::now();
+        let (seg, _) = minimal_kernel(rays, 100 + rep as u64);
+        let k = t.elapsed().as_secs_f64();
+        let (r1, s1) = bench_device(&path, rays, 1, 1);
+        by_seg.push(s1 / (seg as f64 / k));
+        by_ray.push(r1 / (rays as f64 / k));
+    }
+    println!(
+        "{:>15}  full tracer / minimal kernel, bare slab, 1 thread, {} paired repeats: {:.2} in segments/s, {:.2} in rays/s",
+        "",
+        3 * reps,
+        median(by_seg),
+        median(by_ray)
+    );
 
     // What polarization costs: the same devices with Stokes tracing forced on
     // and off, 1 thread, side by side (HG: Fresnel Mueller chains only;

@@ -26,6 +26,9 @@ pub struct Plan {
     pub spectral: Spectral,
     pub dispersion: bool,
     pub mesh_bvh: Vec<String>,
+    /// Box bodies with no body inside: the forward walk finds their exit
+    /// directly and takes their smooth faces inline (scene/plain_box.rs).
+    pub box_interiors: Vec<String>,
     pub absorption: AbsorptionMode,
     pub max_events: u32,
     pub far_fields: Vec<String>,
@@ -207,6 +210,28 @@ impl Plan {
                 _ => None,
             })
             .collect();
+        let box_interiors = scene
+            .plain_boxes()
+            .iter()
+            .flatten()
+            .map(|b| {
+                let smooth: Vec<&str> = crate::geometry::aabox::BoxFace::ALL
+                    .iter()
+                    .filter(|f| b.smooth(**f as u32))
+                    .map(|f| f.name())
+                    .collect();
+                format!(
+                    "{} ({} smooth faces{})",
+                    scene.bodies[b.body as usize].name,
+                    smooth.len(),
+                    if smooth.len() < 6 && !smooth.is_empty() {
+                        format!(": {}", smooth.join(" "))
+                    } else {
+                        String::new()
+                    }
+                )
+            })
+            .collect();
         let mut notes = Vec::new();
         // Polarization (docs/method.md §5–6): what in the device needs it.
         let mut needs = Vec::new();
@@ -282,6 +307,7 @@ impl Plan {
             spectral,
             dispersion,
             mesh_bvh,
+            box_interiors,
             absorption: device.simulation.absorption,
             max_events: device.simulation.max_events,
             far_fields: device.far_fields.iter().map(|f| f.name.clone()).collect(),
@@ -499,6 +525,13 @@ impl std::fmt::Display for Plan {
             writeln!(f, "  mesh BVH          skipped (boxes only)")?;
         } else {
             writeln!(f, "  mesh BVH          {}", list(&self.mesh_bvh))?;
+        }
+        if !self.box_interiors.is_empty() {
+            writeln!(
+                f,
+                "  box interiors     {} (exit found directly, smooth faces taken inline)",
+                list(&self.box_interiors)
+            )?;
         }
         writeln!(
             f,

@@ -183,11 +183,19 @@ fn target_opts(threads: usize, map: &str, rule: MapError, rel: f64, cap_s: f64) 
     }
 }
 
+/// A run to a target, timed whole: loading, the pilot and the batches
+/// (what a user waits for), in s.
+fn timed(json: &str, opts: &RunOptions) -> Result<(RunResult, f64), Error> {
+    let start = std::time::Instant::now();
+    let r = run(json, opts)?;
+    Ok((r, start.elapsed().as_secs_f64()))
+}
+
 fn row(
     case: &str,
     rule: MapError,
     target: f64,
-    r: &RunResult,
+    (r, total_s): &(RunResult, f64),
     reference: Option<&RunResult>,
 ) -> Row {
     let g = &r.maps[0];
@@ -199,7 +207,7 @@ fn row(
         rule: rule.name(),
         target,
         stop: r.stop_reason.clone(),
-        wall_s: r.wall_s,
+        wall_s: *total_s,
         batches: r.batches,
         rays_per_s: r.rays as f64 / r.wall_s.max(1e-9),
         estimator: e.name(),
@@ -208,12 +216,14 @@ fn row(
         } else {
             0
         },
-        pilot: r.plan.pilot.as_ref().map_or("-".into(), |p| {
-            format!(
+        pilot: match (&r.plan.pilot, &r.plan.weight_window) {
+            (Some(p), _) => format!(
                 "{} → {} queries ({:.2}× modelled, {:.1} s)",
                 p.default_queries, p.queries, p.predicted_gain, p.wall_s
-            )
-        }),
+            ),
+            (None, Some(_)) => "weight window (2 × 8 batches)".into(),
+            (None, None) => "-".into(),
+        },
         // The figure the target rule reads, as the run ended.
         achieved: target_error(&r.layout, &r.maps, &r.stats, &r.map_batches, Some(0), rule),
         map_error,
@@ -235,7 +245,7 @@ pub fn run_study(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study
                 rule.name(),
                 p.target
             ));
-            let r = run(
+            let r = timed(
                 &slab(s, 200_000, 20, 1),
                 &target_opts(threads, "top", rule, p.target, p.cap_s),
             )?;
@@ -244,7 +254,7 @@ pub fn run_study(size: Size, threads: usize, say: &dyn Fn(&str)) -> Result<Study
     }
     if let Some(t) = p.panel_target {
         say(&format!("time to target: panel 9-point:emitting_face {t}"));
-        let r = run(
+        let r = timed(
             &panel()?,
             &target_opts(
                 threads,
@@ -271,12 +281,12 @@ fn render(rows: &[Row], p: &Params, threads: usize) -> Study {
          reference's map mean, cell error = RMS over cells of (L − L_ref)/L_ref; χ² per cell of the run against the reference says whether \
          its error bars hold. `map:` is the map's RMS standard error over its mean luminance; `cells:` is every lit cell's own relative SE, \
          the worst of them. The panel (devices/edge-lit-panel.json with `queries_per_cell` left to the run) runs to its 9-point uniformity's \
-         relative SE; it has no reference here.\n\n",
+         relative SE; it has no reference here. Time is all a user waits for: loading, the pilot and the batches; rays/s is the batches'.\n\n",
         p.cap_s,
         p.cap_s * 2.5,
         p.ref_batches
     ));
-    md.push_str("| case | target | stopped on | time s | batches | rays/s | auto chose | pilot | reached | map error | cell error | χ²/cell |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("| case | target | stopped on | time s (all of it) | batches | rays/s | auto chose | pilot | reached | map error | cell error | χ²/cell |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     let mut summary = Vec::new();
     for r in rows {
         let chose = if r.queries > 0 {

@@ -21,10 +21,12 @@ mod cache;
 mod column;
 mod media;
 mod meshes;
+mod plain_box;
 mod ray_fit;
 mod shapes;
 
 pub use media::build_media;
+pub use plain_box::PlainBox;
 use shapes::{shape_contains_point, shape_volume};
 
 pub const AMBIENT: u32 = 0;

@@ -21,7 +21,7 @@ use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::{Finish, fresnel, refract};
 use crate::polarization::{ObserverRow, Stokes};
 use crate::sampling::Rng;
-use crate::scene::{AMBIENT, RegionAt, Scene, Skip};
+use crate::scene::{AMBIENT, Hit, PlainBox, RegionAt, Scene, Skip};
 use crate::spectral::{KM_LM_PER_W, photopic_v, xyz_bar};
 use crate::tally::illuminance::IlluminanceTarget;
 use crate::tally::map::MapGeom;
@@ -80,6 +80,9 @@ pub struct Forward<'a> {
     source_cdf: Vec<f64>,
     /// Splitting and roulette toward a map's dim cells (transport/window.rs).
     pub window: Option<WeightWindow>,
+    /// Per region: a box with no body inside (scene/plain_box.rs), whose
+    /// exit and smooth faces the walk takes without the general search.
+    plain: Vec<Option<PlainBox>>,
 }
 
 /// A ray waiting to be walked: a split copy (transport/window.rs) takes its
@@ -201,6 +204,7 @@ impl<'a> Forward<'a> {
             polarized,
             source_cdf,
             window: None,
+            plain: scene.plain_boxes(),
         }
     }
 
@@ -337,7 +341,7 @@ impl<'a> Forward<'a> {
     }
 
     /// One ray's events, from emission to its end.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn walk<P: PolState>(
         &self,
@@ -374,7 +378,11 @@ impl<'a> Forward<'a> {
                 c.truncated_rays += 1;
                 return;
             }
-            let hit = scene.intersect(ray.region, ray.pos, ray.dir, ray.skip);
+            let inside = self.plain[ray.region as usize].as_ref();
+            let hit = match inside {
+                Some(b) => Some(b.exit(ray.pos, ray.dir)),
+                None => scene.intersect(ray.region, ray.pos, ray.dir, ray.skip),
+            };
             c.segments += 1;
             // No surface ahead inside a body is a leak (a gap in a mesh, or
             // rounding): no free flight then, so it is counted as leaked by
@@ -470,6 +478,10 @@ impl<'a> Forward<'a> {
             };
             events += 1;
             ray.pos += h.t * ray.dir;
+            if let Some(b) = inside.filter(|b| b.smooth(h.local_face)) {
+                self.smooth_exit(&mut ray, b, h, rng);
+                continue;
+            }
             match self.surface(&mut ray, h, rng, t, sc, at, roulette_weight) {
                 Next::Continue => {}
                 Next::End => return,
@@ -511,12 +523,32 @@ impl<'a> Forward<'a> {
         sc.escape(t, &e);
     }
 
+    /// A plain box's smooth face met from inside (scene/plain_box.rs): the
+    /// Fresnel event of `surface`, without its lookups — the ray leaves
+    /// through the face or is reflected back in.
+    #[inline(always)]
+    fn smooth_exit<P: PolState>(&self, ray: &mut Ray<P>, b: &PlainBox, h: Hit, rng: &mut Rng) {
+        ray.last_face = Some(b.face_base + h.local_face);
+        let n_out = b.outside_index(self.scene, ray.lambda);
+        // Leaving: the normal on the arrival side is the inward one.
+        if interface(ray, -h.normal, ray.here.n, n_out, rng) {
+            ray.skip = Skip::NONE;
+        } else {
+            ray.region = b.outside;
+            ray.here = self.scene.region_at(b.outside, ray.lambda);
+            ray.skip = Skip {
+                body: b.body,
+                prim: u32::MAX,
+            };
+        }
+    }
+
     /// A surface event at `ray.pos`: Fresnel, opaque finishes, printed dots.
     #[inline(always)]
     fn surface<P: PolState>(
         &self,
         ray: &mut Ray<P>,
-        h: crate::scene::Hit,
+        h: Hit,
         rng: &mut Rng,
         t: &mut Tally,
         sc: &Scorers,
