@@ -205,3 +205,53 @@ fn a_weight_window_keeps_the_map_and_feeds_the_dim_cells() {
     );
     assert!(balance.abs() < 1e-9, "flux balance residual {balance}");
 }
+
+/// A per-cell target as a user gives it (`--target cells:top`, nothing
+/// else): the pilot's two looks set the window (the second through the
+/// first's window), and the run reads the plain run's map within the error
+/// bars, cell by cell, to its dimmest cells.
+#[test]
+fn a_per_cell_target_run_reads_the_plain_runs_map() {
+    let opts = |target| RunOptions {
+        threads: Some(2),
+        target,
+        ..Default::default()
+    };
+    let tuned = run_json_in(
+        &dense_slab(400_000, 31),
+        std::path::Path::new("."),
+        opts(Some(Target {
+            output: TargetOutput::Map {
+                name: "top".into(),
+                rule: MapError::Cells,
+            },
+            rel_error: 0.03,
+        })),
+    );
+    let window = tuned
+        .result
+        .plan
+        .weight_window
+        .clone()
+        .expect("a per-cell target sets a weight window");
+    assert!(window.contains("2 × 8 pilot batches"), "{window}");
+    let plain = run_json_in(
+        &dense_slab(1_600_000, 32),
+        std::path::Path::new("."),
+        opts(None),
+    );
+    let (a, b) = (column_cells(&tuned.result), column_cells(&plain.result));
+    let (mut chi2, mut worst) = (0.0, 0.0f64);
+    for c in 0..60 {
+        chi2 += (a[c].mean - b[c].mean).powi(2)
+            / (a[c].std_err.powi(2) + b[c].std_err.powi(2))
+            / 60.0;
+        worst = worst.max(a[c].std_err / a[c].mean);
+    }
+    eprintln!(
+        "{window}\nper-cell target: {} batches, worst cell {worst:.4}, χ² per cell against the plain run {chi2:.2}",
+        tuned.result.batches
+    );
+    assert!(worst <= 0.03, "the target run stopped with a cell at {worst}");
+    assert!(chi2 < 1.6, "χ² per cell {chi2}");
+}
