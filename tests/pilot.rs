@@ -225,7 +225,7 @@ fn a_per_cell_target_run_reads_the_plain_runs_map() {
                 name: "top".into(),
                 rule: MapError::Cells,
             },
-            rel_error: 0.03,
+            rel_error: 0.012,
         })),
     );
     let window = tuned
@@ -243,15 +243,17 @@ fn a_per_cell_target_run_reads_the_plain_runs_map() {
     let (a, b) = (column_cells(&tuned.result), column_cells(&plain.result));
     let (mut chi2, mut worst) = (0.0, 0.0f64);
     for c in 0..60 {
-        chi2 += (a[c].mean - b[c].mean).powi(2)
-            / (a[c].std_err.powi(2) + b[c].std_err.powi(2))
-            / 60.0;
+        chi2 +=
+            (a[c].mean - b[c].mean).powi(2) / (a[c].std_err.powi(2) + b[c].std_err.powi(2)) / 60.0;
         worst = worst.max(a[c].std_err / a[c].mean);
     }
     eprintln!(
         "{window}\nper-cell target: {} batches, worst cell {worst:.4}, χ² per cell against the plain run {chi2:.2}",
         tuned.result.batches
     );
-    assert!(worst <= 0.03, "the target run stopped with a cell at {worst}");
+    assert!(
+        worst <= 0.012,
+        "the target run stopped with a cell at {worst}"
+    );
     assert!(chi2 < 1.6, "χ² per cell {chi2}");
 }
