@@ -158,6 +158,17 @@ pub(super) fn interface<P: PolState>(
     reflected
 }
 
+/// What reaches an observer of `ray` scattered by `phase` toward wo (the
+/// scorers' `Phase`), made only where a scorer asks: built once for both
+/// kinds of deposit, it cost every segment of a run that has neither.
+#[inline(always)]
+fn toward<'r, P: PolState>(
+    ray: &'r Ray<P>,
+    phase: &'r crate::media::Phase,
+) -> impl Fn(DVec3, Option<&ObserverRow>) -> f64 + 'r {
+    move |wo, row| ray.pol.phase_weight(phase, ray.lambda, ray.dir, wo, row)
+}
+
 /// Whether a ray goes on after an event.
 #[derive(PartialEq)]
 pub(super) enum Next {
@@ -396,10 +407,6 @@ impl<'a> Forward<'a> {
                 let (t_free, mult) =
                     free_path(&m, medium.profile.as_ref(), ray.pos, ray.dir, t_hit, rng);
                 let collides = t_free < t_hit;
-                let phase = |wo, row: Option<&ObserverRow>| {
-                    ray.pol
-                        .phase_weight(&medium.phase, ray.lambda, ray.dir, wo, row)
-                };
                 if sc.scores_segments() {
                     let len = if collides {
                         t_free
@@ -414,7 +421,7 @@ impl<'a> Forward<'a> {
                         at,
                         w: ray.w,
                     };
-                    sc.segment(t, &seg, phase);
+                    sc.segment(t, &seg, toward(&ray, &medium.phase));
                 }
                 if collides {
                     if sc.has_free_rectangles() {
@@ -434,7 +441,7 @@ impl<'a> Forward<'a> {
                             // σ_t of the cell the column ran out in (m > 0).
                             sigma_t: m.sigma_t * mult,
                         };
-                        sc.collision(t, &col, phase);
+                        sc.collision(t, &col, toward(&ray, &medium.phase));
                     }
                     let absorbed = l.absorbed_volume(Unit::W, (ray.region - 1) as usize);
                     if !self.absorb(m.albedo, absorbed, st, &mut ray.w, rng, t, roulette_weight) {
