@@ -138,8 +138,10 @@ mod tests {
                 (rng.uniform() - 0.5) * 6.0,
                 (rng.uniform() - 0.5) * 2.0,
             );
-            let d = crate::geometry::frame::Frame::from_normal(DVec3::Z)
-                .direction(1.0 - 2.0 * rng.uniform(), 6.283 * rng.uniform());
+            let d = crate::geometry::frame::Frame::from_normal(DVec3::Z).direction(
+                1.0 - 2.0 * rng.uniform(),
+                std::f64::consts::TAU * rng.uniform(),
+            );
             let h = s.intersect(1, o, d, Skip::NONE).expect("inside a box");
             let p = a.exit(o, d);
             assert_eq!(
