@@ -121,9 +121,13 @@ impl Chains {
             let exit = fresnel(cos_u, n_in, n_out);
             let t_exit = 1.0 - exit.r_unpolarized();
             // The masks' rule: a component under 1e-12 is not reversed.
-            let along: Vec<usize> = (0..3).filter(|&a| u[a].abs() >= 1e-12).collect();
+            let mut along = (0..3).filter(|&a| u[a].abs() >= 1e-12);
+            let axis = match (along.next(), along.next()) {
+                (Some(a), None) => Some(a),
+                _ => None,
+            };
             Some(ChainView {
-                axis: (along.len() == 1).then(|| along[0]),
+                axis,
                 u,
                 n_in,
                 n_out,
