@@ -2,16 +2,18 @@
 //! through one of its six faces, so the next surface is the box's exit,
 //! found without the region's general search (its body and children), and
 //! a smooth (Fresnel) face there needs none of the general surface event's
-//! lookups (dots, films, the face's finish, which side the ray is on). Both
-//! passes ask `Scene::plain_box` once per region when they start, so a run
-//! decides this at load (the plan's `box interiors` line) and the walk
-//! only reads a table.
+//! lookups (dots, films, the face's finish, which side the ray is on). The
+//! forward pass asks `Scene::plain_boxes` once when it is set up, so a run
+//! decides this at load (the plan's `box interiors` line) and the walk only
+//! reads a table. (The backward pass keeps the general search: its events
+//! are dominated by the queries it leaves, not by finding the next face.)
 
 use glam::DVec3;
 
 use super::{BodyShape, Hit, Scene};
 use crate::geometry::AaBox;
-use crate::optics::{Finish, IndexModel};
+use crate::optics::Finish;
+use crate::spectral::LAMBDA_REF;
 
 /// A box body with no body inside it, seen from its interior.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,11 +82,11 @@ impl Scene {
                 )
             })
             .fold(0u8, |m, k| m | (1 << k));
-        let outside_n = match &self.regions[body.parent as usize].index {
-            None => Some(1.0),
-            Some(IndexModel::Constant(n)) => Some(*n),
-            Some(_) => None,
-        };
+        let disperses = self.regions[body.parent as usize]
+            .index
+            .as_ref()
+            .is_some_and(|m| m.is_dispersive());
+        let outside_n = (!disperses).then(|| self.index_at(body.parent, LAMBDA_REF));
         Some(PlainBox {
             bx: *bx,
             body: b,
