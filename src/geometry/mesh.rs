@@ -32,6 +32,10 @@ pub struct Mesh {
     bvh: Bvh2,
     pub min: DVec3,
     pub max: DVec3,
+    /// Per BVH-ordered triangle: +1 where its winding normal (v1 − v0) ×
+    /// (v2 − v0) points out of the solid, −1 where it points in
+    /// (`orient_outward`).
+    outward: Vec<f64>,
     /// Triangles dropped at load because they have zero area.
     pub degenerate: usize,
     /// Hits closer than this (mm) to the ray origin are rounding, not geometry.
@@ -177,16 +181,120 @@ impl Mesh {
             .map(|&i| source[i as usize])
             .collect();
         let extent = (max - min).max_element();
-        Some(Mesh {
+        let mut mesh = Mesh {
             center,
             tris,
             source_index,
             bvh,
+            outward: Vec::new(),
             min,
             max,
             degenerate,
             t_min: rounding_bound(extent),
-        })
+        };
+        mesh.outward = mesh.orient_outward();
+        Some(mesh)
+    }
+
+    /// Which way each triangle's winding normal points, out of the solid or
+    /// into it. Windings are made consistent over each connected surface
+    /// (two triangles sharing an edge run it in opposite directions when
+    /// wound alike; vertices welded as in `edge_check`), and each surface's
+    /// outside is found once, by the parity of crossings of a ray from one
+    /// of its triangles. A mesh that is not closed (refused at load) keeps
+    /// whatever its parity says.
+    fn orient_outward(&self) -> Vec<f64> {
+        let n = self.tris.len();
+        let size = (self.max - self.min).max_element().max(f64::MIN_POSITIVE);
+        let q = 1e-7 * size;
+        let key = |v: DVec3| -> [i64; 3] {
+            let k = (v / q).round();
+            [k.x as i64, k.y as i64, k.z as i64]
+        };
+        // Directed edge a → b of triangle i, by its welded end points.
+        let mut by_edge: std::collections::HashMap<([i64; 3], [i64; 3]), Vec<(u32, bool)>> =
+            std::collections::HashMap::with_capacity(3 * n);
+        for (i, t) in self.tris.iter().enumerate() {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                let (ka, kb) = (key(a), key(b));
+                let (e, forward) = if ka <= kb {
+                    ((ka, kb), true)
+                } else {
+                    ((kb, ka), false)
+                };
+                by_edge.entry(e).or_default().push((i as u32, forward));
+            }
+        }
+        let mut sign = vec![0.0f64; n];
+        let mut stack = Vec::new();
+        for seed in 0..n {
+            if sign[seed] != 0.0 {
+                continue;
+            }
+            // This surface's outside from the seed triangle's parity.
+            sign[seed] = if self.normal_points_out(seed) {
+                1.0
+            } else {
+                -1.0
+            };
+            stack.push(seed);
+            while let Some(i) = stack.pop() {
+                let t = &self.tris[i];
+                for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                    let (ka, kb) = (key(a), key(b));
+                    let (e, forward) = if ka <= kb {
+                        ((ka, kb), true)
+                    } else {
+                        ((kb, ka), false)
+                    };
+                    let Some(users) = by_edge.get(&e) else {
+                        continue;
+                    };
+                    if users.len() != 2 {
+                        continue;
+                    }
+                    for &(j, fj) in users {
+                        let j = j as usize;
+                        if j == i || sign[j] != 0.0 {
+                            continue;
+                        }
+                        // Wound alike, the two run the edge in opposite directions.
+                        sign[j] = if fj != forward { sign[i] } else { -sign[i] };
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        sign
+    }
+
+    /// Does triangle i's winding normal point out of the solid? A ray from
+    /// its centroid, a little skewed off the normal (so it cannot run along
+    /// an edge of an axis-aligned mesh), crosses the surface an even number
+    /// of times when it starts outward.
+    fn normal_points_out(&self, i: usize) -> bool {
+        let v = &self.tris[i];
+        let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+        let f = super::frame::Frame::from_normal(normal);
+        let d = (normal + 0.1234 * f.s + 0.0567 * f.t).normalize();
+        let mut o = (v[0] + v[1] + v[2]) / 3.0 + self.center;
+        let mut skip = Some(i as u32);
+        let mut crossings = 0;
+        for _ in 0..self.tris.len() + 1 {
+            let Some(h) = self.intersect(o, d, f64::INFINITY, skip) else {
+                break;
+            };
+            crossings += 1;
+            o += h.t * d;
+            skip = Some(h.prim);
+        }
+        crossings % 2 == 0
+    }
+
+    /// Triangle `prim`'s unit normal pointing out of the solid.
+    pub fn outward_normal(&self, prim: u32) -> DVec3 {
+        let v = &self.tris[prim as usize];
+        self.outward[prim as usize] * (v[1] - v[0]).cross(v[2] - v[0]).normalize()
     }
 
     pub fn triangle_count(&self) -> usize {
@@ -287,10 +395,16 @@ impl Mesh {
         out
     }
 
-    /// Area of the surface within `r` of `p` (world): over the triangles
-    /// within r, each one's part inside the disc its plane cuts from the
-    /// ball (radius √(r² − h²) about p's projection, h its distance), exactly.
-    pub fn area_within(&self, p: DVec3, r: f64) -> f64 {
+    /// Area of the surface within `r` of `p` (world) that faces the way
+    /// `facing` does: over the triangles within r whose normal on the side
+    /// `facing` lies on (`inside`: the solid's side) has a positive
+    /// component along it, each one's part inside the disc its plane cuts
+    /// from the ball (radius √(r² − h²) about p's projection, h its
+    /// distance), exactly. The far side of a plate thinner than r, or a
+    /// wall meeting the surface at a right angle, faces away and is not
+    /// counted: light from `facing`'s side does not arrive there.
+    pub fn area_within(&self, p: DVec3, r: f64, facing: DVec3, inside: bool) -> f64 {
+        let side = if inside { -1.0 } else { 1.0 };
         let lo = p - self.center;
         let size = (self.max - self.min).max_element();
         let pad = DVec3::splat(r + 1e-6 * size);
@@ -303,6 +417,9 @@ impl Mesh {
                 let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
                 let h = normal.dot(lo - v[0]);
                 if h.abs() >= r {
+                    continue;
+                }
+                if side * self.outward[id as usize] * normal.dot(facing) <= 0.0 {
                     continue;
                 }
                 let c = lo - h * normal;
@@ -433,28 +550,25 @@ mod tests {
         t
     }
 
-    /// The surface within r of a point on a cube's face: the whole disc away
-    /// from the edges, and by an edge and a corner what a count of points
-    /// spread evenly over the surface finds (the facets beyond the edge
-    /// included; R2 low-discrepancy points, its error below the binomial SE).
-    #[test]
-    fn area_within_counts_the_surface_inside_the_ball() {
-        let tris = cube(DVec3::ZERO, 10.0);
-        let m = Mesh::new(tris.clone()).unwrap();
-        let r = 1.5;
-        let pi = std::f64::consts::PI;
-        assert!((m.area_within(DVec3::new(5.0, 5.0, 10.0), r) - pi * r * r).abs() < 1e-9);
-        for p in [
-            DVec3::new(9.4, 5.0, 10.0),
-            DVec3::new(10.0, 5.0, 10.0),
-            DVec3::new(9.2, 9.6, 10.0),
-        ] {
-            // Uniform points on the 6 faces (600 mm²) within the ball.
-            let n = 400_000;
+    /// Area of `tris` within r of p on the triangles whose outward normal
+    /// faces along `facing`, by a count of points spread evenly over them
+    /// (R2 low-discrepancy points, each triangle weighted by its area):
+    /// (estimate, binomial SE).
+    fn facing_area_by_points(
+        tris: &[[DVec3; 3]],
+        outward: impl Fn(&[DVec3; 3]) -> DVec3,
+        p: DVec3,
+        r: f64,
+        facing: DVec3,
+    ) -> (f64, f64) {
+        let mut est = 0.0;
+        let mut var = 0.0;
+        for t in tris.iter().filter(|t| outward(t).dot(facing) > 0.0) {
+            let area = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length();
+            let n = 40_000;
             let mut inside = 0usize;
-            for k in 0..n {
-                let t = &tris[k % 12];
-                let j = (k / 12) as f64;
+            for j in 0..n {
+                let j = j as f64;
                 let (a, b) = (
                     (0.5 + j * 0.754_877_666_2).fract(),
                     (0.5 + j * 0.569_840_291).fract(),
@@ -470,9 +584,137 @@ mod tests {
                 }
             }
             let f = inside as f64 / n as f64;
-            let (mc, se) = (600.0 * f, 600.0 * (f * (1.0 - f) / n as f64).sqrt());
-            let got = m.area_within(p, r);
-            assert!((got - mc).abs() <= 4.0 * se, "at {p}: {got} vs {mc} ± {se}");
+            est += area * f;
+            var += area * area * f * (1.0 - f) / n as f64;
+        }
+        (est, var.sqrt())
+    }
+
+    /// The surface within r of a point on a cube's face that faces the way
+    /// the face does: the whole disc away from the edges; by an edge and a
+    /// corner only the face's own part (the sides meet it at right angles),
+    /// against a count of points over the facing facets.
+    #[test]
+    fn area_within_counts_the_facing_surface_inside_the_ball() {
+        let tris = cube(DVec3::ZERO, 10.0);
+        let m = Mesh::new(tris.clone()).unwrap();
+        let r = 1.5;
+        let pi = std::f64::consts::PI;
+        let up = DVec3::Z;
+        let c = DVec3::splat(5.0);
+        let out = |t: &[DVec3; 3]| {
+            let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
+            if n.dot((t[0] + t[1] + t[2]) / 3.0 - c) > 0.0 {
+                n
+            } else {
+                -n
+            }
+        };
+        assert!(
+            (m.area_within(DVec3::new(5.0, 5.0, 10.0), r, up, false) - pi * r * r).abs() < 1e-9
+        );
+        for p in [
+            DVec3::new(9.4, 5.0, 10.0),
+            DVec3::new(10.0, 5.0, 10.0),
+            DVec3::new(9.2, 9.6, 10.0),
+        ] {
+            let (mc, se) = facing_area_by_points(&tris, out, p, r, up);
+            let got = m.area_within(p, r, up, false);
+            assert!(
+                (got - mc).abs() <= 4.0 * se + 1e-9,
+                "at {p}: {got} vs {mc} ± {se}"
+            );
+        }
+        // Seen from inside the solid (a room's floor): the inward side.
+        let floor = DVec3::new(9.4, 5.0, 0.0);
+        let (mc, se) = facing_area_by_points(&tris, |t| -out(t), floor, r, up);
+        let got = m.area_within(floor, r, up, true);
+        assert!(
+            (got - mc).abs() <= 4.0 * se + 1e-9,
+            "floor: {got} vs {mc} ± {se}"
+        );
+        // A shallow roof (a ridge at 10° on the cube's top): both slopes face
+        // up, so by the ridge the far slope counts too.
+        let mut roof = Vec::new();
+        let h = 5.0 * 10f64.to_radians().tan();
+        let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+        let (a, b, e, f) = (
+            v(0., 0., 10.),
+            v(10., 0., 10.),
+            v(10., 10., 10.),
+            v(0., 10., 10.),
+        );
+        let (r0, r1) = (v(5., 0., 10. + h), v(5., 10., 10. + h));
+        for t in [
+            [a, r0, r1],
+            [a, r1, f],
+            [r0, b, e],
+            [r0, e, r1], // slopes
+            [a, b, r0],
+            [f, r1, e], // gables
+        ] {
+            roof.push(t);
+        }
+        let cube_sides: Vec<_> = cube(DVec3::ZERO, 10.0)
+            .into_iter()
+            .filter(|t| t.iter().any(|p| p.z < 5.0))
+            .collect();
+        roof.extend(cube_sides);
+        let rm = Mesh::new(roof.clone()).unwrap();
+        assert_eq!(rm.edge_check().open, 0);
+        let p = v(4.6, 5.0, 10.0 + h * 4.6 / 5.0);
+        let facing = (r1 - a).cross(r0 - a).normalize();
+        let facing = if facing.z > 0.0 { facing } else { -facing };
+        let (mc, se) = facing_area_by_points(&roof, out, p, r, facing);
+        let got = rm.area_within(p, r, facing, false);
+        assert!(got > 1.01 * pi * r * r * 0.5, "{got}");
+        assert!(
+            (got - mc).abs() <= 4.0 * se + 1e-9,
+            "ridge: {got} vs {mc} ± {se}"
+        );
+    }
+
+    /// A plate thinner than the radius: its far side is inside the ball but
+    /// faces away, so a point on its top counts the top's disc alone.
+    #[test]
+    fn area_within_leaves_out_the_far_side_of_a_thin_plate() {
+        let mut plate = cube(DVec3::ZERO, 1.0);
+        for t in plate.iter_mut() {
+            for p in t.iter_mut() {
+                *p *= DVec3::new(1000.0, 800.0, 40.0);
+            }
+        }
+        let m = Mesh::new(plate).unwrap();
+        let r = 66.0;
+        let got = m.area_within(DVec3::new(500.0, 400.0, 40.0), r, DVec3::Z, false);
+        let pi = std::f64::consts::PI;
+        assert!(
+            (got / (pi * r * r) - 1.0).abs() < 1e-9,
+            "{got} vs {}",
+            pi * r * r
+        );
+    }
+
+    /// Every triangle's outward normal points out of the solid, whatever the
+    /// file's windings (here half the cube's faces wound the other way).
+    #[test]
+    fn outward_normals_point_out_whatever_the_winding() {
+        let mut tris = cube(DVec3::splat(-3.0), 2.0);
+        for (i, t) in tris.iter_mut().enumerate() {
+            if (i / 2) % 2 == 0 {
+                t.swap(1, 2);
+            }
+        }
+        let m = Mesh::new(tris).unwrap();
+        let c = DVec3::splat(-2.0);
+        for prim in 0..m.triangle_count() as u32 {
+            let v = m.tris[prim as usize];
+            let centroid = (v[0] + v[1] + v[2]) / 3.0 + m.center;
+            let n = m.outward_normal(prim);
+            assert!(
+                n.dot(centroid - c) > 0.5 * (centroid - c).length(),
+                "{prim}: {n}"
+            );
         }
     }
 

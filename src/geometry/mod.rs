@@ -3,6 +3,7 @@
 
 pub mod aabox;
 pub mod disc;
+pub mod footprint;
 pub mod frame;
 pub mod mesh;
 pub mod section;

@@ -24,6 +24,7 @@ use obvhs::bvh2::Bvh2;
 use obvhs::bvh2::builder::build_bvh2;
 use obvhs::ray::Ray;
 
+use crate::geometry::footprint::Footprint;
 use crate::polarization::ObserverRow;
 use crate::tally::map::Radii;
 use crate::tally::ray_queries::{RayQueries, RayQuery};
@@ -166,6 +167,15 @@ pub struct SurfaceQuery {
     pub cell: u32,
     /// Global face id.
     pub face: u32,
+    /// The surface's unit normal on the observer's side: an arrival counts
+    /// only where the surface it meets faces the same way (not the far side
+    /// of a plate thinner than R, nor a wall at a right angle), as the
+    /// kernel's area counts only that surface (`surface_kernel_area`).
+    pub normal: DVec3,
+    /// The outline of a box over the face that the kernel stops at
+    /// (transport/kernel.rs `Footprint`): only arrivals on the query's side
+    /// of it count.
+    pub footprint: Option<Footprint>,
     /// The region on the observer's side of the surface: forward rays
     /// arriving from it are counted (on a curved or creased mesh the side
     /// of whichever facet they meet, as the kernel's area counts them).
@@ -261,12 +271,25 @@ impl VisibilityMap {
     }
 
     /// Calls `f(query)` for every surface query of `face` within R of x whose
-    /// side (region) the forward ray arrives from.
+    /// side (region) the forward ray arrives from, on surface facing the
+    /// query's way (`normal`: the arrival's surface normal on its side).
     #[inline]
-    pub fn for_surface(&self, x: DVec3, face: u32, region: u32, mut f: impl FnMut(&SurfaceQuery)) {
+    pub fn for_surface(
+        &self,
+        x: DVec3,
+        face: u32,
+        region: u32,
+        normal: DVec3,
+        mut f: impl FnMut(&SurfaceQuery),
+    ) {
         let r2 = self.radii.area * self.radii.area;
         self.candidates(&self.surface_bvh, &self.surface, x, |q| {
-            if q.face == face && q.region == region && (q.pos - x).length_squared() < r2 {
+            if q.face == face
+                && q.region == region
+                && q.normal.dot(normal) > 0.0
+                && (q.pos - x).length_squared() < r2
+                && q.footprint.is_none_or(|f| f.same_side(x))
+            {
                 f(q);
             }
         });

@@ -40,6 +40,7 @@
 
 use glam::DVec3;
 
+use crate::geometry::footprint::Footprint;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::fresnel::reflection_amplitudes;
 use crate::optics::{Finish, Reflectance, fresnel, refract};
@@ -55,7 +56,7 @@ use crate::transport::backward_films::PathWalk;
 use crate::transport::films::{Ior, filmed_face};
 use crate::transport::flight;
 use crate::transport::forward::Next;
-use crate::transport::kernel::{query_volumes, surface_kernel_area};
+use crate::transport::kernel::{query_volumes, surface_kernel};
 use crate::transport::surface::Site;
 
 const MAX_EVENTS: u32 = 256;
@@ -468,11 +469,18 @@ fn follow(
                 // weight c, and the path on through the bare face with 1 − c
                 // (the same expectation, far less noise at low coverage).
                 if c > 0.0 {
-                    let area =
-                        surface_kernel_area(&body.shape, h.local_face, path.pos, out.radii.area);
+                    let (area, footprint) = surface_kernel(
+                        scene,
+                        h.body as usize,
+                        h.local_face,
+                        path.pos,
+                        out.radii.area,
+                        n_facing,
+                        h.exiting,
+                    );
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = c * rho / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, k, channel);
+                    let q = surface_query(out, path, cell, face, n_facing, footprint, k, channel);
                     out.rec.surface.push(q);
                 }
                 for b in path.beta.iter_mut() {
@@ -509,11 +517,18 @@ fn follow(
                     // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / A, A the part of
                     // the disc πR² on the face (a box face's rectangle; a mesh's
                     // whole disc), so queries near an edge are not biased low.
-                    let area =
-                        surface_kernel_area(&body.shape, h.local_face, path.pos, out.radii.area);
+                    let (area, footprint) = surface_kernel(
+                        scene,
+                        h.body as usize,
+                        h.local_face,
+                        path.pos,
+                        out.radii.area,
+                        n_facing,
+                        h.exiting,
+                    );
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = rho / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, k, channel);
+                    let q = surface_query(out, path, cell, face, n_facing, footprint, k, channel);
                     out.rec.surface.push(q);
                     return;
                 }
@@ -604,6 +619,8 @@ fn surface_query(
     path: &Path,
     cell: u32,
     face: u32,
+    normal: DVec3,
+    footprint: Option<Footprint>,
     k: f64,
     channel: Option<usize>,
 ) -> SurfaceQuery {
@@ -617,6 +634,8 @@ fn surface_query(
         pos: path.pos,
         cell,
         face,
+        normal,
+        footprint,
         region: path.region,
         beta,
         col: out.push_columns(path, channel.map(|c| (c, 1.0))),

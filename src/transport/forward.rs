@@ -571,6 +571,7 @@ impl<'a> Forward<'a> {
         let arrival = |ray: &Ray<P>| Arrival {
             pos: ray.pos,
             face: site.face,
+            normal: n_facing,
             region: ray.region,
             at,
             w: ray.w,

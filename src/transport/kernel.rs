@@ -26,6 +26,7 @@ use std::sync::OnceLock;
 
 use glam::DVec3;
 
+use crate::geometry::footprint::Footprint;
 use crate::geometry::mesh::Near;
 use crate::scene::{BodyShape, Scene, Skip};
 use crate::tally::map::Radii;
@@ -148,22 +149,134 @@ fn region_ball(scene: &Scene, region: u32, pos: DVec3, r: Radii) -> [f64; 2] {
     })
 }
 
-/// The surface estimator's kernel area (eq. 2): the part of the surface
-/// within R that the query counts arrivals on — a box face's rectangle ∩
-/// disc, or on a mesh (one face) every facet within R, each cut exactly (a
-/// flat stretch: πR²; by an edge of the mesh, the facets beyond it too, whose
-/// arrivals from the query's side count as well).
-pub fn surface_kernel_area(shape: &BodyShape, local_face: u32, pos: DVec3, r: f64) -> f64 {
-    match shape {
+/// The surface estimator's kernel (eq. 2): the part of the surface within R
+/// that the query counts arrivals on, and where it stops.
+/// - A box face: its rectangle ∩ the disc, on the query's side of the
+///   outline of the nearest box over the face within R (`Footprint`; box
+///   bodies only: a mesh over a box face is not looked for).
+/// - A mesh (one face): every facet within R that faces the way the query's
+///   side does (`facing`, the normal on the observer's side; `inside`: that
+///   side is the body's), each cut exactly. A flat stretch gives πR²; by a
+///   convex edge the facets beyond it count while they face the same way;
+///   the far side of a plate thinner than R, and walls at right angles, do
+///   not (the arrivals counted are the same: `VisibilityMap::for_surface`).
+pub fn surface_kernel(
+    scene: &Scene,
+    body: usize,
+    local_face: u32,
+    pos: DVec3,
+    r: f64,
+    facing: DVec3,
+    inside: bool,
+) -> (f64, Option<Footprint>) {
+    match &scene.bodies[body].shape {
         BodyShape::Box(bx) => {
             let (o, u, v) = bx.face_frame(local_face as usize);
-            disc_area_in_rect(pos, r, o, u, v)
+            let whole = disc_area_in_rect(pos, r, o, u, v);
+            let Some(f) = footprint_over(scene, body, local_face as usize, pos, r, facing) else {
+                return (whole, None);
+            };
+            // The face's rectangle ∩ the box's outline, as origin and edges.
+            let (mut lo, mut hi) = (o.min(o + u + v), o.max(o + u + v));
+            for a in f.axes {
+                let a = a as usize;
+                lo[a] = lo[a].max(f.min[a]);
+                hi[a] = hi[a].min(f.max[a]);
+            }
+            let [a0, a1] = f.axes.map(|a| a as usize);
+            let under = if hi[a0] > lo[a0] && hi[a1] > lo[a1] {
+                let mut eu = DVec3::ZERO;
+                eu[a0] = hi[a0] - lo[a0];
+                let mut ev = DVec3::ZERO;
+                ev[a1] = hi[a1] - lo[a1];
+                disc_area_in_rect(pos, r, lo, eu, ev)
+            } else {
+                0.0
+            };
+            let area = if f.inside { under } else { whole - under };
+            if area > 1e-9 * whole {
+                (area, Some(f))
+            } else {
+                (whole, None)
+            }
         }
         BodyShape::Mesh(m) => match m.near(pos, r) {
-            Near::Clear | Near::Plane(_) => std::f64::consts::PI * r * r,
-            Near::Complex => m.area_within(pos, r),
+            Near::Clear | Near::Plane(_) => (std::f64::consts::PI * r * r, None),
+            Near::Complex => (m.area_within(pos, r, facing, inside), None),
         },
     }
+}
+
+/// The box standing over a box face on the side `facing` points to, less
+/// than `r` away along the normal, whose outline crosses the disc of radius
+/// r about `pos` on the face: of several, one over `pos` first, then the
+/// nearest.
+fn footprint_over(
+    scene: &Scene,
+    body: usize,
+    local_face: usize,
+    pos: DVec3,
+    r: f64,
+    facing: DVec3,
+) -> Option<Footprint> {
+    let axis = local_face / 2;
+    let axes: [u8; 2] = match axis {
+        0 => [1, 2],
+        1 => [0, 2],
+        _ => [0, 1],
+    };
+    let up = facing[axis].signum();
+    let mut best: Option<(f64, Footprint)> = None;
+    for (b, other) in scene.bodies.iter().enumerate() {
+        let BodyShape::Box(ob) = &other.shape else {
+            continue;
+        };
+        if b == body {
+            continue;
+        }
+        // Its near face's height over the face, on the observer's side.
+        let h = if up > 0.0 {
+            ob.min[axis] - pos[axis]
+        } else {
+            pos[axis] - ob.max[axis]
+        };
+        if !(h > 0.0 && h < r) {
+            continue;
+        }
+        let f = Footprint {
+            min: ob.min,
+            max: ob.max,
+            axes,
+            inside: false,
+        };
+        // Does its outline cross the disc? (In the face's plane: the disc
+        // neither wholly inside nor wholly outside the rectangle.)
+        let [a0, a1] = axes.map(|a| a as usize);
+        let (dx, dy) = (
+            (ob.min[a0] - pos[a0]).max(pos[a0] - ob.max[a0]).max(0.0),
+            (ob.min[a1] - pos[a1]).max(pos[a1] - ob.max[a1]).max(0.0),
+        );
+        let outside_dist2 = dx * dx + dy * dy;
+        let inside_margin = (pos[a0] - ob.min[a0])
+            .min(ob.max[a0] - pos[a0])
+            .min(pos[a1] - ob.min[a1])
+            .min(ob.max[a1] - pos[a1]);
+        let crosses = outside_dist2 < r * r && inside_margin < r;
+        if !crosses {
+            continue;
+        }
+        let f = Footprint {
+            inside: f.covers(pos),
+            ..f
+        };
+        // The box over the query first (a sheet's query under its guide
+        // keeps to the guide), else the nearest.
+        let better = |(hb, fb): &(f64, Footprint)| (f.inside, -h) > (fb.inside, -*hb);
+        if best.as_ref().is_none_or(better) {
+            best = Some((h, f));
+        }
+    }
+    best.map(|(_, f)| f)
 }
 
 #[cfg(test)]

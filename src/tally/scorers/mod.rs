@@ -51,6 +51,8 @@ pub struct Collision<'a> {
 pub struct Arrival<'a> {
     pub pos: DVec3,
     pub face: u32,
+    /// The surface's unit normal on the side it arrives from.
+    pub normal: DVec3,
     /// The region it arrives from.
     pub region: u32,
     pub at: &'a AtLambda,

@@ -20,7 +20,7 @@ pub(super) fn score(
     e: &Arrival,
 ) {
     let cells = l.map_cells[m];
-    vis.for_surface(e.pos, e.face, e.region, |q| {
+    vis.for_surface(e.pos, e.face, e.region, e.normal, |q| {
         t.deposits += 1;
         let c = vis.weight(&q.beta, q.col, NO_MEDIUM, e.at) * e.w;
         for (on, est) in [
