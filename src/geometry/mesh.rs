@@ -211,17 +211,22 @@ impl Mesh {
             let k = (v / q).round();
             [k.x as i64, k.y as i64, k.z as i64]
         };
-        // Directed edge a → b of triangle i, by its welded end points.
-        let mut by_edge: std::collections::HashMap<([i64; 3], [i64; 3]), Vec<(u32, bool)>> =
-            std::collections::HashMap::with_capacity(3 * n);
-        for (i, t) in self.tris.iter().enumerate() {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+        // A triangle's three edges a → b, each as its welded end points in
+        // order and whether a → b runs that order.
+        let edges = |t: &[DVec3; 3]| {
+            [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| {
                 let (ka, kb) = (key(a), key(b));
-                let (e, forward) = if ka <= kb {
+                if ka <= kb {
                     ((ka, kb), true)
                 } else {
                     ((kb, ka), false)
-                };
+                }
+            })
+        };
+        let mut by_edge: std::collections::HashMap<([i64; 3], [i64; 3]), Vec<(u32, bool)>> =
+            std::collections::HashMap::with_capacity(3 * n);
+        for (i, t) in self.tris.iter().enumerate() {
+            for (e, forward) in edges(t) {
                 by_edge.entry(e).or_default().push((i as u32, forward));
             }
         }
@@ -239,14 +244,7 @@ impl Mesh {
             };
             stack.push(seed);
             while let Some(i) = stack.pop() {
-                let t = &self.tris[i];
-                for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                    let (ka, kb) = (key(a), key(b));
-                    let (e, forward) = if ka <= kb {
-                        ((ka, kb), true)
-                    } else {
-                        ((kb, ka), false)
-                    };
+                for (e, forward) in edges(&self.tris[i]) {
                     let Some(users) = by_edge.get(&e) else {
                         continue;
                     };

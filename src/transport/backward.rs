@@ -459,6 +459,19 @@ fn follow(
         let site = Site::at(scene, h, path.d);
         let (body, face, n_facing) = (site.body, site.face, site.n_facing);
         let mut inside_after = site.inside_if_reflected();
+        // A surface query's kernel here (eq. 2): its area and where it stops.
+        let r_area = out.radii.area;
+        let kernel_here = |pos| {
+            surface_kernel(
+                scene,
+                h.body as usize,
+                h.local_face,
+                pos,
+                r_area,
+                n_facing,
+                h.exiting,
+            )
+        };
         // Printed dots: a dot with the local coverage (then a diffuse surface;
         // the forward pass scores every arrival there), else the bare face.
         let mut finish = site.finish;
@@ -469,15 +482,7 @@ fn follow(
                 // weight c, and the path on through the bare face with 1 − c
                 // (the same expectation, far less noise at low coverage).
                 if c > 0.0 {
-                    let (area, footprint) = surface_kernel(
-                        scene,
-                        h.body as usize,
-                        h.local_face,
-                        path.pos,
-                        out.radii.area,
-                        n_facing,
-                        h.exiting,
-                    );
+                    let (area, footprint) = kernel_here(path.pos);
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = c * rho / std::f64::consts::PI / area;
                     let q = surface_query(out, path, cell, face, n_facing, footprint, k, channel);
@@ -517,15 +522,7 @@ fn follow(
                     // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / A, A the part of
                     // the disc πR² on the face (a box face's rectangle; a mesh's
                     // whole disc), so queries near an edge are not biased low.
-                    let (area, footprint) = surface_kernel(
-                        scene,
-                        h.body as usize,
-                        h.local_face,
-                        path.pos,
-                        out.radii.area,
-                        n_facing,
-                        h.exiting,
-                    );
+                    let (area, footprint) = kernel_here(path.pos);
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = rho / std::f64::consts::PI / area;
                     let q = surface_query(out, path, cell, face, n_facing, footprint, k, channel);
