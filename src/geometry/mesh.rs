@@ -52,6 +52,9 @@ impl std::fmt::Debug for Mesh {
     }
 }
 
+/// An edge by its two welded end points, in order (`Mesh::orient_outward`).
+type WeldedEdge = ([i64; 3], [i64; 3]);
+
 /// The surface near a point (`Mesh::near`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Near {
@@ -223,7 +226,7 @@ impl Mesh {
                 }
             })
         };
-        let mut by_edge: std::collections::HashMap<([i64; 3], [i64; 3]), Vec<(u32, bool)>> =
+        let mut by_edge: std::collections::HashMap<WeldedEdge, Vec<(u32, bool)>> =
             std::collections::HashMap::with_capacity(3 * n);
         for (i, t) in self.tris.iter().enumerate() {
             for (e, forward) in edges(t) {
