@@ -449,11 +449,7 @@ fn resolve(
             }
             // The map face's u and v axes (face_frame: the lower world axis first).
             let n_axis = map.face.local / 2;
-            let (a0, a1) = match n_axis {
-                0 => (1, 2),
-                1 => (0, 2),
-                _ => (0, 1),
-            };
+            let [a0, a1] = crate::geometry::aabox::AaBox::tangent_axes(n_axis);
             let along_u = if axis == a0 {
                 true
             } else if axis == a1 {

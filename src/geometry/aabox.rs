@@ -64,16 +64,22 @@ pub struct AaBox {
 }
 
 impl AaBox {
+    /// The two axes across a face whose normal is along `axis`, in x, y, z
+    /// order (a face's u and v, `face_frame`).
+    pub fn tangent_axes(axis: usize) -> [usize; 2] {
+        match axis {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        }
+    }
+
     /// The rectangle of face `local` (BoxFace order: ±x, ±y, ±z) as origin +
     /// s·u + t·v, s, t ∈ [0, 1]: u and v run along the two other box axes in
     /// x, y, z order (the axes of luminance maps and dot patterns).
     pub fn face_frame(&self, local: usize) -> (DVec3, DVec3, DVec3) {
         let axis_n = local / 2;
-        let (a0, a1) = match axis_n {
-            0 => (1, 2),
-            1 => (0, 2),
-            _ => (0, 1),
-        };
+        let [a0, a1] = AaBox::tangent_axes(axis_n);
         let size = self.size();
         let mut origin = self.min;
         // BoxFace order puts + before −: even local ids are the max side.

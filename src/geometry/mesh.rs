@@ -202,59 +202,30 @@ impl Mesh {
     /// Which way each triangle's winding normal points, out of the solid or
     /// into it. Windings are made consistent over each connected surface
     /// (two triangles sharing an edge run it in opposite directions when
-    /// wound alike; vertices welded as in `edge_check`), and each surface's
-    /// outside is found once, by the parity of crossings of a ray from one
-    /// of its triangles. A mesh that is not closed (refused at load) keeps
-    /// whatever its parity says.
+    /// wound alike; edges welded as in `edge_check`), and each surface's
+    /// outside is found once: its seed triangle's normal points out when a
+    /// point just off it along the normal is not inside (`contains`).
     fn orient_outward(&self) -> Vec<f64> {
         let n = self.tris.len();
-        let size = (self.max - self.min).max_element().max(f64::MIN_POSITIVE);
-        let q = 1e-7 * size;
-        let key = |v: DVec3| -> [i64; 3] {
-            let k = (v / q).round();
-            [k.x as i64, k.y as i64, k.z as i64]
-        };
-        // A triangle's three edges a → b, each as its welded end points in
-        // order and whether a → b runs that order.
-        let edges = |t: &[DVec3; 3]| {
-            [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| {
-                let (ka, kb) = (key(a), key(b));
-                if ka <= kb {
-                    ((ka, kb), true)
-                } else {
-                    ((kb, ka), false)
-                }
-            })
-        };
-        let mut by_edge: std::collections::HashMap<WeldedEdge, Vec<(u32, bool)>> =
-            std::collections::HashMap::with_capacity(3 * n);
-        for (i, t) in self.tris.iter().enumerate() {
-            for (e, forward) in edges(t) {
-                by_edge.entry(e).or_default().push((i as u32, forward));
-            }
-        }
+        let users = self.edge_users();
+        let off = 1e-6 * (self.max - self.min).max_element();
         let mut sign = vec![0.0f64; n];
         let mut stack = Vec::new();
         for seed in 0..n {
             if sign[seed] != 0.0 {
                 continue;
             }
-            // This surface's outside from the seed triangle's parity.
-            sign[seed] = if self.normal_points_out(seed) {
-                1.0
-            } else {
-                -1.0
-            };
+            let v = &self.tris[seed];
+            let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
+            let just_off = (v[0] + v[1] + v[2]) / 3.0 + self.center + off * normal;
+            sign[seed] = if self.contains(just_off) { -1.0 } else { 1.0 };
             stack.push(seed);
             while let Some(i) = stack.pop() {
-                for (e, forward) in edges(&self.tris[i]) {
-                    let Some(users) = by_edge.get(&e) else {
+                for (e, forward) in self.welded_edges(&self.tris[i]) {
+                    let Some(pair) = users.get(&e).filter(|u| u.len() == 2) else {
                         continue;
                     };
-                    if users.len() != 2 {
-                        continue;
-                    }
-                    for &(j, fj) in users {
+                    for &(j, fj) in pair {
                         let j = j as usize;
                         if j == i || sign[j] != 0.0 {
                             continue;
@@ -269,31 +240,41 @@ impl Mesh {
         sign
     }
 
-    /// Does triangle i's winding normal point out of the solid? A ray from
-    /// its centroid, a little skewed off the normal (so it cannot run along
-    /// an edge of an axis-aligned mesh), crosses the surface an even number
-    /// of times when it starts outward.
-    fn normal_points_out(&self, i: usize) -> bool {
-        let v = &self.tris[i];
-        let normal = (v[1] - v[0]).cross(v[2] - v[0]).normalize();
-        let f = super::frame::Frame::from_normal(normal);
-        let d = (normal + 0.1234 * f.s + 0.0567 * f.t).normalize();
-        let mut o = (v[0] + v[1] + v[2]) / 3.0 + self.center;
-        let mut skip = Some(i as u32);
-        let mut crossings = 0;
-        for _ in 0..self.tris.len() + 1 {
-            let Some(h) = self.intersect(o, d, f64::INFINITY, skip) else {
-                break;
-            };
-            crossings += 1;
-            o += h.t * d;
-            skip = Some(h.prim);
+    /// A triangle's three edges a → b, each as its welded end points in
+    /// order (vertices closer than 1e-7 of the mesh's size are one) and
+    /// whether a → b runs that order.
+    fn welded_edges(&self, t: &[DVec3; 3]) -> [(WeldedEdge, bool); 3] {
+        let q = 1e-7 * (self.max - self.min).max_element().max(f64::MIN_POSITIVE);
+        let key = |v: DVec3| -> [i64; 3] {
+            let k = (v / q).round();
+            [k.x as i64, k.y as i64, k.z as i64]
+        };
+        [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])].map(|(a, b)| {
+            let (ka, kb) = (key(a), key(b));
+            if ka <= kb {
+                ((ka, kb), true)
+            } else {
+                ((kb, ka), false)
+            }
+        })
+    }
+
+    /// Every welded edge with the triangles that use it, each with the
+    /// direction it runs the edge (`welded_edges`).
+    fn edge_users(&self) -> std::collections::HashMap<WeldedEdge, Vec<(u32, bool)>> {
+        let mut users: std::collections::HashMap<WeldedEdge, Vec<(u32, bool)>> =
+            std::collections::HashMap::with_capacity(3 * self.tris.len());
+        for (i, t) in self.tris.iter().enumerate() {
+            for (e, forward) in self.welded_edges(t) {
+                users.entry(e).or_default().push((i as u32, forward));
+            }
         }
-        crossings % 2 == 0
+        users
     }
 
     /// Triangle `prim`'s unit normal pointing out of the solid.
-    pub fn outward_normal(&self, prim: u32) -> DVec3 {
+    #[cfg(test)]
+    fn outward_normal(&self, prim: u32) -> DVec3 {
         let v = &self.tris[prim as usize];
         self.outward[prim as usize] * (v[1] - v[0]).cross(v[2] - v[0]).normalize()
     }
@@ -453,34 +434,17 @@ impl Mesh {
     /// 1e-7 of the mesh's size, every edge must be shared by exactly two
     /// triangles (zero-area triangles were dropped already).
     pub fn edge_check(&self) -> EdgeCheck {
-        let size = (self.max - self.min).max_element().max(f64::MIN_POSITIVE);
-        let q = 1e-7 * size;
-        let key = |v: DVec3| -> [i64; 3] {
-            let k = (v / q).round();
-            [k.x as i64, k.y as i64, k.z as i64]
-        };
-        let mut edges: std::collections::HashMap<([i64; 3], [i64; 3]), u32> =
-            std::collections::HashMap::with_capacity(3 * self.tris.len());
-        for t in &self.tris {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                let (ka, kb) = (key(a), key(b));
-                let e = if ka <= kb { (ka, kb) } else { (kb, ka) };
-                *edges.entry(e).or_insert(0) += 1;
-            }
-        }
+        let q = 1e-7 * (self.max - self.min).max_element().max(f64::MIN_POSITIVE);
         let mut check = EdgeCheck {
             open: 0,
             non_manifold: 0,
             example: None,
         };
-        for (&(a, _), &n) in &edges {
-            if n == 2 {
-                continue;
-            }
-            if n == 1 {
-                check.open += 1;
-            } else {
-                check.non_manifold += 1;
+        for (&(a, _), users) in &self.edge_users() {
+            match users.len() {
+                2 => continue,
+                1 => check.open += 1,
+                _ => check.non_manifold += 1,
             }
             if check.example.is_none() {
                 check.example =

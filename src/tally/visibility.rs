@@ -170,10 +170,11 @@ pub struct SurfaceQuery {
     /// The surface's unit normal on the observer's side: an arrival counts
     /// only where the surface it meets faces the same way (not the far side
     /// of a plate thinner than R, nor a wall at a right angle), as the
-    /// kernel's area counts only that surface (`surface_kernel_area`).
+    /// kernel's area counts only that surface (transport/kernel.rs
+    /// `surface_kernel`).
     pub normal: DVec3,
     /// The outline of a box over the face that the kernel stops at
-    /// (transport/kernel.rs `Footprint`): only arrivals on the query's side
+    /// (geometry/footprint.rs): only arrivals on the query's side
     /// of it count.
     pub footprint: Option<Footprint>,
     /// The region on the observer's side of the surface: forward rays

@@ -520,8 +520,8 @@ fn follow(
             Finish::Lambertian { reflectance } => {
                 if surface_bounces >= g.surface_depth {
                     // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / A, A the part of
-                    // the disc πR² on the face (a box face's rectangle; a mesh's
-                    // whole disc), so queries near an edge are not biased low.
+                    // the disc πR² it counts arrivals on (`surface_kernel`), so
+                    // queries near an edge or an outline are not biased.
                     let (area, footprint) = kernel_here(path.pos);
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = rho / std::f64::consts::PI / area;

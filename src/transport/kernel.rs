@@ -177,21 +177,20 @@ pub fn surface_kernel(
                 return (whole, None);
             };
             // The face's rectangle ∩ the box's outline, as origin and edges.
-            let (mut lo, mut hi) = (o.min(o + u + v), o.max(o + u + v));
-            for a in f.axes {
-                let a = a as usize;
-                lo[a] = lo[a].max(f.min[a]);
-                hi[a] = hi[a].min(f.max[a]);
+            let (lo, hi) = (o.min(o + u + v), o.max(o + u + v));
+            let (mut corner, mut eu, mut ev) = (lo, DVec3::ZERO, DVec3::ZERO);
+            let mut empty = false;
+            for (k, e) in [&mut eu, &mut ev].into_iter().enumerate() {
+                let a = f.axes[k] as usize;
+                let (l, h) = (lo[a].max(f.lo[k]), hi[a].min(f.hi[k]));
+                corner[a] = l;
+                e[a] = h - l;
+                empty |= h <= l;
             }
-            let [a0, a1] = f.axes.map(|a| a as usize);
-            let under = if hi[a0] > lo[a0] && hi[a1] > lo[a1] {
-                let mut eu = DVec3::ZERO;
-                eu[a0] = hi[a0] - lo[a0];
-                let mut ev = DVec3::ZERO;
-                ev[a1] = hi[a1] - lo[a1];
-                disc_area_in_rect(pos, r, lo, eu, ev)
-            } else {
+            let under = if empty {
                 0.0
+            } else {
+                disc_area_in_rect(pos, r, corner, eu, ev)
             };
             let area = if f.inside { under } else { whole - under };
             if area > 1e-9 * whole {
@@ -220,55 +219,25 @@ fn footprint_over(
     facing: DVec3,
 ) -> Option<Footprint> {
     let axis = local_face / 2;
-    let axes: [u8; 2] = match axis {
-        0 => [1, 2],
-        1 => [0, 2],
-        _ => [0, 1],
-    };
-    let up = facing[axis].signum();
+    let up = facing[axis] > 0.0;
     let mut best: Option<(f64, Footprint)> = None;
     for (b, other) in scene.bodies.iter().enumerate() {
         let BodyShape::Box(ob) = &other.shape else {
             continue;
         };
-        if b == body {
-            continue;
-        }
         // Its near face's height over the face, on the observer's side.
-        let h = if up > 0.0 {
+        let h = if up {
             ob.min[axis] - pos[axis]
         } else {
             pos[axis] - ob.max[axis]
         };
-        if !(h > 0.0 && h < r) {
+        if b == body || !(h > 0.0 && h < r) {
             continue;
         }
-        let f = Footprint {
-            min: ob.min,
-            max: ob.max,
-            axes,
-            inside: false,
-        };
-        // Does its outline cross the disc? (In the face's plane: the disc
-        // neither wholly inside nor wholly outside the rectangle.)
-        let [a0, a1] = axes.map(|a| a as usize);
-        let (dx, dy) = (
-            (ob.min[a0] - pos[a0]).max(pos[a0] - ob.max[a0]).max(0.0),
-            (ob.min[a1] - pos[a1]).max(pos[a1] - ob.max[a1]).max(0.0),
-        );
-        let outside_dist2 = dx * dx + dy * dy;
-        let inside_margin = (pos[a0] - ob.min[a0])
-            .min(ob.max[a0] - pos[a0])
-            .min(pos[a1] - ob.min[a1])
-            .min(ob.max[a1] - pos[a1]);
-        let crosses = outside_dist2 < r * r && inside_margin < r;
-        if !crosses {
+        let f = Footprint::of(ob, axis, pos);
+        if !f.crosses_disc(pos, r) {
             continue;
         }
-        let f = Footprint {
-            inside: f.covers(pos),
-            ..f
-        };
         // The box over the query first (a sheet's query under its guide
         // keeps to the guide), else the nearest.
         let better = |(hb, fb): &(f64, Footprint)| (f.inside, -h) > (fb.inside, -*hb);
@@ -282,6 +251,78 @@ fn footprint_over(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sheet's kernel under a guide 0.1 mm above it, against a count of
+    /// points over the disc: the sheet's part of the disc on the query's
+    /// side of the guide's outline (under it, beside it, by a corner), and
+    /// the whole disc where the outline misses it or the guide stands
+    /// farther than R above.
+    #[test]
+    fn a_sheet_kernel_keeps_to_its_side_of_the_guide_over_it() {
+        let json = r#"{ "name": "t", "ambient": "air",
+          "bodies": [
+            { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "pmma" },
+            { "name": "sheet", "shape": { "type": "box", "center": [0, 0, -2.6], "size": [104, 64, 1] },
+              "finish": { "type": "lambertian", "reflectance": 0.9 } } ],
+          "sources": [ { "type": "led", "name": "l", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1],
+            "size": [1, 1], "pattern": { "type": "lambertian" }, "flux": { "w": 1 },
+            "spectrum": { "type": "monochromatic", "wavelength_nm": 555 } } ] }"#;
+        let d =
+            crate::device::Device::from_json(json, "t.json", std::path::Path::new(".")).unwrap();
+        let scene = Scene::build(&d, "t.json").unwrap();
+        let sheet = scene.bodies.iter().position(|b| b.name == "sheet").unwrap();
+        let top = 4; // +z (BoxFace order ±x, ±y, ±z)
+        let (r, z) = (2.5, -2.1);
+        let inside_guide = |x: f64, y: f64| x.abs() <= 50.0 && y.abs() <= 30.0;
+        let on_sheet = |x: f64, y: f64| x.abs() <= 52.0 && y.abs() <= 32.0;
+        for (x, y, cut) in [
+            (49.0, 0.0, true),
+            (51.0, 0.0, true),
+            (49.0, 29.0, true),
+            (51.5, 31.5, true),
+            (0.0, 0.0, false),
+            (47.0, 0.0, false),
+        ] {
+            let (area, f) =
+                surface_kernel(&scene, sheet, top, DVec3::new(x, y, z), r, DVec3::Z, false);
+            assert_eq!(f.is_some(), cut, "at ({x}, {y})");
+            // Midpoints of a 1000 × 1000 grid over the disc's square.
+            let (n, mine) = (1000, inside_guide(x, y));
+            let mut count = 0usize;
+            for i in 0..n {
+                for j in 0..n {
+                    let px = x - r + 2.0 * r * (i as f64 + 0.5) / n as f64;
+                    let py = y - r + 2.0 * r * (j as f64 + 0.5) / n as f64;
+                    if (px - x).powi(2) + (py - y).powi(2) < r * r
+                        && on_sheet(px, py)
+                        && inside_guide(px, py) == mine
+                    {
+                        count += 1;
+                    }
+                }
+            }
+            let exact = count as f64 * (2.0 * r / n as f64).powi(2);
+            assert!(
+                (area / exact - 1.0).abs() < 2e-3,
+                "at ({x}, {y}): kernel {area}, count {exact}"
+            );
+        }
+        // The guide 3 mm above instead: farther than R, no cut.
+        let far = json.replace("[0, 0, -2.6]", "[0, 0, -5.5]");
+        let d =
+            crate::device::Device::from_json(&far, "t.json", std::path::Path::new(".")).unwrap();
+        let scene = Scene::build(&d, "t.json").unwrap();
+        let (_, f) = surface_kernel(
+            &scene,
+            sheet,
+            top,
+            DVec3::new(49.0, 0.0, -5.0),
+            r,
+            DVec3::Z,
+            false,
+        );
+        assert!(f.is_none());
+    }
 
     /// The rule against the exact sphere ∩ box volume: a wall through the
     /// centre, walls at fractions of R, an edge and a corner.
