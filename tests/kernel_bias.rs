@@ -8,10 +8,11 @@
 //! with an LED row, printed dots under the guide, a diffuser film on top.
 //!
 //! Before the surface kernel stopped at the outline of the box over it
-//! (geometry/footprint.rs), the sheet's queries by the guide's edges
+//! (geometry/face_support.rs), the sheet's queries by the guide's edges
 //! averaged in the bright light that the edges throw on the sheet beside
 //! the guide: the far-edge column read +22 % (z +10), the lit edge +13 %
-//! (χ² per cell 1.8 here; 13.8 in a 1 % target run).
+//! (χ² per cell 1.8 here, and 1.74 in a 1 % target run, both against the
+//! forward-only map's ~6 % cells).
 
 mod common;
 
@@ -44,7 +45,7 @@ const EDGE_LED: &str = r#"{ "type": "led", "name": "edge", "position": [-50.1, 0
 /// The kernel estimator's map against the forward-only map of the same run:
 /// χ² per cell, and per column of cells (the columns across the light's
 /// path, where an edge's bias shows) the summed ratio against its
-/// tolerance 4·SE + 3 % (the largest |ratio − 1| / tolerance is returned).
+/// tolerance 4·SE + 1 % (the largest |ratio − 1| / tolerance is returned).
 fn compare(run: &Run, what: &str) -> (f64, f64) {
     let layout = &run.result.layout;
     let est = run.result.maps[0].estimators.primary();
@@ -71,9 +72,10 @@ fn compare(run: &Run, what: &str) -> (f64, f64) {
         let rel = a / b - 1.0;
         let se = (va / (a * a) + vb / (b * b)).sqrt() * a / b;
         // The floor: the forward-only cone's own bias, its average over 10°
-        // where the luminance turns with angle (by the lit edge a 5° cone
-        // reads 3.2 % ± 2.1 % below the 10° one, measured on this device).
-        worst = worst.max(rel.abs() / (4.0 * se + 0.03));
+        // where the luminance turns with angle (on this device, 6e7 rays, a
+        // 6° and a 3° cone read the lit-edge column −0.2 % ± 0.9 % and
+        // −1.2 % ± 1.6 % off the 10° one).
+        worst = worst.max(rel.abs() / (4.0 * se + 0.01));
         lines.push(format!("{:+.1}%", 100.0 * rel));
     }
     let chi2 = chi2 / (nu * nv) as f64;
@@ -85,20 +87,29 @@ fn compare(run: &Run, what: &str) -> (f64, f64) {
 }
 
 fn check(faces: &str, films: &str, source: &str, what: &str) {
-    let run = run_json(&device(faces, films, source, 6_000_000, 3), 0);
+    check_with(faces, films, source, what, 6_000_000);
+}
+
+fn check_with(faces: &str, films: &str, source: &str, what: &str, rays: u64) {
+    let run = run_json(&device(faces, films, source, rays, 3), 0);
     let (chi2, worst) = compare(&run, what);
     // 240 cells of 20 batches: E[χ²] ≈ 19/17 with estimated SEs, its spread
     // ≈ 0.1; a column's summed ratio is a 12-cell mean.
     assert!(chi2 <= 1.3, "{what}: χ² per cell {chi2:.2}");
     assert!(
         worst <= 1.0,
-        "{what}: a column off by {worst:.2} of 4·SE + 3 %"
+        "{what}: a column off by {worst:.2} of 4·SE + 1 %"
     );
 }
 
+/// 2.4e7 rays: the lit-edge column to ±1.2 %, where the LED's light
+/// through the 0.1 mm gap lands in the sheet's first half millimetre (5.4×
+/// the sheet's irradiance beside it); normalized by each query's own disc
+/// that light was under-counted and the column read −6.8 % ± 1.2 % (6e7
+/// rays; 6° and 3° cones alike).
 #[test]
 fn a_guide_over_a_larger_white_sheet_maps_as_the_forward_estimate_does() {
-    check("", "", EDGE_LED, "sheet");
+    check_with("", "", EDGE_LED, "sheet", 24_000_000);
 }
 
 #[test]
@@ -171,4 +182,40 @@ fn a_white_plate_thinner_than_the_kernel_reads_rho_e_over_pi() {
         "{m} ± {se} vs {exact}"
     );
     assert!(se < 0.02 * exact);
+}
+
+/// A white plate whose light all lands against one edge (a 0.5 mm beam
+/// touching it, well inside one cell and farther than R from the cell's
+/// other sides): the cell reads ρΦ/(π A_cell) exactly and its neighbours
+/// nothing. Each arrival divides by its own disc's part of the face, so its
+/// weights over the evenly spread queries sum to one at the edge too;
+/// divided by each query's own part instead, the cell read low.
+#[test]
+fn light_landing_against_an_edge_is_counted_whole() {
+    let rho = 0.8f64;
+    let json = format!(
+        r#"{{
+      "name": "edge-spot", "ambient": "vacuum",
+      "bodies": [ {{ "name": "plate", "shape": {{ "type": "box", "center": [0, 0, 0], "size": [100, 100, 2] }}, "finish": {{ "type": "lambertian", "reflectance": {rho} }} }} ],
+      "sources": [ {{ "type": "beam", "name": "b", "position": [-49.5, -45, 10], "direction": [0, 0, -1], "radius": 0.5,
+                     "spectrum": {{ "type": "monochromatic", "wavelength_nm": 550 }}, "flux": {{ "w": 1 }} }} ],
+      "observers": [ {{ "type": "luminance_map", "name": "top", "face": "plate.+z", "cells": [10, 10], "radius_mm": 3,
+                       "progressive_alpha": 1, "forward_cone_deg": 0, "queries_per_cell": 1024, "estimator": "point" }} ],
+      "simulation": {{ "rays": 400000, "batches": 20, "seed": 13 }}
+    }}"#
+    );
+    let run = run_json(&json, 0);
+    let exact = rho / (std::f64::consts::PI * 100.0);
+    let Estimate { mean, std_err } = cells_mean(&run, 0, Estimator::Point, &[0]);
+    let side = cells_mean(&run, 0, Estimator::Point, &[1, 10, 11]);
+    eprintln!(
+        "edge spot: {mean:.5e} ± {std_err:.1e} vs ρΦ/(πA) = {exact:.5e}; neighbours {:.1e}",
+        side.mean
+    );
+    assert!(
+        (mean - exact).abs() <= 4.0 * std_err + 1e-3 * exact,
+        "{mean} ± {std_err} vs {exact}"
+    );
+    assert!(std_err < 0.02 * exact);
+    assert_eq!(side.mean, 0.0);
 }

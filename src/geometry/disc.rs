@@ -23,6 +23,29 @@ pub fn polygon_in_disc(poly: &[DVec2], r: f64) -> f64 {
         .abs()
 }
 
+/// Area of the axis-aligned rectangle [lo, hi] inside the disc of radius r
+/// about c, exactly: the whole disc, nothing, or the rectangle's polygon
+/// clipped by its edge fans.
+pub fn rect_in_disc(lo: DVec2, hi: DVec2, c: DVec2, r: f64) -> f64 {
+    if hi.x <= lo.x || hi.y <= lo.y {
+        return 0.0;
+    }
+    if c.x - r >= lo.x && c.x + r <= hi.x && c.y - r >= lo.y && c.y + r <= hi.y {
+        return std::f64::consts::PI * r * r;
+    }
+    let (dx, dy) = ((lo.x - c.x).max(c.x - hi.x), (lo.y - c.y).max(c.y - hi.y));
+    if dx.max(0.0).powi(2) + dy.max(0.0).powi(2) >= r * r {
+        return 0.0;
+    }
+    let corners = [
+        DVec2::new(lo.x, lo.y) - c,
+        DVec2::new(hi.x, lo.y) - c,
+        DVec2::new(hi.x, hi.y) - c,
+        DVec2::new(lo.x, hi.y) - c,
+    ];
+    polygon_in_disc(&corners, r)
+}
+
 /// Signed area of disc(0, r) ∩ triangle (0, p, q).
 fn edge_fan(p: DVec2, q: DVec2, r: f64) -> f64 {
     let sector = |u: DVec2, v: DVec2| 0.5 * r * r * u.perp_dot(v).atan2(u.dot(v));
@@ -51,6 +74,42 @@ fn edge_fan(p: DVec2, q: DVec2, r: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A rectangle's part of a disc: the whole disc inside, half on an edge,
+    /// a quarter in a corner, the rectangle when it lies inside the disc,
+    /// nothing beyond, and a grid count where the circle cuts two edges.
+    #[test]
+    fn rectangle_areas_inside_a_disc() {
+        let pi = std::f64::consts::PI;
+        let (lo, hi) = (DVec2::ZERO, DVec2::new(10.0, 6.0));
+        let at = |x: f64, y: f64, r: f64| rect_in_disc(lo, hi, DVec2::new(x, y), r);
+        assert_eq!(at(5.0, 3.0, 1.0), pi);
+        assert!((at(5.0, 0.0, 1.0) - pi / 2.0).abs() < 1e-12);
+        assert!((at(10.0, 6.0, 1.0) - pi / 4.0).abs() < 1e-12);
+        assert!((at(5.0, 3.0, 50.0) - 60.0).abs() < 1e-9);
+        assert_eq!(at(12.0, 3.0, 1.0), 0.0);
+        let (c, r) = (DVec2::new(9.4, 5.7), 1.3);
+        // The count's own error: up to half a grid step times the straight
+        // edges' length inside the disc, ≈ 5e-4 of the area here (a 1-D
+        // midpoint rule of 2e6 slices agrees with the exact area to 1e-10).
+        let n = 2001;
+        let mut count = 0usize;
+        for i in 0..n {
+            for j in 0..n {
+                let p = c + r * DVec2::new(
+                    -1.0 + 2.0 * (i as f64 + 0.5) / n as f64,
+                    -1.0 + 2.0 * (j as f64 + 0.5) / n as f64,
+                );
+                if (p - c).length_squared() < r * r && p.cmpge(lo).all() && p.cmple(hi).all() {
+                    count += 1;
+                }
+            }
+        }
+        let grid = count as f64 * (2.0 * r / n as f64).powi(2);
+        let exact = rect_in_disc(lo, hi, c, r);
+        assert!((exact / grid - 1.0).abs() < 1e-3, "{exact} vs {grid}");
+        assert!((exact - 2.645_180_743_2).abs() < 1e-9, "{exact}");
+    }
 
     #[test]
     fn triangle_areas_inside_a_disc() {

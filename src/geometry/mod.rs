@@ -3,7 +3,7 @@
 
 pub mod aabox;
 pub mod disc;
-pub mod footprint;
+pub mod face_support;
 pub mod frame;
 pub mod mesh;
 pub mod section;

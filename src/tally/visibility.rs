@@ -24,7 +24,7 @@ use obvhs::bvh2::Bvh2;
 use obvhs::bvh2::builder::build_bvh2;
 use obvhs::ray::Ray;
 
-use crate::geometry::footprint::Footprint;
+use crate::geometry::face_support::FaceSupport;
 use crate::polarization::ObserverRow;
 use crate::tally::map::Radii;
 use crate::tally::ray_queries::{RayQueries, RayQuery};
@@ -132,35 +132,10 @@ pub fn sphere_volume_in_box(c: DVec3, r: f64, min: DVec3, max: DVec3) -> f64 {
     vol * (z1 - z0).max(0.0) / n as f64
 }
 
-/// Area of the disc of radius r about p (on the face plane) inside the
-/// rectangle origin + s u + t v, s, t ∈ [0, 1]: πr² when the disc lies
-/// inside; else integrated over 64 midpoint slices with the exact clipped
-/// chord in the other direction (error ~1e-4 of the area).
-pub fn disc_area_in_rect(p: DVec3, r: f64, origin: DVec3, u: DVec3, v: DVec3) -> f64 {
-    let (w, h) = (u.length(), v.length());
-    let d = p - origin;
-    let (x, y) = (d.dot(u) / w, d.dot(v) / h);
-    if x - r >= 0.0 && x + r <= w && y - r >= 0.0 && y + r <= h {
-        return std::f64::consts::PI * r * r;
-    }
-    let (x0, x1) = ((x - r).max(0.0), (x + r).min(w));
-    if x1 <= x0 {
-        return 0.0;
-    }
-    let n = 64;
-    let mut a = 0.0;
-    for i in 0..n {
-        let xi = x0 + (x1 - x0) * (i as f64 + 0.5) / n as f64;
-        let c = (r * r - (xi - x).powi(2)).max(0.0).sqrt();
-        a += ((y + c).min(h) - (y - c).max(0.0)).max(0.0);
-    }
-    a * (x1 - x0) / n as f64
-}
-
 /// A query on a diffuse (Lambertian) surface, docs/method.md eq. 2: the radiance
-/// leaving it toward the observer is Σ_j (ρ/π) Φ_j / (π R²) over the forward
-/// rays arriving on the same face and side within R of it. `beta` already
-/// holds β ρ/(π · π R²).
+/// leaving it toward the observer is Σ_j (ρ/π) Φ_j / A over the forward rays
+/// arriving on the same face and side within R of it, A the kernel's area —
+/// each arrival's own on a box face (`support`), the query's on a mesh.
 #[derive(Clone, Debug)]
 pub struct SurfaceQuery {
     pub pos: DVec3,
@@ -173,10 +148,11 @@ pub struct SurfaceQuery {
     /// kernel's area counts only that surface (transport/kernel.rs
     /// `surface_kernel`).
     pub normal: DVec3,
-    /// The outline of a box over the face that the kernel stops at
-    /// (geometry/footprint.rs): only arrivals on the query's side
-    /// of it count.
-    pub footprint: Option<Footprint>,
+    /// On a box face, where the kernel counts (geometry/face_support.rs):
+    /// an arrival counts there only, and divides by its own disc's part of
+    /// it (`beta` then holds β ρ/π); None on a mesh (`beta` holds
+    /// β ρ/(π A), A the query's own kernel area).
+    pub support: Option<FaceSupport>,
     /// The region on the observer's side of the surface: forward rays
     /// arriving from it are counted (on a curved or creased mesh the side
     /// of whichever facet they meet, as the kernel's area counts them).
@@ -289,7 +265,7 @@ impl VisibilityMap {
                 && q.region == region
                 && q.normal.dot(normal) > 0.0
                 && (q.pos - x).length_squared() < r2
-                && q.footprint.is_none_or(|f| f.same_side(x))
+                && q.support.is_none_or(|s| s.counts(x))
             {
                 f(q);
             }
@@ -482,31 +458,6 @@ mod tests {
             assert_eq!(w, 1.0)
         });
         assert_eq!(n, 1);
-    }
-
-    #[test]
-    fn disc_area_inside_a_rectangle() {
-        let (o, u, v) = (
-            DVec3::ZERO,
-            DVec3::new(10.0, 0.0, 0.0),
-            DVec3::new(0.0, 6.0, 0.0),
-        );
-        let pi = std::f64::consts::PI;
-        assert_eq!(
-            disc_area_in_rect(DVec3::new(5.0, 3.0, 0.0), 1.0, o, u, v),
-            pi
-        );
-        // On an edge: half; in a corner: a quarter.
-        assert!(
-            (disc_area_in_rect(DVec3::new(5.0, 0.0, 0.0), 1.0, o, u, v) / (pi / 2.0) - 1.0).abs()
-                < 1e-3
-        );
-        assert!(
-            (disc_area_in_rect(DVec3::new(10.0, 6.0, 0.0), 1.0, o, u, v) / (pi / 4.0) - 1.0).abs()
-                < 1e-3
-        );
-        // A disc larger than the rectangle: the rectangle.
-        assert!((disc_area_in_rect(DVec3::new(5.0, 3.0, 0.0), 50.0, o, u, v) - 60.0).abs() < 1e-9);
     }
 
     #[test]

@@ -40,7 +40,7 @@
 
 use glam::DVec3;
 
-use crate::geometry::footprint::Footprint;
+use crate::geometry::face_support::FaceSupport;
 use crate::geometry::frame::{reflect, sample_cosine_hemisphere};
 use crate::optics::fresnel::reflection_amplitudes;
 use crate::optics::{Finish, Reflectance, fresnel, refract};
@@ -56,7 +56,7 @@ use crate::transport::backward_films::PathWalk;
 use crate::transport::films::{Ior, filmed_face};
 use crate::transport::flight;
 use crate::transport::forward::Next;
-use crate::transport::kernel::{query_volumes, surface_kernel};
+use crate::transport::kernel::{SurfaceKernel, query_volumes, surface_kernel};
 use crate::transport::surface::Site;
 
 const MAX_EVENTS: u32 = 256;
@@ -461,16 +461,19 @@ fn follow(
         let mut inside_after = site.inside_if_reflected();
         // A surface query's kernel here (eq. 2): its area and where it stops.
         let r_area = out.radii.area;
-        let kernel_here = |pos| {
-            surface_kernel(
-                scene,
-                h.body as usize,
-                h.local_face,
-                pos,
-                r_area,
-                n_facing,
-                h.exiting,
-            )
+        // A box face's query divides each arrival by its own disc's part of
+        // the support; a mesh's by its own kernel area.
+        let kernel_here = |pos| match surface_kernel(
+            scene,
+            h.body as usize,
+            h.local_face,
+            pos,
+            r_area,
+            n_facing,
+            h.exiting,
+        ) {
+            SurfaceKernel::Face(support) => (1.0, Some(support)),
+            SurfaceKernel::Mesh { area } => (area, None),
         };
         // Printed dots: a dot with the local coverage (then a diffuse surface;
         // the forward pass scores every arrival there), else the bare face.
@@ -482,10 +485,10 @@ fn follow(
                 // weight c, and the path on through the bare face with 1 − c
                 // (the same expectation, far less noise at low coverage).
                 if c > 0.0 {
-                    let (area, footprint) = kernel_here(path.pos);
+                    let (area, support) = kernel_here(path.pos);
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = c * rho / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, n_facing, footprint, k, channel);
+                    let q = surface_query(out, path, cell, face, n_facing, support, k, channel);
                     out.rec.surface.push(q);
                 }
                 for b in path.beta.iter_mut() {
@@ -520,12 +523,11 @@ fn follow(
             Finish::Lambertian { reflectance } => {
                 if surface_bounces >= g.surface_depth {
                     // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / A, A the part of
-                    // the disc πR² it counts arrivals on (`surface_kernel`), so
-                    // queries near an edge or an outline are not biased.
-                    let (area, footprint) = kernel_here(path.pos);
+                    // the disc πR² the arrivals are counted on (`surface_kernel`).
+                    let (area, support) = kernel_here(path.pos);
                     let (rho, channel) = scene.reflectance_split(reflectance);
                     let k = rho / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, n_facing, footprint, k, channel);
+                    let q = surface_query(out, path, cell, face, n_facing, support, k, channel);
                     out.rec.surface.push(q);
                     return;
                 }
@@ -617,7 +619,7 @@ fn surface_query(
     cell: u32,
     face: u32,
     normal: DVec3,
-    footprint: Option<Footprint>,
+    support: Option<FaceSupport>,
     k: f64,
     channel: Option<usize>,
 ) -> SurfaceQuery {
@@ -632,7 +634,7 @@ fn surface_query(
         cell,
         face,
         normal,
-        footprint,
+        support,
         region: path.region,
         beta,
         col: out.push_columns(path, channel.map(|c| (c, 1.0))),

@@ -26,11 +26,12 @@ use std::sync::OnceLock;
 
 use glam::DVec3;
 
-use crate::geometry::footprint::Footprint;
+use crate::geometry::aabox::AaBox;
+use crate::geometry::face_support::FaceSupport;
 use crate::geometry::mesh::Near;
 use crate::scene::{BodyShape, Scene, Skip};
 use crate::tally::map::Radii;
-use crate::tally::visibility::{disc_area_in_rect, sphere_volume_in_box};
+use crate::tally::visibility::sphere_volume_in_box;
 use crate::transport::surface::Site;
 
 /// Directions of the Fibonacci-sphere rule (equal weights 4π/N).
@@ -149,17 +150,26 @@ fn region_ball(scene: &Scene, region: u32, pos: DVec3, r: Radii) -> [f64; 2] {
     })
 }
 
-/// The surface estimator's kernel (eq. 2): the part of the surface within R
-/// that the query counts arrivals on, and where it stops.
-/// - A box face: its rectangle ∩ the disc, on the query's side of the
-///   outline of the nearest box over the face within R (`Footprint`; box
-///   bodies only: a mesh over a box face is not looked for).
-/// - A mesh (one face): every facet within R that faces the way the query's
-///   side does (`facing`, the normal on the observer's side; `inside`: that
-///   side is the body's), each cut exactly. A flat stretch gives πR²; by a
-///   convex edge the facets beyond it count while they face the same way;
-///   the far side of a plate thinner than R, and walls at right angles, do
-///   not (the arrivals counted are the same: `VisibilityMap::for_surface`).
+/// The surface estimator's kernel (eq. 2) for a query on a diffuse face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SurfaceKernel {
+    /// A box face: each arrival divides by its own disc's part of the
+    /// support (the ray estimator's normalization, eq. 3b: for queries
+    /// spread evenly over the face each arrival's weights sum to its share,
+    /// edges and outlines included, so light concentrated against an edge
+    /// is not under-counted).
+    Face(FaceSupport),
+    /// A mesh: the query divides by the area of the facets within R that
+    /// face its way (each cut exactly; a flat stretch πR²; past a convex
+    /// edge the facets beyond it while they face the same way; never the
+    /// underside of a plate thinner than R, nor a wall at a right angle —
+    /// the arrivals counted are the same: `VisibilityMap::for_surface`).
+    Mesh { area: f64 },
+}
+
+/// The kernel of a surface query at `pos` on face `local_face` of `body`;
+/// `facing` is the surface's normal on the observer's side, `inside` says
+/// that side is the body's.
 pub fn surface_kernel(
     scene: &Scene,
     body: usize,
@@ -168,59 +178,47 @@ pub fn surface_kernel(
     r: f64,
     facing: DVec3,
     inside: bool,
-) -> (f64, Option<Footprint>) {
+) -> SurfaceKernel {
     match &scene.bodies[body].shape {
-        BodyShape::Box(bx) => {
-            let (o, u, v) = bx.face_frame(local_face as usize);
-            let whole = disc_area_in_rect(pos, r, o, u, v);
-            let Some(f) = footprint_over(scene, body, local_face as usize, pos, r, facing) else {
-                return (whole, None);
-            };
-            // The face's rectangle ∩ the box's outline, as origin and edges.
-            let (lo, hi) = (o.min(o + u + v), o.max(o + u + v));
-            let (mut corner, mut eu, mut ev) = (lo, DVec3::ZERO, DVec3::ZERO);
-            let mut empty = false;
-            for (k, e) in [&mut eu, &mut ev].into_iter().enumerate() {
-                let a = f.axes[k] as usize;
-                let (l, h) = (lo[a].max(f.lo[k]), hi[a].min(f.hi[k]));
-                corner[a] = l;
-                e[a] = h - l;
-                empty |= h <= l;
-            }
-            let under = if empty {
-                0.0
-            } else {
-                disc_area_in_rect(pos, r, corner, eu, ev)
-            };
-            let area = if f.inside { under } else { whole - under };
-            if area > 1e-9 * whole {
-                (area, Some(f))
-            } else {
-                (whole, None)
-            }
-        }
-        BodyShape::Mesh(m) => match m.near(pos, r) {
-            Near::Clear | Near::Plane(_) => (std::f64::consts::PI * r * r, None),
-            Near::Complex => (m.area_within(pos, r, facing, inside), None),
+        BodyShape::Box(bx) => SurfaceKernel::Face(face_support(
+            scene,
+            body,
+            bx,
+            local_face as usize,
+            pos,
+            r,
+            facing,
+        )),
+        BodyShape::Mesh(m) => SurfaceKernel::Mesh {
+            area: match m.near(pos, r) {
+                Near::Clear | Near::Plane(_) => std::f64::consts::PI * r * r,
+                Near::Complex => m.area_within(pos, r, facing, inside),
+            },
         },
     }
 }
 
-/// The box standing over a box face on the side `facing` points to, less
-/// than `r` away along the normal, whose outline crosses the disc of radius
-/// r about `pos` on the face: of several, one over `pos` first, then the
-/// nearest.
-fn footprint_over(
+/// A box face's support for a query at `pos`: the face, cut at the outline
+/// of a box standing over it on the side `facing` points to, less than `r`
+/// away along the normal (a box farther off casts a penumbra wider than the
+/// kernel), whose outline comes within 2r of the query — so that every
+/// arrival the query counts sees the same cut in its own disc. Of several,
+/// the one over the query first (a sheet's query under its guide keeps to
+/// the guide), then the nearest. Box bodies only: a mesh over a box face is
+/// not looked for.
+fn face_support(
     scene: &Scene,
     body: usize,
+    bx: &AaBox,
     local_face: usize,
     pos: DVec3,
     r: f64,
     facing: DVec3,
-) -> Option<Footprint> {
+) -> FaceSupport {
+    let face = FaceSupport::of_face(bx, local_face);
     let axis = local_face / 2;
     let up = facing[axis] > 0.0;
-    let mut best: Option<(f64, Footprint)> = None;
+    let mut best: Option<(f64, FaceSupport)> = None;
     for (b, other) in scene.bodies.iter().enumerate() {
         let BodyShape::Box(ob) = &other.shape else {
             continue;
@@ -231,34 +229,32 @@ fn footprint_over(
         } else {
             pos[axis] - ob.max[axis]
         };
-        if b == body || !(h > 0.0 && h < r) {
+        if b == body || !(h > 0.0 && h < r) || !face.outline_within(ob, pos, 2.0 * r) {
             continue;
         }
-        let f = Footprint::of(ob, axis, pos);
-        if !f.crosses_disc(pos, r) {
-            continue;
-        }
-        // The box over the query first (a sheet's query under its guide
-        // keeps to the guide), else the nearest.
-        let better = |(hb, fb): &(f64, Footprint)| (f.inside, -h) > (fb.inside, -*hb);
-        if best.as_ref().is_none_or(better) {
-            best = Some((h, f));
+        let cut = face.cut_by(ob, pos);
+        let over = |s: &FaceSupport| s.cut.is_some_and(|c| c.inside);
+        if best
+            .as_ref()
+            .is_none_or(|(hb, sb)| (over(&cut), -h) > (over(sb), -*hb))
+        {
+            best = Some((h, cut));
         }
     }
-    best.map(|(_, f)| f)
+    best.map_or(face, |(_, s)| s)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// A sheet's kernel under a guide 0.1 mm above it, against a count of
-    /// points over the disc: the sheet's part of the disc on the query's
-    /// side of the guide's outline (under it, beside it, by a corner), and
-    /// the whole disc where the outline misses it or the guide stands
-    /// farther than R above.
+    /// Which queries on a sheet 0.1 mm under a guide get the guide's outline
+    /// as their cut: those within 2R of it, under it or beside it (by a
+    /// corner too), not those farther in, nor any when the guide stands
+    /// farther than R above (the areas on each side:
+    /// geometry/face_support.rs).
     #[test]
-    fn a_sheet_kernel_keeps_to_its_side_of_the_guide_over_it() {
+    fn a_sheet_kernel_is_cut_by_the_guide_over_it() {
         let json = r#"{ "name": "t", "ambient": "air",
           "bodies": [
             { "name": "guide", "shape": { "type": "box", "center": [0, 0, 0], "size": [100, 60, 4] }, "material": "pmma" },
@@ -267,61 +263,31 @@ mod tests {
           "sources": [ { "type": "led", "name": "l", "position": [-50.1, 0, 0], "direction": [1, 0, 0], "up": [0, 0, 1],
             "size": [1, 1], "pattern": { "type": "lambertian" }, "flux": { "w": 1 },
             "spectrum": { "type": "monochromatic", "wavelength_nm": 555 } } ] }"#;
-        let d =
-            crate::device::Device::from_json(json, "t.json", std::path::Path::new(".")).unwrap();
-        let scene = Scene::build(&d, "t.json").unwrap();
-        let sheet = scene.bodies.iter().position(|b| b.name == "sheet").unwrap();
-        let top = 4; // +z (BoxFace order ±x, ±y, ±z)
-        let (r, z) = (2.5, -2.1);
-        let inside_guide = |x: f64, y: f64| x.abs() <= 50.0 && y.abs() <= 30.0;
-        let on_sheet = |x: f64, y: f64| x.abs() <= 52.0 && y.abs() <= 32.0;
-        for (x, y, cut) in [
-            (49.0, 0.0, true),
-            (51.0, 0.0, true),
-            (49.0, 29.0, true),
-            (51.5, 31.5, true),
-            (0.0, 0.0, false),
-            (47.0, 0.0, false),
-        ] {
-            let (area, f) =
-                surface_kernel(&scene, sheet, top, DVec3::new(x, y, z), r, DVec3::Z, false);
-            assert_eq!(f.is_some(), cut, "at ({x}, {y})");
-            // Midpoints of a 1000 × 1000 grid over the disc's square.
-            let (n, mine) = (1000, inside_guide(x, y));
-            let mut count = 0usize;
-            for i in 0..n {
-                for j in 0..n {
-                    let px = x - r + 2.0 * r * (i as f64 + 0.5) / n as f64;
-                    let py = y - r + 2.0 * r * (j as f64 + 0.5) / n as f64;
-                    if (px - x).powi(2) + (py - y).powi(2) < r * r
-                        && on_sheet(px, py)
-                        && inside_guide(px, py) == mine
-                    {
-                        count += 1;
-                    }
-                }
+        let cut_at = |json: &str, pos: DVec3| {
+            let d = crate::device::Device::from_json(json, "t.json", std::path::Path::new("."))
+                .unwrap();
+            let scene = Scene::build(&d, "t.json").unwrap();
+            let sheet = scene.bodies.iter().position(|b| b.name == "sheet").unwrap();
+            // Face +z (BoxFace order ±x, ±y, ±z), R 2.5 mm.
+            match surface_kernel(&scene, sheet, 4, pos, 2.5, DVec3::Z, false) {
+                SurfaceKernel::Face(s) => s.cut.map(|c| c.inside),
+                SurfaceKernel::Mesh { .. } => panic!("a box face's kernel"),
             }
-            let exact = count as f64 * (2.0 * r / n as f64).powi(2);
-            assert!(
-                (area / exact - 1.0).abs() < 2e-3,
-                "at ({x}, {y}): kernel {area}, count {exact}"
-            );
+        };
+        for (x, y, cut) in [
+            (49.0, 0.0, Some(true)),
+            (51.0, 0.0, Some(false)),
+            (49.0, 29.0, Some(true)),
+            (51.5, 31.5, Some(false)),
+            (46.0, 0.0, Some(true)),
+            (44.0, 0.0, None),
+            (0.0, 0.0, None),
+        ] {
+            assert_eq!(cut_at(json, DVec3::new(x, y, -2.1)), cut, "at ({x}, {y})");
         }
         // The guide 3 mm above instead: farther than R, no cut.
         let far = json.replace("[0, 0, -2.6]", "[0, 0, -5.5]");
-        let d =
-            crate::device::Device::from_json(&far, "t.json", std::path::Path::new(".")).unwrap();
-        let scene = Scene::build(&d, "t.json").unwrap();
-        let (_, f) = surface_kernel(
-            &scene,
-            sheet,
-            top,
-            DVec3::new(49.0, 0.0, -5.0),
-            r,
-            DVec3::Z,
-            false,
-        );
-        assert!(f.is_none());
+        assert_eq!(cut_at(&far, DVec3::new(49.0, 0.0, -5.0)), None);
     }
 
     /// The rule against the exact sphere ∩ box volume: a wall through the
