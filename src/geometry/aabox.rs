@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use super::rounding_bound;
+use super::rounding::rounding_bound;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BoxFace {

@@ -11,7 +11,7 @@ use obvhs::{
     ray::RayHit, triangle::Triangle,
 };
 
-use super::rounding_bound;
+use super::rounding::rounding_bound;
 
 /// What `Mesh::edge_check` found: edges with one triangle (a hole, an open
 /// sheet) or with more than two (surfaces meeting along an edge), and a

@@ -7,7 +7,8 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use super::html::{CSS, est, img, read};
+use super::format::est;
+use super::html::{CSS, img, read};
 use super::svg::esc;
 use crate::Error;
 use crate::results::Uniformity;

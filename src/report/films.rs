@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use super::html::est;
+use super::format::est;
 use super::svg::esc;
 use crate::results::films::StackSummary;
 use crate::tally::Estimate;

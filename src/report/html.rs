@@ -9,6 +9,7 @@ use std::path::Path;
 use base64::Engine;
 use serde_json::Value;
 
+use super::format::est;
 use super::svg::{Series, esc, heatmap, line_chart, sketch};
 use crate::Error;
 use crate::results::Summary;
@@ -17,7 +18,6 @@ use crate::results::illuminance::IlluminanceSummary;
 use crate::results::maps::MapSummary;
 use crate::results::summary::FarFieldSummary;
 use crate::results::viewing::{PlaneCurve, ViewingAngle};
-use crate::tally::Estimate;
 
 pub(crate) fn read(dir: &Path, name: &str) -> Result<Vec<u8>, Error> {
     let p = dir.join(name);
@@ -32,22 +32,6 @@ pub(crate) fn img(dir: &Path, name: &str, alt: &str) -> Result<String, Error> {
         base64::engine::general_purpose::STANDARD.encode(b),
         esc(alt)
     ))
-}
-
-/// "m ± s" with digits that suit the error.
-pub fn pm(m: f64, s: f64) -> String {
-    if !m.is_finite() {
-        return "–".into();
-    }
-    if !(s.is_finite() && s > 0.0) {
-        return format!("{m:.5}");
-    }
-    let d = (-(s.log10().floor()) + 1.0).clamp(0.0, 8.0) as usize;
-    format!("{m:.d$} ± {s:.d$}")
-}
-
-pub(crate) fn est(e: Estimate) -> String {
-    pm(e.mean, e.std_err)
 }
 
 /// Rows of a CSV whose comment lines start with '#', as header → column.

@@ -5,6 +5,7 @@
 use plotters::prelude::*;
 
 use super::plot::{encode_png, ensure_font};
+use super::ramp::ramp;
 use crate::Error;
 use crate::results::uniformity::{PER_MM2_TO_PER_M2, sample_points};
 use crate::run::RunResult;
@@ -88,24 +89,6 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
             .map_err(|x| Error::Output(format!("luminance CSV: {x}")))?;
     }
     Ok(out)
-}
-
-/// Viridis-like colour ramp (5 anchors, linear in between).
-pub(crate) fn ramp(t: f64) -> RGBColor {
-    const A: [(f64, [f64; 3]); 5] = [
-        (0.0, [68., 1., 84.]),
-        (0.25, [59., 82., 139.]),
-        (0.5, [33., 145., 140.]),
-        (0.75, [94., 201., 98.]),
-        (1.0, [253., 231., 37.]),
-    ];
-    let t = t.clamp(0.0, 1.0);
-    let k = A.iter().position(|a| a.0 >= t).unwrap_or(4).max(1);
-    let (t0, c0) = A[k - 1];
-    let (t1, c1) = A[k];
-    let f = (t - t0) / (t1 - t0);
-    let c = |i: usize| (c0[i] + (c1[i] - c0[i]) * f) as u8;
-    RGBColor(c(0), c(1), c(2))
 }
 
 pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
@@ -239,7 +222,7 @@ pub fn grid_png(
         }
         // Colour bar, with its range written out.
         root.draw(&Text::new(
-            format!("0 … {} {unit}", super::svg::num(vmax)),
+            format!("0 … {} {unit}", super::format::num(vmax)),
             ((w - 135) as i32, h as i32 - 30),
             ("sans-serif", 13),
         ))

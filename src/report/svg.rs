@@ -4,7 +4,8 @@
 
 use std::fmt::Write;
 
-use super::luminance::ramp;
+use super::format::num;
+use super::ramp::ramp;
 
 /// Escape text for XML.
 pub fn esc(s: &str) -> String {
@@ -32,27 +33,6 @@ fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         t += step;
     }
     out
-}
-
-pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{v:.2e}")
-    } else if a >= 100.0 {
-        format!("{v:.0}")
-    } else if a >= 1.0 {
-        format!("{v:.2}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
-    } else {
-        format!("{v:.4}")
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
-    }
 }
 
 /// A map of `nu × nv` cells (first index fastest) over a `width × height`

@@ -4,8 +4,8 @@
 
 use plotters::prelude::*;
 
-use super::luminance::ramp;
 use super::plot::{encode_png, ensure_font};
+use super::ramp::ramp;
 use super::xy_plot::{XySeries, xy_png};
 use crate::Error;
 use crate::results::viewing::{Conoscope, PlaneCurve, ViewingAngle};
@@ -41,8 +41,8 @@ pub fn csv(v: &ViewingAngle, batches: u32) -> Result<Vec<u8>, Error> {
                     c.v_prime[i],
                     c.duv_from_normal[i],
                 ] {
-                    row.push(num(x.mean));
-                    row.push(num(x.std_err));
+                    row.push(csv_cell(x.mean));
+                    row.push(csv_cell(x.std_err));
                 }
                 w.write_record(&row).map_err(e)?;
             }
@@ -82,7 +82,7 @@ pub fn png(device_name: &str, v: &ViewingAngle) -> Result<Vec<u8>, Error> {
 }
 
 /// A CSV cell: the number, or empty where there is none (NaN).
-fn num(x: f64) -> String {
+fn csv_cell(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.6e}")
     } else {
@@ -115,8 +115,8 @@ pub fn conoscope_csv(v: &ViewingAngle, c: &Conoscope, batches: u32) -> Result<Ve
             for (k, p) in c.phi_deg.iter().enumerate() {
                 let mut row = vec![format!("{t}"), format!("{p}")];
                 for x in [c.luminance_cd_m2[j][k], c.u_prime[j][k], c.v_prime[j][k]] {
-                    row.push(num(x.mean));
-                    row.push(num(x.std_err));
+                    row.push(csv_cell(x.mean));
+                    row.push(csv_cell(x.std_err));
                 }
                 w.write_record(&row).map_err(e)?;
             }
@@ -232,7 +232,7 @@ pub fn conoscope_png(device_name: &str, v: &ViewingAngle, c: &Conoscope) -> Resu
         }
         for (t, label) in [(1.0, vmax), (0.5, 0.5 * vmax), (0.0, 0.0)] {
             root.draw(&Text::new(
-                super::svg::num(label),
+                super::format::num(label),
                 (bx + 30, by + ((1.0 - t) * bh as f64) as i32 - 6),
                 ("sans-serif", 13),
             ))

@@ -5,15 +5,18 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+mod options;
 pub mod pilot;
 mod schedule;
 mod stop;
 
+pub use options::{MapError, RunOptions, Target, TargetOutput};
 use schedule::Schedule;
+pub use schedule::{batch_rays, rank_range};
 use stop::StopRules;
 pub use stop::target_error;
 
-use crate::checkpoint::{BatchRecord, Checkpoint};
+use crate::checkpoint::BatchRecord;
 use crate::device::Device;
 use crate::plan::Plan;
 use crate::scene::Scene;
@@ -21,79 +24,6 @@ use crate::tally::illuminance::IlluminanceTarget;
 use crate::tally::map::MapGeom;
 use crate::tally::{BatchStats, FarFieldBins, Layout};
 use crate::transport::{Counters, Forward};
-
-#[derive(Clone, Debug, Default)]
-pub struct RunOptions {
-    pub rays: Option<u64>,
-    pub seed: Option<u64>,
-    pub threads: Option<usize>,
-    /// Print progress to stderr.
-    pub progress: bool,
-    /// Stop after this many seconds (checked between chunks of batches).
-    pub time_limit_s: Option<f64>,
-    /// Stop once this output's relative standard error is reached.
-    pub target: Option<Target>,
-    /// Run only batches [first, last) of the device's fixed run (split a run
-    /// across processes; `merge` combines the parts).
-    pub batch_range: Option<(u32, u32)>,
-    /// Write each finished batch here, and take batches already there.
-    pub checkpoint: Option<Checkpoint>,
-    /// Return every batch's raw tally in `RunResult::records` instead of
-    /// pushing it into the statistics, which stay empty (MPI ranks send the
-    /// records to rank 0, which pushes all of them once).
-    pub records_only: bool,
-    /// Set (by a Ctrl-C handler) to stop at the next batch boundary: batches
-    /// not yet started are skipped, finished ones are checkpointed, and the
-    /// run returns `Error::Interrupted`.
-    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
-}
-
-/// An error target: `--target-error 1% --target efficiency|map:NAME`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Target {
-    pub output: TargetOutput,
-    /// Relative standard error to reach (0.01 for 1 %).
-    pub rel_error: f64,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum TargetOutput {
-    Efficiency,
-    /// A luminance map or camera by name, its error measured by `rule`.
-    Map {
-        name: String,
-        rule: MapError,
-    },
-}
-
-/// How a map's relative error is measured for a target.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum MapError {
-    /// `map:NAME`: the map's RMS standard error over its mean luminance,
-    /// √(mean SE²)/mean L — the error of the map as a whole, as a map is
-    /// compared with a reference (bright cells converge first, dim ones
-    /// later).
-    Map,
-    /// `cells:NAME`: every lit cell's own relative SE, the worst of them —
-    /// the dimmest cells too must reach the target.
-    Cells,
-    /// `9-point:NAME`: the relative SE of the map's 9-point uniformity
-    /// (min/max over the VESA points; jackknife over batches).
-    NinePoint,
-}
-
-impl MapError {
-    pub const ALL: [MapError; 3] = [MapError::Map, MapError::Cells, MapError::NinePoint];
-
-    /// Its prefix in `--target RULE:NAME` and its name in the outputs.
-    pub fn name(self) -> &'static str {
-        match self {
-            MapError::Map => "map",
-            MapError::Cells => "cells",
-            MapError::NinePoint => "9-point",
-        }
-    }
-}
 
 pub struct RunResult {
     pub plan: Plan,
@@ -135,19 +65,6 @@ pub struct RunResult {
     pub traced: Counters,
     /// The batches' raw tallies, in batch order, when `records_only` asked.
     pub records: Vec<BatchRecord>,
-}
-
-/// Rays in batch b when `rays` are split over `batches` as evenly as possible.
-pub fn batch_rays(rays: u64, batches: u32, b: u32) -> u64 {
-    let base = rays / batches as u64;
-    base + u64::from((b as u64) < rays % batches as u64)
-}
-
-/// Batches [first, last) of process `rank` among `size` (MPI ranks, see distributed.rs): contiguous, sizes
-/// differing by at most one, in rank order.
-pub fn rank_range(batches: u32, rank: u32, size: u32) -> (u32, u32) {
-    let at = |r: u32| (batches as u64 * r as u64 / size as u64) as u32;
-    (at(rank), at(rank + 1))
 }
 
 /// What a run fixes before its first batch.
@@ -544,25 +461,4 @@ fn interrupted_error(opts: &RunOptions, first: u32, last: u32) -> crate::Error {
         None => "interrupted: nothing was written (run with --checkpoint to keep finished batches)"
             .into(),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::rank_range;
-
-    #[test]
-    fn rank_ranges_tile_the_batches() {
-        for batches in [1u32, 2, 7, 20, 101] {
-            for size in 1u32..9 {
-                let mut next = 0;
-                for r in 0..size {
-                    let (a, b) = rank_range(batches, r, size);
-                    assert_eq!(a, next);
-                    assert!(b >= a && b - a <= batches.div_ceil(size));
-                    next = b;
-                }
-                assert_eq!(next, batches);
-            }
-        }
-    }
 }

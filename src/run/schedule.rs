@@ -2,7 +2,7 @@
 //! splits its rays over the device's batches (or a range of them); a time-
 //! or error-controlled run keeps the device's batch size and adds batches.
 
-use super::RunOptions;
+use super::options::RunOptions;
 use crate::device::Simulation;
 
 /// Most batches an open-ended (time or error controlled) run may take.
@@ -59,7 +59,41 @@ impl Schedule {
         if self.open_ended {
             self.batch_size
         } else {
-            super::batch_rays(self.rays, self.batches, b)
+            batch_rays(self.rays, self.batches, b)
+        }
+    }
+}
+
+/// Rays in batch b when `rays` are split over `batches` as evenly as possible.
+pub fn batch_rays(rays: u64, batches: u32, b: u32) -> u64 {
+    let base = rays / batches as u64;
+    base + u64::from((b as u64) < rays % batches as u64)
+}
+
+/// Batches [first, last) of process `rank` among `size` (MPI ranks, see distributed.rs): contiguous, sizes
+/// differing by at most one, in rank order.
+pub fn rank_range(batches: u32, rank: u32, size: u32) -> (u32, u32) {
+    let at = |r: u32| (batches as u64 * r as u64 / size as u64) as u32;
+    (at(rank), at(rank + 1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rank_range;
+
+    #[test]
+    fn rank_ranges_tile_the_batches() {
+        for batches in [1u32, 2, 7, 20, 101] {
+            for size in 1u32..9 {
+                let mut next = 0;
+                for r in 0..size {
+                    let (a, b) = rank_range(batches, r, size);
+                    assert_eq!(a, next);
+                    assert!(b >= a && b - a <= batches.div_ceil(size));
+                    next = b;
+                }
+                assert_eq!(next, batches);
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use super::{MapError, RunOptions, Target, TargetOutput};
+use super::options::{MapError, RunOptions, Target, TargetOutput};
 use crate::tally::map::MapGeom;
 use crate::tally::resample::over_batches;
 use crate::tally::sample_points::{min_over_max, sample_cells};

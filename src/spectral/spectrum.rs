@@ -6,7 +6,8 @@
 //! exactly for evenly spaced data. Sampling inverts the CDF of that
 //! piecewise-linear density exactly (no RGB, no snapping).
 
-use super::{KM_LM_PER_W, LAMBDA_MAX_NM, LAMBDA_MIN_NM, photopic_v};
+use super::cie::{KM_LM_PER_W, photopic_v, xyz_bar};
+use super::range::{LAMBDA_MAX_NM, LAMBDA_MIN_NM};
 
 /// Named phosphor-converted white LEDs: a blue pump (450 nm, FWHM 20 nm) plus
 /// one broad phosphor band (FWHM 120 nm). Peak and height were fitted so that
@@ -255,13 +256,13 @@ impl Spectrum {
     pub fn xyz_per_w(&self) -> [f64; 3] {
         match self {
             Spectrum::Monochromatic(l) => {
-                let c = super::xyz_bar(*l);
+                let c = xyz_bar(*l);
                 [KM_LM_PER_W * c[0], KM_LM_PER_W * c[1], KM_LM_PER_W * c[2]]
             }
             Spectrum::Tabulated(t) => {
                 let mut out = [0.0; 3];
                 for (k, o) in out.iter_mut().enumerate() {
-                    *o = KM_LM_PER_W * t.mean_of(|l| super::xyz_bar(l)[k]);
+                    *o = KM_LM_PER_W * t.mean_of(|l| xyz_bar(l)[k]);
                 }
                 out
             }

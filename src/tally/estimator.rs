@@ -2,7 +2,7 @@
 //! with its block in the map's tally (tally/layout.rs `map`) and its name in
 //! the outputs. Which ones run is the plan's rule (`plan::map_geometry`).
 
-pub use super::scorers::column::ColumnView;
+use crate::geometry::aabox::{AaBox, BoxFace};
 
 /// One luminance estimator. The discriminant is its block in the layout;
 /// outputs name it in lower case (`name`).
@@ -128,6 +128,20 @@ impl EstimatorSet {
             Estimator::Forward
         }
     }
+}
+
+/// What the column estimator of one map needs of the scene (plan::column_view).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColumnView {
+    pub bx: AaBox,
+    /// The map's face.
+    pub face: BoxFace,
+    /// Global id of the box's face 0 (its finishes: `face_base + local`).
+    pub face_base: u32,
+    /// The box's region (its medium and index) and the region around it.
+    pub region: u32,
+    pub outside: u32,
+    pub medium: usize,
 }
 
 #[cfg(test)]

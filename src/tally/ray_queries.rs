@@ -36,7 +36,10 @@ use obvhs::bvh2::Bvh2;
 use obvhs::bvh2::builder::build_bvh2;
 
 use crate::geometry::aabox::AaBox;
-use crate::tally::visibility::BETA_NODES;
+use crate::spectral::nodes::NODES as BETA_NODES;
+
+/// Marks a query without an observer row (D = (1, 0, 0, 0)).
+pub const NO_ROW: u32 = u32::MAX;
 
 /// Longest BVH piece of a ray query, in kernel radii.
 const PIECE_RADII: f64 = 4.0;
@@ -232,7 +235,7 @@ mod tests {
             medium: 0,
             beta: [1.0; BETA_NODES],
             col: 0,
-            row: crate::tally::visibility::NO_ROW,
+            row: NO_ROW,
         }
     }
 

@@ -27,6 +27,7 @@ use obvhs::ray::Ray;
 use crate::geometry::face_support::FaceSupport;
 use crate::polarization::ObserverRow;
 use crate::tally::map::Radii;
+pub use crate::tally::ray_queries::NO_ROW;
 use crate::tally::ray_queries::{RayQueries, RayQuery};
 
 /// Wavelength nodes of the backward throughput (the scene's
@@ -56,9 +57,6 @@ pub struct QueryPoint {
     /// detector, the scalar plan).
     pub row: u32,
 }
-
-/// Marks a query without an observer row (D = (1, 0, 0, 0)).
-pub const NO_ROW: u32 = u32::MAX;
 
 /// What one observer's backward rays of one batch leave.
 #[derive(Default)]

@@ -25,9 +25,9 @@
 
 use glam::DVec3;
 
-use super::backward::{Path, interface};
-use super::films::{Ior, StackEvent, Walker};
+use super::path::{Path, interface};
 use super::polarization::sheet_mueller;
+use super::walker::{Ior, StackEvent, Walker};
 use crate::geometry::frame::reflect;
 use crate::media::Phase;
 use crate::optics::film::{Polarizer, Sheet};

@@ -12,10 +12,11 @@
 
 use glam::DVec3;
 
-use super::films::{Ior, StackEvent, Walker, filmed_face};
+use super::films::filmed_face;
 use super::forward::{Forward, Next, Ray, interface};
 use super::polarization::PolState;
 use super::surface::Site;
+use super::walker::{Ior, StackEvent, Walker};
 use crate::geometry::frame::reflect;
 use crate::media::Phase;
 use crate::optics::film::Polarizer;

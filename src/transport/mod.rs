@@ -9,9 +9,11 @@ pub mod flight;
 pub mod forward;
 mod forward_films;
 pub mod kernel;
+mod path;
 pub mod polarization;
 mod prism;
 pub mod surface;
+mod walker;
 pub mod window;
 
 pub use forward::{Counters, Forward};

@@ -27,7 +27,7 @@
 
 use glam::DVec3;
 
-use super::films::{Exit, Ior, Walker};
+use super::walker::{Exit, Ior, Walker};
 use crate::optics::film::{ApexArc, Prisms};
 use crate::sampling::Rng;
 

@@ -26,31 +26,18 @@
 use glam::DVec3;
 
 use super::Collision;
-use crate::geometry::aabox::{AaBox, BoxFace};
+use crate::geometry::aabox::BoxFace;
 use crate::optics::fresnel::{inner_view, reflection_amplitudes};
 use crate::optics::{Finish, fresnel};
 use crate::polarization::{ObserverRow, PlaneMueller};
 use crate::scene::Scene;
+use crate::tally::estimator::ColumnView;
 use crate::tally::map::{FaceGrid, MapGeom};
 use crate::tally::ray::RayTally;
 use crate::tally::{Estimator, Layout, Unit};
 
 const MAX_REFLECTIONS: usize = 64;
 const NEGLIGIBLE: f64 = 1e-7;
-
-/// What the column estimator of one map needs of the scene (plan::column_view).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ColumnView {
-    pub bx: AaBox,
-    /// The map's face.
-    pub face: BoxFace,
-    /// Global id of the box's face 0 (its finishes: `face_base + local`).
-    pub face_base: u32,
-    /// The box's region (its medium and index) and the region around it.
-    pub region: u32,
-    pub outside: u32,
-    pub medium: usize,
-}
 
 /// One reflection of a chain inside the box: which face, and the reflectance
 /// (M11 of the Mueller matrix) — or None where the light ends (an absorber).
