@@ -6,6 +6,7 @@ pub mod disc;
 pub mod face_support;
 pub mod frame;
 pub mod mesh;
+pub mod mesh_topology;
 pub mod rounding;
 pub mod section;
 
