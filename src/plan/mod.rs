@@ -1,0 +1,16 @@
+//! The run plan (docs/method.md §6): the one record of what a run does,
+//! decided once at load (record.rs), printed (display.rs) and stored in
+//! summary.json.
+
+mod display;
+mod lines;
+mod maps;
+mod modes;
+mod pilot;
+mod record;
+
+pub use lines::map_lines;
+pub use maps::{column_view, map_geometry};
+pub use modes::{Polarization, Spectral};
+pub use pilot::{Pilot, PilotTrial};
+pub use record::Plan;
