@@ -619,3 +619,92 @@ fn a_circle_is_found() {
     found[0].sort();
     assert_eq!(found[0], vec![m("a"), m("b"), m("c")]);
 }
+
+/// Every `fn` with a body: its name, first line and length in lines (from
+/// the `fn` to its closing brace).
+fn function_lengths(code: &[char]) -> Vec<(String, usize, usize)> {
+    let line_of = |at: usize| code[..at].iter().filter(|&&c| c == '\n').count() + 1;
+    let mut out = Vec::new();
+    for at in 0..code.len() {
+        if !word_at(code, at, "fn") {
+            continue;
+        }
+        let name: String = code[at + 2..]
+            .iter()
+            .skip_while(|c| c.is_whitespace())
+            .take_while(|&&c| is_ident(c))
+            .collect();
+        if name.is_empty() {
+            continue; // `fn(` in a type
+        }
+        // The body opens at the first `{` outside the signature's brackets;
+        // a `;` first is a declaration without a body.
+        let mut depth = 0i32;
+        let mut open = None;
+        for (k, &c) in code.iter().enumerate().skip(at) {
+            match c {
+                '(' | '[' | '<' => depth += 1,
+                ')' | ']' | '>' => depth -= 1,
+                '{' if depth <= 0 => {
+                    open = Some(k);
+                    break;
+                }
+                ';' if depth <= 0 => break,
+                _ => {}
+            }
+        }
+        let Some(open) = open else { continue };
+        let mut braces = 0;
+        let close = (open..code.len()).find(|&k| {
+            match code[k] {
+                '{' => braces += 1,
+                '}' => braces -= 1,
+                _ => {}
+            }
+            braces == 0
+        });
+        if let Some(close) = close {
+            out.push((name, line_of(at), line_of(close) - line_of(at) + 1));
+        }
+    }
+    out
+}
+
+/// Rooms stay small enough to read: no file over 700 lines, no function
+/// over 150 (docs/architecture.md).
+#[test]
+fn files_and_functions_stay_small() {
+    let house = House::load();
+    let mut wrong = Vec::new();
+    let mut functions = 0;
+    for (m, s) in &house.files {
+        let lines = s.code.iter().filter(|&&c| c == '\n').count();
+        if lines > 700 {
+            wrong.push(format!("{}: {lines} lines (at most 700)", house.name(m)));
+        }
+        for (name, line, len) in function_lengths(&s.code) {
+            functions += 1;
+            if len > 150 {
+                wrong.push(format!(
+                    "{}:{line}: fn {name} is {len} lines (at most 150)",
+                    house.name(m)
+                ));
+            }
+        }
+    }
+    assert!(functions > 1000, "only {functions} functions seen");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The length counter on a small text: a signature over several lines, a
+/// nested function, a declaration without a body.
+#[test]
+fn function_lengths_are_counted_from_fn_to_its_brace() {
+    let code = blank(
+        "fn a(\n    x: u32,\n) -> Vec<u8> {\n    fn b() {}\n    vec![]\n}\ntrait T { fn c(&self); }\n",
+    );
+    assert_eq!(
+        function_lengths(&code),
+        [("a".to_string(), 1, 6), ("b".to_string(), 4, 1)]
+    );
+}

@@ -167,7 +167,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             crate::report::html::write_report(&dir)?;
             println!("wrote {}", dir.join("report.html").display());
             if pdf {
-                crate::report::html::print_pdf(&dir)?;
+                crate::report::pdf::print_pdf(&dir)?;
                 println!("wrote {}", dir.join("report.pdf").display());
             }
             Ok(())

@@ -14,6 +14,7 @@ pub mod html;
 pub mod illuminance;
 pub mod luminance;
 pub mod media;
+pub mod pdf;
 pub mod photometric;
 pub mod plot;
 pub mod ramp;

@@ -217,204 +217,245 @@ fn follow(
 ) {
     let mut surface_bounces = 0;
     for _ in 0..MAX_EVENTS {
-        // Russian roulette on a faint path (unbiased), judged at λ_ref.
-        let depth: f64 = path
-            .columns
-            .iter()
-            .zip(&out.sigma_ref)
-            .map(|(m, s)| m * s)
-            .sum();
-        let b_ref =
-            crate::spectral::nodes::interpolate(&out.basis_ref, &path.beta) * (-depth).exp();
-        if b_ref < 1e-3 / g.queries as f64 {
-            if rng.uniform() < 0.5 {
-                return;
-            }
-            for b in path.beta.iter_mut() {
-                *b *= 2.0;
-            }
+        if !survives_roulette(path, out, g.queries, rng) {
+            return;
         }
         let hit = match first.take() {
             Some(h) => Some(h),
             None => scene.intersect(path.region, path.pos, path.d, path.skip),
         };
-        let r = &scene.regions[path.region as usize];
-        if let (Some(k), Some(h)) = (r.medium, hit) {
-            let m = &scene.media[k];
-            let s = h.t;
-            let profile = m.profile.as_ref();
-            let column = flight::column(profile, path.pos, path.d, s);
-            if g.estimators.ray {
-                ray_query(scene, out, path, cell, k, s);
-            }
-            let s0 = flight::forced_density(
-                m.at(scene.lambda_ref).sigma_t,
-                column,
-                m.scatters_anywhere(),
-            );
-            let point_queries = g.estimators.point || g.estimators.beam;
-            let forced = if point_queries {
-                flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
-            } else {
-                None
-            };
-            if let Some(f) = forced {
-                let pos = path.pos + f.t * path.d;
-                // Weight β σ_s(λ) e^(−σ_t(λ) M)/q(M), σ_s and the transmittance
-                // evaluated per photon (VisibilityMap::weight); the profile's
-                // m(x) cancels between σ_s m(x) and the density q(M) m(x) of t.
-                let mut beta = path.beta;
-                for b in beta.iter_mut() {
-                    *b /= f.pdf;
-                }
-                let [v_point, v_beam] = query_volumes(scene, path.region, pos, out.radii);
-                let col = out.push_columns(path, Some((k, f.column)));
-                let row = out.push_row(path);
-                out.rec.volume.push(QueryPoint {
-                    pos,
-                    wo: -path.d,
-                    cell,
-                    region: path.region,
-                    v_point,
-                    v_beam,
-                    beta,
-                    col,
-                    medium: k as u32,
-                    row,
-                });
-            }
-            // Transmittance through the whole segment: exp(−σ_t M(s)) at any λ.
-            path.columns[k] += column;
+        if let (Some(k), Some(h)) = (scene.regions[path.region as usize].medium, hit) {
+            medium_segment(scene, g, path, cell, rng, out, k, h.t);
         }
         let Some(h) = hit else { return };
-        path.pos += h.t * path.d;
-        let site = Site::at(scene, h, path.d);
-        let (body, face, n_facing) = (site.body, site.face, site.n_facing);
-        let mut inside_after = site.inside_if_reflected();
-        // A surface query's kernel here (eq. 2): its area and where it stops.
-        let r_area = out.radii.area;
-        // A box face's query divides each arrival by its own disc's part of
-        // the support; a mesh's by its own kernel area.
-        let kernel_here = |pos| match surface_kernel(
-            scene,
-            h.body as usize,
-            h.local_face,
-            pos,
-            r_area,
-            n_facing,
-            h.exiting,
-        ) {
-            SurfaceKernel::Face(support) => (1.0, Some(support)),
-            SurfaceKernel::Mesh { area } => (area, None),
-        };
-        // Printed dots: a dot with the local coverage (then a diffuse surface;
-        // the forward pass scores every arrival there), else the bare face.
-        let mut finish = site.finish;
-        if let Some(dots) = site.dots(scene, path.pos) {
-            let (c, reflectance) = (dots.coverage, dots.reflectance);
-            if surface_bounces >= g.surface_depth {
-                // Split rather than choose: a surface query for the dots with
-                // weight c, and the path on through the bare face with 1 − c
-                // (the same expectation, far less noise at low coverage).
-                if c > 0.0 {
-                    let (area, support) = kernel_here(path.pos);
-                    let (rho, channel) = scene.reflectance_split(reflectance);
-                    let k = c * rho / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, n_facing, support, k, channel);
-                    out.rec.surface.push(q);
-                }
-                for b in path.beta.iter_mut() {
-                    *b *= 1.0 - c;
-                }
-                finish = Finish::Fresnel;
-            } else {
-                finish = Finish::dot_or_bare(reflectance, c, rng.uniform());
-            }
+        if !surface_event(scene, g, path, cell, rng, out, h, &mut surface_bounces) {
+            return;
         }
-        match finish {
-            Finish::Fresnel => {
-                let other = site.other;
-                let (d, refracted) = interface(
-                    path,
-                    scene,
-                    Ior::Region(path.region),
-                    Ior::Region(other),
-                    n_facing,
-                    rng,
-                );
-                path.d = d;
-                if refracted {
-                    path.region = other;
-                    inside_after = !h.exiting;
-                }
-            }
-            Finish::Mirror { reflectance } => {
-                path.mirror(n_facing);
-                path.reflect_off(scene, reflectance);
-            }
-            Finish::Lambertian { reflectance } => {
-                if surface_bounces >= g.surface_depth {
-                    // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / A, A the part of
-                    // the disc πR² the arrivals are counted on (`surface_kernel`).
-                    let (area, support) = kernel_here(path.pos);
-                    let (rho, channel) = scene.reflectance_split(reflectance);
-                    let k = rho / std::f64::consts::PI / area;
-                    let q = surface_query(out, path, cell, face, n_facing, support, k, channel);
-                    out.rec.surface.push(q);
-                    return;
-                }
-                surface_bounces += 1;
-                path.d = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
-                if let Some(row) = path.row.as_mut() {
-                    row.depolarize(-path.d);
-                }
-                path.reflect_off(scene, reflectance);
-            }
-            Finish::Absorber => return,
-            Finish::Scatter { model } => {
-                // The model is reciprocal: the path scatters as light would
-                // (β ×= TIS + specular at its incidence), and goes on.
-                let m = &scene.scatter[model as usize];
-                let keep = m.kept(path.d, n_facing);
-                if !(keep > 0.0) {
-                    return;
-                }
-                for b in path.beta.iter_mut() {
-                    *b *= keep;
-                }
-                if rng.uniform() * keep < m.specular() {
-                    path.mirror(n_facing);
-                } else {
-                    let Some(d_new) = m.scatter(path.d, n_facing, rng) else {
-                        return;
-                    };
-                    path.d = d_new;
-                    if let Some(row) = path.row.as_mut() {
-                        row.depolarize(-path.d);
-                    }
-                }
-            }
-            Finish::Dots { .. } => {
-                unreachable!("dots are resolved to a dot or the bare face above")
-            }
-            Finish::Filmed { stack } => {
-                let mut walk = PathWalk {
-                    path: &mut *path,
-                    scene,
-                };
-                let next = filmed_face(&mut walk, scene, &site, stack as usize, MAX_EVENTS, rng);
-                if next != Next::Continue {
-                    return;
-                }
-                // The walk set the skip; the region tells the side.
-                inside_after = path.region == body.region;
-            }
-        }
-        path.skip = site.skip(inside_after);
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {
             return;
         }
     }
+}
+
+/// Russian roulette on a faint path (unbiased), judged at λ_ref: false where
+/// the path ends.
+fn survives_roulette(path: &mut Path, out: &Queries, queries: u32, rng: &mut Rng) -> bool {
+    let depth: f64 = path
+        .columns
+        .iter()
+        .zip(&out.sigma_ref)
+        .map(|(m, s)| m * s)
+        .sum();
+    let b_ref = crate::spectral::nodes::interpolate(&out.basis_ref, &path.beta) * (-depth).exp();
+    if b_ref < 1e-3 / queries as f64 {
+        if rng.uniform() < 0.5 {
+            return false;
+        }
+        for b in path.beta.iter_mut() {
+            *b *= 2.0;
+        }
+    }
+    true
+}
+
+/// The path's segment of length s through medium k: its ray query, its
+/// forced point query, and the segment's column added to the path's.
+#[allow(clippy::too_many_arguments)]
+fn medium_segment(
+    scene: &Scene,
+    g: &MapGeom,
+    path: &mut Path,
+    cell: u32,
+    rng: &mut Rng,
+    out: &mut Queries,
+    k: usize,
+    s: f64,
+) {
+    let m = &scene.media[k];
+    let profile = m.profile.as_ref();
+    let column = flight::column(profile, path.pos, path.d, s);
+    if g.estimators.ray {
+        ray_query(scene, out, path, cell, k, s);
+    }
+    let s0 = flight::forced_density(
+        m.at(scene.lambda_ref).sigma_t,
+        column,
+        m.scatters_anywhere(),
+    );
+    let point_queries = g.estimators.point || g.estimators.beam;
+    let forced = if point_queries {
+        flight::forced_collision(s0, profile, path.pos, path.d, s, column, rng)
+    } else {
+        None
+    };
+    if let Some(f) = forced {
+        let pos = path.pos + f.t * path.d;
+        // Weight β σ_s(λ) e^(−σ_t(λ) M)/q(M), σ_s and the transmittance
+        // evaluated per photon (VisibilityMap::weight); the profile's
+        // m(x) cancels between σ_s m(x) and the density q(M) m(x) of t.
+        let mut beta = path.beta;
+        for b in beta.iter_mut() {
+            *b /= f.pdf;
+        }
+        let [v_point, v_beam] = query_volumes(scene, path.region, pos, out.radii);
+        let col = out.push_columns(path, Some((k, f.column)));
+        let row = out.push_row(path);
+        out.rec.volume.push(QueryPoint {
+            pos,
+            wo: -path.d,
+            cell,
+            region: path.region,
+            v_point,
+            v_beam,
+            beta,
+            col,
+            medium: k as u32,
+            row,
+        });
+    }
+    // Transmittance through the whole segment: exp(−σ_t M(s)) at any λ.
+    path.columns[k] += column;
+}
+
+/// The surface the path meets at `h`: a query where a diffuse surface ends
+/// it, else the path reflected, refracted or walked through a film stack;
+/// false where the path ends there.
+#[allow(clippy::too_many_arguments)]
+fn surface_event(
+    scene: &Scene,
+    g: &MapGeom,
+    path: &mut Path,
+    cell: u32,
+    rng: &mut Rng,
+    out: &mut Queries,
+    h: Hit,
+    surface_bounces: &mut u32,
+) -> bool {
+    path.pos += h.t * path.d;
+    let site = Site::at(scene, h, path.d);
+    let (body, face, n_facing) = (site.body, site.face, site.n_facing);
+    let mut inside_after = site.inside_if_reflected();
+    // A surface query's kernel here (eq. 2): its area and where it stops.
+    let r_area = out.radii.area;
+    // A box face's query divides each arrival by its own disc's part of
+    // the support; a mesh's by its own kernel area.
+    let kernel_here = |pos| match surface_kernel(
+        scene,
+        h.body as usize,
+        h.local_face,
+        pos,
+        r_area,
+        n_facing,
+        h.exiting,
+    ) {
+        SurfaceKernel::Face(support) => (1.0, Some(support)),
+        SurfaceKernel::Mesh { area } => (area, None),
+    };
+    // Printed dots: a dot with the local coverage (then a diffuse surface;
+    // the forward pass scores every arrival there), else the bare face.
+    let mut finish = site.finish;
+    if let Some(dots) = site.dots(scene, path.pos) {
+        let (c, reflectance) = (dots.coverage, dots.reflectance);
+        if *surface_bounces >= g.surface_depth {
+            // Split rather than choose: a surface query for the dots with
+            // weight c, and the path on through the bare face with 1 − c
+            // (the same expectation, far less noise at low coverage).
+            if c > 0.0 {
+                let (area, support) = kernel_here(path.pos);
+                let (rho, channel) = scene.reflectance_split(reflectance);
+                let k = c * rho / std::f64::consts::PI / area;
+                let q = surface_query(out, path, cell, face, n_facing, support, k, channel);
+                out.rec.surface.push(q);
+            }
+            for b in path.beta.iter_mut() {
+                *b *= 1.0 - c;
+            }
+            finish = Finish::Fresnel;
+        } else {
+            finish = Finish::dot_or_bare(reflectance, c, rng.uniform());
+        }
+    }
+    match finish {
+        Finish::Fresnel => {
+            let other = site.other;
+            let (d, refracted) = interface(
+                path,
+                scene,
+                Ior::Region(path.region),
+                Ior::Region(other),
+                n_facing,
+                rng,
+            );
+            path.d = d;
+            if refracted {
+                path.region = other;
+                inside_after = !h.exiting;
+            }
+        }
+        Finish::Mirror { reflectance } => {
+            path.mirror(n_facing);
+            path.reflect_off(scene, reflectance);
+        }
+        Finish::Lambertian { reflectance } => {
+            if *surface_bounces >= g.surface_depth {
+                // Surface query (eq. 2): L = (ρ/π) Σ Φ_j / A, A the part of
+                // the disc πR² the arrivals are counted on (`surface_kernel`).
+                let (area, support) = kernel_here(path.pos);
+                let (rho, channel) = scene.reflectance_split(reflectance);
+                let k = rho / std::f64::consts::PI / area;
+                let q = surface_query(out, path, cell, face, n_facing, support, k, channel);
+                out.rec.surface.push(q);
+                return false;
+            }
+            *surface_bounces += 1;
+            path.d = sample_cosine_hemisphere(n_facing, rng.uniform(), rng.uniform());
+            if let Some(row) = path.row.as_mut() {
+                row.depolarize(-path.d);
+            }
+            path.reflect_off(scene, reflectance);
+        }
+        Finish::Absorber => return false,
+        Finish::Scatter { model } => {
+            // The model is reciprocal: the path scatters as light would
+            // (β ×= TIS + specular at its incidence), and goes on.
+            let m = &scene.scatter[model as usize];
+            let keep = m.kept(path.d, n_facing);
+            if !(keep > 0.0) {
+                return false;
+            }
+            for b in path.beta.iter_mut() {
+                *b *= keep;
+            }
+            if rng.uniform() * keep < m.specular() {
+                path.mirror(n_facing);
+            } else {
+                let Some(d_new) = m.scatter(path.d, n_facing, rng) else {
+                    return false;
+                };
+                path.d = d_new;
+                if let Some(row) = path.row.as_mut() {
+                    row.depolarize(-path.d);
+                }
+            }
+        }
+        Finish::Dots { .. } => {
+            unreachable!("dots are resolved to a dot or the bare face above")
+        }
+        Finish::Filmed { stack } => {
+            let mut walk = PathWalk {
+                path: &mut *path,
+                scene,
+            };
+            let next = filmed_face(&mut walk, scene, &site, stack as usize, MAX_EVENTS, rng);
+            if next != Next::Continue {
+                return false;
+            }
+            // The walk set the skip; the region tells the side.
+            inside_after = path.region == body.region;
+        }
+    }
+    path.skip = site.skip(inside_after);
+    true
 }
 
 /// A ray query along the path's stretch of length s through medium k

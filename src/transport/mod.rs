@@ -4,6 +4,7 @@
 
 pub mod backward;
 mod backward_films;
+mod counters;
 mod films;
 pub mod flight;
 pub mod forward;
@@ -16,7 +17,8 @@ pub mod surface;
 mod walker;
 pub mod window;
 
-pub use forward::{Counters, Forward};
+pub use counters::Counters;
+pub use forward::Forward;
 
 /// One batch: the backward pass leaves this batch's query points, then the
 /// forward pass traces `n_rays` and scores against them. Returns the batch's

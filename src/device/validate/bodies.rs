@@ -255,34 +255,15 @@ impl Ctx {
                             coverage,
                         },
                         Shape::Box(bx),
-                    ) => {
-                        let (origin, u, v) = bx.face_frame(face as usize);
-                        let cpath = format!("{fpath}.coverage");
-                        patterns.push(match coverage {
-                            RawCoverage::File(RawCoverageFile { file }) => {
-                                let dots = self.dot_file(&format!("{cpath}.file"), file, u, v)?;
-                                Printing::Dots(PrintedDots::new(origin, u, v, dots, file.clone()))
-                            }
-                            _ => {
-                                let (cells, values) = self.coverage(&cpath, coverage)?;
-                                Printing::Coverage(crate::optics::CoveragePattern {
-                                    origin,
-                                    u,
-                                    v,
-                                    cells,
-                                    values,
-                                })
-                            }
-                        });
-                        Finish::Dots {
-                            reflectance: self.reflectance(
-                                &format!("{fpath}.reflectance"),
-                                reflectance,
-                                &mut tables,
-                            )?,
-                            pattern: (patterns.len() - 1) as u32,
-                        }
-                    }
+                    ) => self.printed_face(
+                        &fpath,
+                        reflectance,
+                        coverage,
+                        bx,
+                        face,
+                        &mut patterns,
+                        &mut tables,
+                    )?,
                     _ => self.finish(&fpath, f, &mut tables)?,
                 };
             }
@@ -315,38 +296,7 @@ impl Ctx {
                     Some(k)
                 }
             };
-            let mut films = Vec::new();
-            for (key, stack) in &b.films {
-                let fpath = format!("{path}.films.{key}");
-                if !matches!(shape, Shape::Box(_)) {
-                    return self.err(
-                        format!("{path}.films"),
-                        "film stacks go over box faces; this body is a mesh",
-                    );
-                }
-                let Some(face) = BoxFace::from_name(key) else {
-                    return self.err(
-                        fpath,
-                        format!("unknown face {key:?}; valid: {}", names(BoxFace::NAMES)),
-                    );
-                };
-                if finishes[face as usize] != Finish::Fresnel {
-                    return self.err(
-                        fpath,
-                        format!(
-                            "films lie over a transmissive (fresnel) face; {key} is {}",
-                            finishes[face as usize].describe()
-                        ),
-                    );
-                }
-                let stack = self.films(&fpath, stack, material)?;
-                if !stack.is_empty() {
-                    films.push(crate::device::FaceFilms {
-                        face: face as usize,
-                        films: stack,
-                    });
-                }
-            }
+            let films = self.face_films(&path, b, &shape, &finishes, material)?;
             bodies.push(BodyDef {
                 name: b.name.clone(),
                 shape,
@@ -358,5 +308,87 @@ impl Ctx {
             });
         }
         Ok((bodies, patterns, tables))
+    }
+
+    /// Printed dots on box face `face`: a coverage table or a dot file (its
+    /// pattern pushed onto `patterns`), and the dots' reflectance.
+    #[allow(clippy::too_many_arguments)]
+    fn printed_face(
+        &self,
+        fpath: &str,
+        reflectance: &RawFraction,
+        coverage: &RawCoverage,
+        bx: &AaBox,
+        face: BoxFace,
+        patterns: &mut Vec<Printing>,
+        tables: &mut Tables,
+    ) -> R<Finish> {
+        let (origin, u, v) = bx.face_frame(face as usize);
+        let cpath = format!("{fpath}.coverage");
+        patterns.push(match coverage {
+            RawCoverage::File(RawCoverageFile { file }) => {
+                let dots = self.dot_file(&format!("{cpath}.file"), file, u, v)?;
+                Printing::Dots(PrintedDots::new(origin, u, v, dots, file.clone()))
+            }
+            _ => {
+                let (cells, values) = self.coverage(&cpath, coverage)?;
+                Printing::Coverage(crate::optics::CoveragePattern {
+                    origin,
+                    u,
+                    v,
+                    cells,
+                    values,
+                })
+            }
+        });
+        Ok(Finish::Dots {
+            reflectance: self.reflectance(&format!("{fpath}.reflectance"), reflectance, tables)?,
+            pattern: (patterns.len() - 1) as u32,
+        })
+    }
+
+    /// The film stacks over a body's faces: box faces only, each over a
+    /// transmissive (fresnel) face.
+    fn face_films(
+        &self,
+        path: &str,
+        b: &RawBody,
+        shape: &Shape,
+        finishes: &[Finish],
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+    ) -> R<Vec<crate::device::FaceFilms>> {
+        let mut films = Vec::new();
+        for (key, stack) in &b.films {
+            let fpath = format!("{path}.films.{key}");
+            if !matches!(shape, Shape::Box(_)) {
+                return self.err(
+                    format!("{path}.films"),
+                    "film stacks go over box faces; this body is a mesh",
+                );
+            }
+            let Some(face) = BoxFace::from_name(key) else {
+                return self.err(
+                    fpath,
+                    format!("unknown face {key:?}; valid: {}", names(BoxFace::NAMES)),
+                );
+            };
+            if finishes[face as usize] != Finish::Fresnel {
+                return self.err(
+                    fpath,
+                    format!(
+                        "films lie over a transmissive (fresnel) face; {key} is {}",
+                        finishes[face as usize].describe()
+                    ),
+                );
+            }
+            let stack = self.films(&fpath, stack, material)?;
+            if !stack.is_empty() {
+                films.push(crate::device::FaceFilms {
+                    face: face as usize,
+                    films: stack,
+                });
+            }
+        }
+        Ok(films)
     }
 }

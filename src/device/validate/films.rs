@@ -41,28 +41,7 @@ impl Ctx {
     ) -> R<Film> {
         let axis = |v: f64| self.finite(&format!("{path}.axis_deg"), v);
         Ok(match f {
-            RawFilm::Measured { btdf, brdf, .. } => {
-                let btdf = self.bsdf_file(&format!("{path}.btdf"), btdf)?;
-                let brdf = match brdf {
-                    Some(file) => Some(self.bsdf_file(&format!("{path}.brdf"), file)?),
-                    None => None,
-                };
-                // Reflected and transmitted together at most what arrives.
-                for deg in 0..90 {
-                    let a = (deg as f64).to_radians();
-                    let d = glam::DVec3::new(a.sin(), 0.0, -a.cos());
-                    let n = glam::DVec3::Z;
-                    let r = brdf.as_ref().map_or(0.0, |t| t.tis_along(d, n));
-                    let t = btdf.tis_along(d, n);
-                    if r + t > 1.0 + 1e-6 {
-                        return self.err(
-                            path,
-                            format!("reflects {r:.4} and transmits {t:.4} of the light arriving {deg}° off the normal: more than arrives"),
-                        );
-                    }
-                }
-                Film::Measured { brdf, btdf }
-            }
+            RawFilm::Measured { btdf, brdf, .. } => self.measured(path, btdf, brdf.as_ref())?,
             RawFilm::Diffuser {
                 thickness_mm,
                 sigma_s,
@@ -104,54 +83,9 @@ impl Ctx {
                 material: m,
                 ..
             } => {
-                let apex_deg = self.finite(&format!("{path}.apex_deg"), *apex_deg)?;
-                if !(20.0..=160.0).contains(&apex_deg) {
-                    return self.err(
-                        format!("{path}.apex_deg"),
-                        format!("must lie in 20..160°, got {apex_deg}"),
-                    );
-                }
-                let pitch_um = self.positive(&format!("{path}.pitch_um"), *pitch_um)?;
-                if !(1.0..=10_000.0).contains(&pitch_um) {
-                    return self.err(
-                        format!("{path}.pitch_um"),
-                        format!("must lie in 1..10000 µm, got {pitch_um}"),
-                    );
-                }
-                let substrate_mm = self.non_negative(
-                    &format!("{path}.substrate_mm"),
-                    substrate_mm.unwrap_or(0.125),
-                )?;
-                if substrate_mm > 10.0 {
-                    return self.err(
-                        format!("{path}.substrate_mm"),
-                        format!("a film is traced as a thin layer: ≤ 10 mm, got {substrate_mm}"),
-                    );
-                }
-                // The arc's tangent points stay on the faces above the
-                // valleys: ρ cos²(α)/sin(α) < h, i.e. ρ < (p/2)/cos(α).
-                let radius_path = format!("{path}.apex_radius_um");
-                let apex_radius_um =
-                    self.non_negative(&radius_path, apex_radius_um.unwrap_or(0.0))?;
-                let largest = 0.5 * pitch_um / (0.5 * apex_deg.to_radians()).cos();
-                if apex_radius_um >= largest {
-                    return self.err(
-                        radius_path,
-                        format!(
-                            "the rounded apex must meet the faces above the valleys: < {largest:.3} µm for apex {apex_deg}° at pitch {pitch_um} µm, got {apex_radius_um}"
-                        ),
-                    );
-                }
+                let shape = [*apex_deg, *pitch_um, *groove_deg];
                 let name = m.clone().unwrap_or_else(|| "pc".into());
-                Film::Prism(Prisms {
-                    apex_deg,
-                    apex_radius_mm: apex_radius_um * 1e-3,
-                    pitch_mm: pitch_um * 1e-3,
-                    groove_deg: self.finite(&format!("{path}.groove_deg"), *groove_deg)?,
-                    substrate_mm,
-                    index: material(&format!("{path}.material"), &name)?,
-                    material: name,
-                })
+                self.prisms(path, shape, *substrate_mm, *apex_radius_um, name, material)?
             }
             RawFilm::ReflectivePolarizer {
                 axis_deg,
@@ -200,6 +134,91 @@ impl Ctx {
                 })
             }
         })
+    }
+
+    /// A measured film: its BTDF and BRDF files, which together may not send
+    /// on more than arrives at any incidence.
+    fn measured(&self, path: &str, btdf: &str, brdf: Option<&String>) -> R<Film> {
+        let btdf = self.bsdf_file(&format!("{path}.btdf"), btdf)?;
+        let brdf = match brdf {
+            Some(file) => Some(self.bsdf_file(&format!("{path}.brdf"), file)?),
+            None => None,
+        };
+        // Reflected and transmitted together at most what arrives.
+        for deg in 0..90 {
+            let a = (deg as f64).to_radians();
+            let d = glam::DVec3::new(a.sin(), 0.0, -a.cos());
+            let n = glam::DVec3::Z;
+            let r = brdf.as_ref().map_or(0.0, |t| t.tis_along(d, n));
+            let t = btdf.tis_along(d, n);
+            if r + t > 1.0 + 1e-6 {
+                return self.err(
+                    path,
+                    format!("reflects {r:.4} and transmits {t:.4} of the light arriving {deg}° off the normal: more than arrives"),
+                );
+            }
+        }
+        Ok(Film::Measured { brdf, btdf })
+    }
+
+    /// A prism film: apex, pitch and groove direction `[apex_deg, pitch_um,
+    /// groove_deg]`, its substrate, the rounded apex's radius and its material
+    /// (looked up last, after the shape's checks).
+    fn prisms(
+        &self,
+        path: &str,
+        [apex_deg, pitch_um, groove_deg]: [f64; 3],
+        substrate_mm: Option<f64>,
+        apex_radius_um: Option<f64>,
+        name: String,
+        material: &dyn Fn(&str, &str) -> R<IndexModel>,
+    ) -> R<Film> {
+        let apex_deg = self.finite(&format!("{path}.apex_deg"), apex_deg)?;
+        if !(20.0..=160.0).contains(&apex_deg) {
+            return self.err(
+                format!("{path}.apex_deg"),
+                format!("must lie in 20..160°, got {apex_deg}"),
+            );
+        }
+        let pitch_um = self.positive(&format!("{path}.pitch_um"), pitch_um)?;
+        if !(1.0..=10_000.0).contains(&pitch_um) {
+            return self.err(
+                format!("{path}.pitch_um"),
+                format!("must lie in 1..10000 µm, got {pitch_um}"),
+            );
+        }
+        let substrate_mm = self.non_negative(
+            &format!("{path}.substrate_mm"),
+            substrate_mm.unwrap_or(0.125),
+        )?;
+        if substrate_mm > 10.0 {
+            return self.err(
+                format!("{path}.substrate_mm"),
+                format!("a film is traced as a thin layer: ≤ 10 mm, got {substrate_mm}"),
+            );
+        }
+        // The arc's tangent points stay on the faces above the
+        // valleys: ρ cos²(α)/sin(α) < h, i.e. ρ < (p/2)/cos(α).
+        let radius_path = format!("{path}.apex_radius_um");
+        let apex_radius_um = self.non_negative(&radius_path, apex_radius_um.unwrap_or(0.0))?;
+        let largest = 0.5 * pitch_um / (0.5 * apex_deg.to_radians()).cos();
+        if apex_radius_um >= largest {
+            return self.err(
+                radius_path,
+                format!(
+                    "the rounded apex must meet the faces above the valleys: < {largest:.3} µm for apex {apex_deg}° at pitch {pitch_um} µm, got {apex_radius_um}"
+                ),
+            );
+        }
+        Ok(Film::Prism(Prisms {
+            apex_deg,
+            apex_radius_mm: apex_radius_um * 1e-3,
+            pitch_mm: pitch_um * 1e-3,
+            groove_deg: self.finite(&format!("{path}.groove_deg"), groove_deg)?,
+            substrate_mm,
+            index: material(&format!("{path}.material"), &name)?,
+            material: name,
+        }))
     }
 
     fn fraction_value(&self, path: &str, v: f64) -> R<f64> {

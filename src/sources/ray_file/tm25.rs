@@ -84,11 +84,20 @@ pub struct Flags {
     pub spectrum_index: bool,
 }
 
-pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
-    let c = Cursor { bytes };
-    if bytes.get(0..4) != Some(b"TM25") {
-        return Err("not a TM-25 file: it does not start with \"TM25\"".into());
-    }
+/// The header's fields a reader needs (TM-25-13 §4.7).
+struct Header {
+    lm: Option<f32>,
+    w: Option<f32>,
+    n_rays: u64,
+    spectral_id: i32,
+    single: f32,
+    n_tables: i32,
+    n_extra: i32,
+    text_bytes: i32,
+    flags: Flags,
+}
+
+fn header(c: &Cursor) -> Result<Header, String> {
     let version = c.i32(4, "the version")?;
     if version != 2013 {
         return Err(format!(
@@ -155,8 +164,21 @@ pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
         tristimulus: f[6],
         spectrum_index: f[7],
     };
-    consistent(&flags, spectral_id, n_tables)?;
-    // Spectral tables, from 36 288, padded to 32 bytes.
+    Ok(Header {
+        lm,
+        w,
+        n_rays,
+        spectral_id,
+        single,
+        n_tables,
+        n_extra,
+        text_bytes,
+        flags,
+    })
+}
+
+/// The spectral tables from byte 36 288, and where they end.
+fn spectral_tables(c: &Cursor, n_tables: i32) -> Result<(Vec<SpectralTable>, usize), String> {
     let mut at = TABLES_AT;
     let mut tables: Vec<SpectralTable> = Vec::new();
     for k in 0..n_tables as usize {
@@ -187,6 +209,108 @@ pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
         }
         tables.push((l, v));
     }
+    Ok((tables, at))
+}
+
+/// A record's spectrum index: an i32 (the standard), or an f32 (what one
+/// reference writes), naming a table 1..n_tables; 0-based.
+fn table_index(bits: u32, n_tables: i32) -> Option<u32> {
+    let as_int = bits as i32;
+    let as_float = f32::from_bits(bits);
+    let idx = if (1..=n_tables).contains(&as_int) {
+        as_int
+    } else if as_float.fract() == 0.0 && (1.0..=n_tables as f32).contains(&as_float) {
+        as_float as i32
+    } else {
+        return None;
+    };
+    Some((idx - 1) as u32)
+}
+
+/// Every ray record from byte `at`, checked.
+fn read_rays(bytes: &[u8], at: usize, h: &Header, cols: &Columns) -> Result<Vec<FileRay>, String> {
+    let (n_rays, spectral_id, n_tables) = (h.n_rays, h.spectral_id, h.n_tables);
+    let record = 4 * (cols.total + h.n_extra as usize);
+    let col_flux = cols.phi.or(cols.lm).ok_or("no flux column")?;
+    let mut rays = Vec::with_capacity(n_rays as usize);
+    for i in 0..n_rays as usize {
+        let base = at + i * record;
+        let r = &bytes[base..base + record];
+        let g = |k: usize| f32::from_le_bytes([r[4 * k], r[4 * k + 1], r[4 * k + 2], r[4 * k + 3]]);
+        let what = || format!("ray {} (byte {base})", i + 1);
+        let (pos, dir) = checked_ray([g(0), g(1), g(2)], [g(3), g(4), g(5)], &what)?;
+        let flux = checked_flux(g(col_flux), &what)?;
+        let lambda_nm = match cols.lambda {
+            Some(k) if spectral_id == 2 => {
+                let l = g(k);
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(format!("{}: wavelength {l} nm must be > 0", what()));
+                }
+                Some(l)
+            }
+            _ => None,
+        };
+        let table = match cols.index {
+            Some(k) => {
+                let bits = u32::from_le_bytes([r[4 * k], r[4 * k + 1], r[4 * k + 2], r[4 * k + 3]]);
+                let Some(idx) = table_index(bits, n_tables) else {
+                    return Err(format!(
+                        "{}: spectrum index must name a table 1..{n_tables}",
+                        what()
+                    ));
+                };
+                Some(idx)
+            }
+            None => None,
+        };
+        rays.push(FileRay {
+            pos,
+            dir,
+            flux,
+            lambda_nm,
+            table,
+        });
+    }
+    Ok(rays)
+}
+
+/// What of the file a run does not use.
+fn ignored_items(flags: &Flags, n_extra: i32) -> Vec<String> {
+    let mut ignored = Vec::new();
+    if flags.stokes {
+        ignored.push("per-ray Stokes vectors (rays leave with the source's polarization)".into());
+    }
+    if flags.tristimulus {
+        ignored.push("per-ray tristimulus X, Z (the colour comes from the spectrum)".into());
+    }
+    if n_extra > 0 {
+        ignored.push(format!("{n_extra} additional items per ray"));
+    }
+    if flags.radiant_flux && flags.luminous_flux {
+        ignored.push("the luminous-flux column (radiant flux is used)".into());
+    }
+    ignored
+}
+
+pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
+    let c = Cursor { bytes };
+    if bytes.get(0..4) != Some(b"TM25") {
+        return Err("not a TM-25 file: it does not start with \"TM25\"".into());
+    }
+    let h = header(&c)?;
+    let Header {
+        lm,
+        w,
+        n_rays,
+        spectral_id,
+        single,
+        n_tables,
+        n_extra,
+        text_bytes,
+        flags,
+    } = h;
+    consistent(&flags, spectral_id, n_tables)?;
+    let (mut tables, mut at) = spectral_tables(&c, n_tables)?;
     at += (32 - (at - TABLES_AT) % 32) % 32;
     at += 512 * n_extra as usize + text_bytes as usize;
     // The record: x y z kx ky kz, then the flagged columns in order, then
@@ -212,59 +336,12 @@ pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
             "the header promises {n_rays} rays of {record} bytes from byte {at}, but {rest} bytes follow"
         ));
     };
-    let record = 4 * (cols.total + n_extra as usize);
     let flux_unit = if flags.radiant_flux {
         FluxUnit::W
     } else {
         FluxUnit::Lm
     };
-    let col_flux = cols.phi.or(cols.lm).ok_or("no flux column")?;
-    let mut rays = Vec::with_capacity(n_rays as usize);
-    for i in 0..n_rays as usize {
-        let base = at + i * record;
-        let r = &bytes[base..base + record];
-        let g = |k: usize| f32::from_le_bytes([r[4 * k], r[4 * k + 1], r[4 * k + 2], r[4 * k + 3]]);
-        let what = || format!("ray {} (byte {base})", i + 1);
-        let (pos, dir) = checked_ray([g(0), g(1), g(2)], [g(3), g(4), g(5)], &what)?;
-        let flux = checked_flux(g(col_flux), &what)?;
-        let lambda_nm = match cols.lambda {
-            Some(k) if spectral_id == 2 => {
-                let l = g(k);
-                if !(l.is_finite() && l > 0.0) {
-                    return Err(format!("{}: wavelength {l} nm must be > 0", what()));
-                }
-                Some(l)
-            }
-            _ => None,
-        };
-        let table = match cols.index {
-            Some(k) => {
-                let bits = u32::from_le_bytes([r[4 * k], r[4 * k + 1], r[4 * k + 2], r[4 * k + 3]]);
-                // An i32 (the standard), or an f32 (what one reference writes).
-                let as_int = bits as i32;
-                let as_float = f32::from_bits(bits);
-                let idx = if (1..=n_tables).contains(&as_int) {
-                    as_int
-                } else if as_float.fract() == 0.0 && (1.0..=n_tables as f32).contains(&as_float) {
-                    as_float as i32
-                } else {
-                    return Err(format!(
-                        "{}: spectrum index must name a table 1..{n_tables}",
-                        what()
-                    ));
-                };
-                Some((idx - 1) as u32)
-            }
-            None => None,
-        };
-        rays.push(FileRay {
-            pos,
-            dir,
-            flux,
-            lambda_nm,
-            table,
-        });
-    }
+    let rays = read_rays(bytes, at, &h, &cols)?;
     let spectrum = match spectral_id {
         0 => FileSpectrum::None,
         1 => {
@@ -279,19 +356,7 @@ pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
         3 => FileSpectrum::Shared(tables.swap_remove(0)),
         _ => FileSpectrum::Indexed(tables),
     };
-    let mut ignored = Vec::new();
-    if flags.stokes {
-        ignored.push("per-ray Stokes vectors (rays leave with the source's polarization)".into());
-    }
-    if flags.tristimulus {
-        ignored.push("per-ray tristimulus X, Z (the colour comes from the spectrum)".into());
-    }
-    if n_extra > 0 {
-        ignored.push(format!("{n_extra} additional items per ray"));
-    }
-    if flags.radiant_flux && flags.luminous_flux {
-        ignored.push("the luminous-flux column (radiant flux is used)".into());
-    }
+    let ignored = ignored_items(&flags, n_extra);
     Ok(RayFileData {
         format: RayFormat::Tm25,
         rays,
