@@ -233,7 +233,7 @@ impl Checkpoint {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(Error::io(&path, e)),
         };
-        let bad = |why: &str| Error::Output(format!("{}: {why}", path.display()));
+        let bad = |why: &str| Error::file(&path, why);
         let rec = BatchRecord::from_bytes(&bytes, self.fingerprint, tally_len)
             .map_err(|why| bad(&why))?;
         if rec.batch != batch {
@@ -245,8 +245,7 @@ impl Checkpoint {
 
 impl Manifest {
     pub fn write(&self, dir: &Path) -> Result<(), Error> {
-        let text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Output(format!("run.json: {e}")))?;
+        let text = serde_json::to_string_pretty(self).map_err(|e| Error::json("run.json", e))?;
         write_atomically(&dir.join("run.json"), text.as_bytes())
     }
 
@@ -254,16 +253,20 @@ impl Manifest {
         let path = dir.join("run.json");
         let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
         serde_json::from_str(&text).map_err(|e| {
-            Error::Output(format!(
-                "{}: not a lightguide run manifest: {e}",
-                path.display()
-            ))
+            Error::json(
+                format!("{}: not a lightguide run manifest", path.display()),
+                e,
+            )
         })
     }
 
     pub fn fingerprint(&self) -> Result<u64, Error> {
-        u64::from_str_radix(&self.fingerprint, 16)
-            .map_err(|_| Error::Output(format!("run.json: bad fingerprint {:?}", self.fingerprint)))
+        u64::from_str_radix(&self.fingerprint, 16).map_err(|_| {
+            Error::file(
+                "run.json",
+                format!("bad fingerprint {:?}", self.fingerprint),
+            )
+        })
     }
 }
 

@@ -43,7 +43,7 @@ impl Mpi {
     /// MPI_Init (once per process).
     pub fn init() -> Result<Mpi, Error> {
         let universe = mpi::initialize().ok_or_else(|| {
-            Error::Output("MPI could not be initialised (already initialised?)".into())
+            Error::program("MPI", "could not be initialised (already initialised?)")
         })?;
         Ok(Mpi { universe })
     }
@@ -86,8 +86,9 @@ fn simulate_mpi(
         || opts.batch_range.is_some()
         || opts.checkpoint.is_some()
     {
-        return Err(Error::Output(
-            "--mpi runs the device's fixed run: no --time, --target-error, --batches or --checkpoint".into(),
+        return Err(Error::option(
+            "--mpi",
+            "runs the device's fixed run: no --time, --target-error, --batches or --checkpoint",
         ));
     }
     let start = std::time::Instant::now();
@@ -171,12 +172,13 @@ fn simulate_mpi(
         }
     }
     if !failures.is_empty() {
-        return Err(Error::Output(failures.join("; ")));
+        return Err(Error::program("MPI", failures.join("; ")));
     }
     if next != batches {
-        return Err(Error::Output(format!(
-            "the ranks sent {next} of {batches} batches"
-        )));
+        return Err(Error::program(
+            "MPI",
+            format!("the ranks sent {next} of {batches} batches"),
+        ));
     }
     let mut r = acc.finish(s, 0.0, String::new());
     r.wall_s = start.elapsed().as_secs_f64();

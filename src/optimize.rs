@@ -177,9 +177,8 @@ pub fn optimize(device_path: &Path, o: &OptimizeOptions) -> Result<Outcome, Erro
     let file = device_path.display().to_string();
     let dir = device_path.parent().unwrap_or(Path::new("."));
     let text = crate::device::Device::read_text(device_path)?;
-    let mut base: Value =
-        serde_json::from_str(&text).map_err(|e| Error::Output(format!("{file}: {e}")))?;
-    let bad = |m: String| Error::Output(format!("optimize: {m}"));
+    let mut base: Value = serde_json::from_str(&text).map_err(|e| Error::json(&file, e))?;
+    let bad = |m: String| Error::option("optimize", m);
     for a in &o.sets {
         let [v] = a.values.as_slice() else {
             return Err(bad(format!("--set {}: give one value", a.name())));

@@ -227,8 +227,8 @@ pub struct SweepResult {
 
 pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<SweepResult, Error> {
     let text = crate::device::Device::read_text(device_path)?;
-    let base: Value = serde_json::from_str(&text)
-        .map_err(|e| Error::Output(format!("{}: {e}", device_path.display())))?;
+    let base: Value =
+        serde_json::from_str(&text).map_err(|e| Error::json(device_path.display(), e))?;
     let dir = device_path.parent().unwrap_or(Path::new("."));
     let points = grid(&axes);
     let mut columns: Vec<Column> = Vec::new();
@@ -242,7 +242,7 @@ pub fn run(device_path: &Path, axes: Vec<Axis>, opts: &SweepOptions) -> Result<S
             .collect();
         for (a, v) in axes.iter().zip(point) {
             set_path(&mut doc, &a.path, v.clone())
-                .map_err(|e| Error::Output(format!("--set {}: {e}", a.name())))?;
+                .map_err(|e| Error::option(format!("--set {}", a.name()), e))?;
         }
         let file = format!("{} [{}]", device_path.display(), label.join(", "));
         let device = Device::from_json(&doc.to_string(), &file, dir)?;

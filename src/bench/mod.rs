@@ -184,8 +184,8 @@ pub fn run(opts: &BenchOptions) -> Result<BenchReport, Error> {
         ("skips.csv".to_string(), skp.csv),
     ]);
     files.push(("README.md".to_string(), readme.into_bytes()));
-    let text = serde_json::to_string_pretty(&summary)
-        .map_err(|e| Error::Output(format!("bench summary: {e}")))?;
+    let text =
+        serde_json::to_string_pretty(&summary).map_err(|e| Error::json("bench summary", e))?;
     files.push(("summary.json".to_string(), text.into_bytes()));
     Ok(BenchReport { summary, files })
 }

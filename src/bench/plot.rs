@@ -25,7 +25,7 @@ fn chart(rows: &[Row], x_desc: &str, x_of: fn(&Row) -> f64) -> Result<Vec<u8>, E
     ensure_font();
     let (w, h) = (1000u32, 680u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let e = |x: String| Error::Output(format!("bench plot: {x}"));
+    let e = |x: String| Error::image("bench plot", x);
     let ok: Vec<&Row> = rows
         .iter()
         .filter(|r| r.rmse > 0.0 && r.rmse.is_finite() && x_of(r) > 0.0)

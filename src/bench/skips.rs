@@ -90,7 +90,7 @@ fn run_timed(
         walls.push(r.wall_s);
         last = Some((scene, r));
     }
-    let r = last.ok_or_else(|| Error::Output("no repetitions".into()))?;
+    let r = last.ok_or_else(|| Error::option("--reps", "no repetitions"))?;
     Ok((median(walls), r))
 }
 

@@ -79,8 +79,8 @@ fn slab(sigma_s: f64, rays: u64, batches: u32, seed: u64) -> String {
 
 /// The bundled panel with its luminance map's queries left to the run.
 fn panel() -> Result<String, Error> {
-    let mut v: Value = serde_json::from_str(PANEL)
-        .map_err(|e| Error::Output(format!("bundled panel device: {e}")))?;
+    let mut v: Value =
+        serde_json::from_str(PANEL).map_err(|e| Error::json("bundled panel device", e))?;
     if let Some(o) = v["observers"][0].as_object_mut() {
         o.remove("queries_per_cell");
     }

@@ -19,8 +19,8 @@ pub struct Study {
 
 /// The panel with its luminance map and camera removed: forward pass only.
 fn panel_forward_only(rays: u64, threads: usize) -> Result<String, Error> {
-    let mut v: Value = serde_json::from_str(PANEL)
-        .map_err(|e| Error::Output(format!("bundled panel device: {e}")))?;
+    let mut v: Value =
+        serde_json::from_str(PANEL).map_err(|e| Error::json("bundled panel device", e))?;
     if let Some(obs) = v["observers"].as_array_mut() {
         obs.retain(|o| o["type"] == "far_field");
     }

@@ -48,31 +48,44 @@ pub struct DotsArgs {
     pub out: Option<PathBuf>,
 }
 
-pub fn run(a: DotsArgs) -> Result<(), Error> {
-    let (device, scene) = super::load(&a.device)?;
-    let bad = |m: String| Error::Output(m);
-    // The lattice's or grid's pitch (mm): what bounds the number of dots.
-    let pitch_mm = match (a.pitch_mm, a.diameter_um) {
+/// The lattice's or grid's pitch (mm): what bounds the number of dots.
+fn pitch_mm(a: &DotsArgs) -> Result<f64, Error> {
+    match (a.pitch_mm, a.diameter_um) {
         (Some(p), _) => {
             if !(p.is_finite() && p > 0.0 && p <= 100.0) {
-                return Err(bad(format!("--pitch-mm must lie in (0, 100], got {p}")));
+                return Err(Error::option(
+                    "--pitch-mm",
+                    format!("must lie in (0, 100], got {p}"),
+                ));
             }
-            p
+            Ok(p)
         }
         (None, Some(d)) => {
             if !(d.is_finite() && (1.0..=100_000.0).contains(&d)) {
-                return Err(bad(format!("--diameter-um must lie in 1..100000, got {d}")));
+                return Err(Error::option(
+                    "--diameter-um",
+                    format!("must lie in 1..100000, got {d}"),
+                ));
             }
-            d * 1e-3
+            Ok(d * 1e-3)
         }
-        (None, None) => return Err(bad("give --pitch-mm or --diameter-um".into())),
-    };
+        (None, None) => Err(Error::option(
+            "--pitch-mm",
+            "give --pitch-mm or --diameter-um",
+        )),
+    }
+}
+
+pub fn run(a: DotsArgs) -> Result<(), Error> {
+    let (device, scene) = super::load(&a.device)?;
+    let pitch_mm = pitch_mm(&a)?;
     let min_um = a.min_um.unwrap_or(50.0);
     let max_um = a.max_um.unwrap_or(1000.0 * pitch_mm);
     if !(min_um.is_finite() && min_um >= 0.0 && max_um.is_finite() && max_um > min_um) {
-        return Err(bad(format!(
-            "--min-um {min_um} and --max-um {max_um}: need 0 ≤ min < max"
-        )));
+        return Err(Error::option(
+            format!("--min-um {min_um} and --max-um {max_um}"),
+            "need 0 ≤ min < max",
+        ));
     }
     let dotted: Vec<&str> = scene
         .faces
@@ -85,45 +98,51 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
         .iter()
         .find(|f| f.name == a.face)
         .ok_or_else(|| {
-            bad(format!(
-                "--face {:?}: no such face; faces with printed dots: {}",
-                a.face,
+            Error::option(
+                format!("--face {:?}", a.face),
+                format!(
+                    "no such face; faces with printed dots: {}",
+                    if dotted.is_empty() {
+                        "(none)".into()
+                    } else {
+                        dotted.join(", ")
+                    }
+                ),
+            )
+        })?;
+    let Finish::Dots { pattern, .. } = face.finish else {
+        return Err(Error::option(
+            format!("--face {:?}", a.face),
+            format!(
+                "is {}, not printed dots; faces with printed dots: {}",
+                face.finish.describe(),
                 if dotted.is_empty() {
                     "(none)".into()
                 } else {
                     dotted.join(", ")
                 }
-            ))
-        })?;
-    let Finish::Dots { pattern, .. } = face.finish else {
-        return Err(bad(format!(
-            "--face {:?} is {}, not printed dots; faces with printed dots: {}",
-            a.face,
-            face.finish.describe(),
-            if dotted.is_empty() {
-                "(none)".into()
-            } else {
-                dotted.join(", ")
-            }
-        )));
+            ),
+        ));
     };
     let p = match &scene.patterns[pattern as usize] {
         crate::optics::Printing::Coverage(c) => c,
         crate::optics::Printing::Dots(d) => {
-            return Err(bad(format!(
-                "--face {:?} is printed with the {} dots of {} already: a layout is made from a coverage table",
-                a.face,
-                d.dots.len(),
-                d.file
-            )));
+            return Err(Error::option(
+                format!("--face {:?}", a.face),
+                format!(
+                    "is printed with the {} dots of {} already: a layout is made from a coverage table",
+                    d.dots.len(),
+                    d.file
+                ),
+            ));
         }
     };
     let sites = (p.u.length() / pitch_mm) * (p.v.length() / pitch_mm);
     if sites > 2e7 {
-        return Err(bad(format!(
-            "a pitch of {pitch_mm} mm gives about {sites:.0} sites on {}: at most 2e7",
-            a.face
-        )));
+        return Err(Error::option(
+            format!("--pitch-mm {pitch_mm}"),
+            format!("gives about {sites:.0} sites on {}: at most 2e7", a.face),
+        ));
     }
     let (l, method) = match a.diameter_um {
         Some(d) => (

@@ -156,8 +156,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             // have their own reports).
             if dir.join("optimize.json").is_file() && !dir.join("summary.json").exists() {
                 if pdf {
-                    return Err(Error::Output(
-                        "--pdf prints a run's report.html; give one of the optimizer's before/, start/, after/".into(),
+                    return Err(Error::option(
+                        "--pdf",
+                        "prints a run's report.html; give one of the optimizer's before/, start/, after/",
                     ));
                 }
                 crate::report::design::write_design_report(&dir)?;
@@ -182,7 +183,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let r = crate::report::media::media_report(&media);
             if json {
                 let text =
-                    serde_json::to_string_pretty(&r).map_err(|e| Error::Output(e.to_string()))?;
+                    serde_json::to_string_pretty(&r).map_err(|e| Error::json("media --json", e))?;
                 println!("{text}");
             } else {
                 print!("{}", crate::report::media::media_text(&r));

@@ -81,22 +81,22 @@ fn parse_cells(s: &str) -> Result<[usize; 2], String> {
 /// The design the arguments ask for, the numbers checked.
 fn design(a: &OptimizeArgs) -> Result<Design, Error> {
     if !(a.reflectance > 0.0 && a.reflectance <= 1.0) {
-        return Err(Error::Output(format!(
-            "--reflectance {}: must lie in (0, 1]",
-            a.reflectance
-        )));
+        return Err(Error::option(
+            format!("--reflectance {}", a.reflectance),
+            "must lie in (0, 1]",
+        ));
     }
     if !(a.start > 0.0 && a.start <= 1.0) {
-        return Err(Error::Output(format!(
-            "--start {}: must lie in (0, 1]",
-            a.start
-        )));
+        return Err(Error::option(
+            format!("--start {}", a.start),
+            "must lie in (0, 1]",
+        ));
     }
     if !(a.gain > 0.0 && a.gain <= 2.0) {
-        return Err(Error::Output(format!(
-            "--gain {}: must lie in (0, 2]",
-            a.gain
-        )));
+        return Err(Error::option(
+            format!("--gain {}", a.gain),
+            "must lie in (0, 2]",
+        ));
     }
     let design = match (&a.face, &a.medium) {
         (Some(face), None) => Design::Dots {
@@ -111,13 +111,14 @@ fn design(a: &OptimizeArgs) -> Result<Design, Error> {
                 Some("x") => 0,
                 Some("y") => 1,
                 Some("z") => 2,
-                _ => return Err(Error::Output("--medium needs --axis x, y or z".into())),
+                _ => return Err(Error::option("--medium", "needs --axis x, y or z")),
             },
             cells: a.profile_cells,
         },
         _ => {
-            return Err(Error::Output(
-                "give --face (dots) or --medium (profile)".into(),
+            return Err(Error::option(
+                "optimize",
+                "give --face (dots) or --medium (profile)",
             ));
         }
     };

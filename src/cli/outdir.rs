@@ -42,13 +42,11 @@ fn holder_alive(pid: u32) -> bool {
 pub fn claim(dir: &Path) -> Result<OutLock, Error> {
     let shown = dir.display();
     if dir.exists() && !dir.is_dir() {
-        return Err(Error::Output(format!(
-            "--out {shown}: exists and is not a folder"
-        )));
+        return Err(Error::out_dir(shown, "exists and is not a folder"));
     }
     let created = !dir.exists();
     std::fs::create_dir_all(dir)
-        .map_err(|e| Error::Output(format!("--out {shown}: cannot create the folder: {e}")))?;
+        .map_err(|e| Error::out_dir(&shown, format!("cannot create the folder: {e}")))?;
     let path = dir.join(LOCK);
     for _ in 0..2 {
         match std::fs::OpenOptions::new()
@@ -58,7 +56,7 @@ pub fn claim(dir: &Path) -> Result<OutLock, Error> {
         {
             Ok(mut f) => {
                 writeln!(f, "{}", std::process::id()).map_err(|e| {
-                    Error::Output(format!("--out {shown}: the folder is not writable: {e}"))
+                    Error::out_dir(&shown, format!("the folder is not writable: {e}"))
                 })?;
                 return Ok(OutLock { path, created });
             }
@@ -68,9 +66,12 @@ pub fn claim(dir: &Path) -> Result<OutLock, Error> {
                     .and_then(|t| t.trim().parse::<u32>().ok());
                 match held_by {
                     Some(pid) if holder_alive(pid) => {
-                        return Err(Error::Output(format!(
-                            "--out {shown}: another lightguide run (process {pid}) is writing into this folder; wait for it or choose another --out"
-                        )));
+                        return Err(Error::out_dir(
+                            shown,
+                            format!(
+                                "another lightguide run (process {pid}) is writing into this folder; wait for it or choose another --out"
+                            ),
+                        ));
                     }
                     // A run that died left its lock: take the folder over.
                     _ => {
@@ -79,14 +80,15 @@ pub fn claim(dir: &Path) -> Result<OutLock, Error> {
                 }
             }
             Err(e) => {
-                return Err(Error::Output(format!(
-                    "--out {shown}: the folder is not writable: {e}"
-                )));
+                return Err(Error::out_dir(
+                    shown,
+                    format!("the folder is not writable: {e}"),
+                ));
             }
         }
     }
-    Err(Error::Output(format!(
-        "--out {shown}: cannot take the folder's lock {}",
-        path.display()
-    )))
+    Err(Error::out_dir(
+        shown,
+        format!("cannot take the folder's lock {}", path.display()),
+    ))
 }

@@ -109,10 +109,10 @@ fn request(a: &SimulateArgs) -> Result<Request, Error> {
             let m = Manifest::read(&checkpoint_dir(dir))?;
             let bytes = read_device_bytes(&m.device)?;
             if hash_hex(&bytes) != m.device_hash {
-                return Err(Error::Output(format!(
-                    "{}: the device file changed since the checkpointed run started; cannot resume",
-                    m.device.display()
-                )));
+                return Err(Error::file(
+                    &m.device,
+                    "the device file changed since the checkpointed run started; cannot resume",
+                ));
             }
             let range = (m.range != [0, m.batches]).then_some((m.range[0], m.range[1]));
             (
@@ -128,7 +128,7 @@ fn request(a: &SimulateArgs) -> Result<Request, Error> {
             let device = a
                 .device
                 .clone()
-                .ok_or_else(|| Error::Output("no device file given".into()))?;
+                .ok_or_else(|| Error::option("DEVICE", "no device file given"))?;
             (
                 device,
                 PathBuf::new(),
@@ -145,7 +145,7 @@ fn request(a: &SimulateArgs) -> Result<Request, Error> {
 fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
     Ok(match (a.target_error, a.target.as_deref()) {
         (None, None) => None,
-        (None, Some(_)) => return Err(Error::Output("--target needs --target-error".into())),
+        (None, Some(_)) => return Err(Error::option("--target", "needs --target-error")),
         (Some(e), t) => Some(crate::run::Target {
             rel_error: e,
             output: match t {
@@ -157,9 +157,10 @@ fn target(a: &SimulateArgs) -> Result<Option<crate::run::Target>, Error> {
                             .map(|n| (n, rule))
                     });
                     let Some((name, rule)) = found else {
-                        return Err(Error::Output(format!(
-                            "--target {x:?}: use efficiency, map:NAME, cells:NAME or 9-point:NAME"
-                        )));
+                        return Err(Error::option(
+                            format!("--target {x:?}"),
+                            "use efficiency, map:NAME, cells:NAME or 9-point:NAME",
+                        ));
                     };
                     crate::run::TargetOutput::Map {
                         name: name.to_string(),
@@ -183,8 +184,9 @@ fn checkpoint(
     range: Option<(u32, u32)>,
 ) -> Result<Checkpoint, Error> {
     if a.time.is_some() || a.target_error.is_some() {
-        return Err(Error::Output(
-            "--batches, --checkpoint and --resume work with fixed-size runs, not with --time or --target-error".into(),
+        return Err(Error::option(
+            "--batches, --checkpoint and --resume",
+            "work with fixed-size runs, not with --time or --target-error",
         ));
     }
     let sim = &d.simulation;
@@ -206,11 +208,13 @@ fn checkpoint(
     };
     if let Ok(old) = Manifest::read(&dir) {
         if old != manifest && a.resume.is_none() {
-            return Err(Error::Output(format!(
-                "{}: holds the checkpoint of another run; resume it (--resume {}) or choose another --out",
-                dir.display(),
-                out.display()
-            )));
+            return Err(Error::file(
+                &dir,
+                format!(
+                    "holds the checkpoint of another run; resume it (--resume {}) or choose another --out",
+                    out.display()
+                ),
+            ));
         }
     }
     manifest.write(&dir)?;
@@ -230,16 +234,22 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     // Open-ended runs add batches of the device's batch size; --rays is their budget.
     let batch_size = (d.simulation.rays / u64::from(d.simulation.batches)).max(1);
     if let Some(r) = rays.filter(|&r| open_ended && r < 2 * batch_size) {
-        return Err(Error::Output(format!(
-            "--rays {r}: with --time or --target-error the run adds batches of the device's {batch_size} rays (simulation.rays / simulation.batches), and an error bar needs two; give at least {}",
-            2 * batch_size
-        )));
+        return Err(Error::option(
+            format!("--rays {r}"),
+            format!(
+                "with --time or --target-error the run adds batches of the device's {batch_size} rays (simulation.rays / simulation.batches), and an error bar needs two; give at least {}",
+                2 * batch_size
+            ),
+        ));
     }
     if let Some(r) = rays.filter(|&r| r < u64::from(d.simulation.batches) && !open_ended) {
-        return Err(Error::Output(format!(
-            "--rays {r}: fewer rays than the device's {} batches (simulation.batches); give at least {0}",
-            d.simulation.batches
-        )));
+        return Err(Error::option(
+            format!("--rays {r}"),
+            format!(
+                "fewer rays than the device's {} batches (simulation.batches); give at least {0}",
+                d.simulation.batches
+            ),
+        ));
     }
     let out = if a.resume.is_some() {
         out
@@ -298,8 +308,9 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
 
 #[cfg(not(feature = "mpi"))]
 fn run_mpi(_: SimulateArgs) -> Result<(), Error> {
-    Err(Error::Output(
-        "--mpi: this lightguide was built without MPI; rebuild with `cargo build --release --features mpi` (needs Open MPI and libclang: Debian's libopenmpi-dev, openmpi-bin, libclang-dev)".into(),
+    Err(Error::option(
+        "--mpi",
+        "this lightguide was built without MPI; rebuild with `cargo build --release --features mpi` (needs Open MPI and libclang: Debian's libopenmpi-dev, openmpi-bin, libclang-dev)",
     ))
 }
 
@@ -311,7 +322,7 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
     let device_path = a
         .device
         .clone()
-        .ok_or_else(|| Error::Output("no device file given".into()))?;
+        .ok_or_else(|| Error::option("DEVICE", "no device file given"))?;
     let (d, scene) = load(&device_path)?;
     let out = a
         .out
@@ -422,19 +433,21 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Error> {
     let m0 = &manifests[0];
     for (m, d) in manifests.iter().zip(dirs).skip(1) {
         if m.fingerprint != m0.fingerprint {
-            return Err(Error::Output(format!(
-                "{}: from another run than {} (device, seed, rays or batches differ)",
-                d.display(),
-                dirs[0].display()
-            )));
+            return Err(Error::file(
+                d,
+                format!(
+                    "from another run than {} (device, seed, rays or batches differ)",
+                    dirs[0].display()
+                ),
+            ));
         }
     }
     let bytes = read_device_bytes(&m0.device)?;
     if hash_hex(&bytes) != m0.device_hash {
-        return Err(Error::Output(format!(
-            "{}: the device file changed since the runs; cannot merge",
-            m0.device.display()
-        )));
+        return Err(Error::file(
+            &m0.device,
+            "the device file changed since the runs; cannot merge",
+        ));
     }
     let (d, scene) = load(&m0.device)?;
     let fp = m0.fingerprint()?;
@@ -454,12 +467,13 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Error> {
             match ck.read(b, len)? {
                 Some(r) => records.push(r),
                 None => {
-                    return Err(Error::Output(format!(
-                        "{}: batch {b} of its range {}..{} is missing (the run did not finish: resume it first)",
-                        dir.display(),
-                        m.range[0],
-                        m.range[1]
-                    )));
+                    return Err(Error::file(
+                        dir,
+                        format!(
+                            "batch {b} of its range {}..{} is missing (the run did not finish: resume it first)",
+                            m.range[0], m.range[1]
+                        ),
+                    ));
                 }
             }
         }

@@ -135,10 +135,10 @@ pub fn run(a: SweepArgs) -> Result<(), Error> {
     // One path swept twice would silently take the second axis's values.
     for (i, s) in a.sets.iter().enumerate() {
         if a.sets[..i].iter().any(|t| t.path == s.path) {
-            return Err(Error::Output(format!(
-                "--set {}: this path is set twice; give its values in one --set",
-                s.name()
-            )));
+            return Err(Error::option(
+                format!("--set {}", s.name()),
+                "this path is set twice; give its values in one --set",
+            ));
         }
     }
     // Validate the unmodified device first: its errors point at the file.

@@ -40,6 +40,6 @@ pub fn exr(img: &Image) -> Result<Vec<u8>, crate::Error> {
     image
         .write()
         .to_buffered(&mut out)
-        .map_err(|e| crate::Error::Output(format!("EXR: {e}")))?;
+        .map_err(|e| crate::Error::image("EXR", e))?;
     Ok(out.into_inner())
 }

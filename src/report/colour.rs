@@ -16,7 +16,7 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
     .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("colour CSV: {x}"));
+        let e = |x: csv::Error| Error::csv("colour CSV", x);
         let mut head = vec!["i".to_string(), "j".into()];
         for q in [
             "x",
@@ -56,8 +56,7 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
             }
             w.write_record(&row).map_err(e)?;
         }
-        w.flush()
-            .map_err(|x| Error::Output(format!("colour CSV: {x}")))?;
+        w.flush().map_err(|x| Error::csv("colour CSV", x))?;
     }
     Ok(out)
 }
@@ -65,7 +64,7 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
 /// Δu′v′ of each cell from the map's mean colour (dark cells at 0).
 pub fn png(device_name: &str, g: &MapGeom, cells: &[CellColour]) -> Result<Vec<u8>, Error> {
     let Some(def) = g.face_grid() else {
-        return Err(Error::Output("colour plot: not a face map".into()));
+        return Err(Error::image("colour plot", "not a face map"));
     };
     let vals: Vec<f64> = cells
         .iter()

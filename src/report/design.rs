@@ -22,7 +22,7 @@ fn json_number(x: f64) -> String {
 
 pub fn design_html(dir: &Path) -> Result<String, Error> {
     let o: OptimizeSummary = serde_json::from_slice(&read(dir, "optimize.json")?)
-        .map_err(|e| Error::Output(format!("{}: {e}", dir.join("optimize.json").display())))?;
+        .map_err(|e| Error::json(dir.join("optimize.json").display(), e))?;
     let device = &o.device;
     let (what, csv) = match &o.design {
         DesignRecord::Dots {

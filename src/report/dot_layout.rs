@@ -33,7 +33,7 @@ pub fn csv(face: &str, p: &CoveragePattern, method: &str, l: &DotLayout) -> Resu
     )
     .into_bytes();
     let mut w = csv::Writer::from_writer(&mut out);
-    let e = |x: csv::Error| Error::Output(format!("dots CSV: {x}"));
+    let e = |x: csv::Error| Error::csv("dots CSV", x);
     w.write_record([
         "x_mm",
         "y_mm",
@@ -58,8 +58,7 @@ pub fn csv(face: &str, p: &CoveragePattern, method: &str, l: &DotLayout) -> Resu
         ])
         .map_err(e)?;
     }
-    w.flush()
-        .map_err(|x| Error::Output(format!("dots CSV: {x}")))?;
+    w.flush().map_err(|x| Error::csv("dots CSV", x))?;
     drop(w);
     Ok(out)
 }

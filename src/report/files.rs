@@ -9,10 +9,7 @@ use crate::Error;
 
 pub fn write_files_atomically(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), Error> {
     if dir.exists() && !dir.is_dir() {
-        return Err(Error::Output(format!(
-            "{}: exists and is not a folder",
-            dir.display()
-        )));
+        return Err(Error::file(dir, "exists and is not a folder"));
     }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut temps = Vec::new();
@@ -38,10 +35,7 @@ pub fn write_files_atomically(dir: &Path, files: &[(String, Vec<u8>)]) -> Result
         let target = dir.join(name);
         if target.is_dir() {
             cleanup(&temps);
-            return Err(Error::Output(format!(
-                "{}: a folder is in the way",
-                target.display()
-            )));
+            return Err(Error::file(&target, "a folder is in the way"));
         }
         if let Err(e) = std::fs::rename(tmp, &target) {
             cleanup(&temps);

@@ -26,7 +26,7 @@ pub fn csv(
     );
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("goniometric.csv: {x}"));
+        let e = |x: csv::Error| Error::csv("goniometric.csv", x);
         w.write_record([
             "theta_deg",
             "phi_deg",
@@ -83,8 +83,7 @@ pub fn csv(
             ])
             .map_err(e)?;
         }
-        w.flush()
-            .map_err(|x| Error::Output(format!("goniometric.csv: {x}")))?;
+        w.flush().map_err(|x| Error::csv("goniometric.csv", x))?;
     }
     Ok(out)
 }
@@ -113,7 +112,7 @@ pub fn colour_csv(
     .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("colour_over_angle.csv: {x}"));
+        let e = |x: csv::Error| Error::csv("colour_over_angle.csv", x);
         w.write_record([
             "theta_deg",
             "flux_lm",
@@ -150,7 +149,7 @@ pub fn colour_csv(
             .map_err(e)?;
         }
         w.flush()
-            .map_err(|x| Error::Output(format!("colour_over_angle.csv: {x}")))?;
+            .map_err(|x| Error::csv("colour_over_angle.csv", x))?;
     }
     Ok(out)
 }

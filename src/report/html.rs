@@ -45,13 +45,13 @@ fn table(bytes: &[u8]) -> Result<(Vec<String>, Vec<Vec<f64>>), Error> {
     let mut rd = csv::Reader::from_reader(body.as_bytes());
     let head: Vec<String> = rd
         .headers()
-        .map_err(|e| Error::Output(format!("report: CSV header: {e}")))?
+        .map_err(|e| Error::csv("report: CSV header", e))?
         .iter()
         .map(String::from)
         .collect();
     let mut rows = Vec::new();
     for r in rd.records() {
-        let r = r.map_err(|e| Error::Output(format!("report: CSV: {e}")))?;
+        let r = r.map_err(|e| Error::csv("report: CSV", e))?;
         rows.push(
             r.iter()
                 .map(|x| x.parse::<f64>().unwrap_or(f64::NAN))
@@ -133,10 +133,10 @@ pub fn report_html(dir: &Path) -> Result<String, Error> {
 fn read_summary(dir: &Path) -> Result<Summary, Error> {
     let path = dir.join("summary.json");
     Summary::from_json(&read(dir, "summary.json")?).map_err(|e| {
-        Error::Output(format!(
-            "{}: not a lightguide run's summary ({e})",
-            path.display()
-        ))
+        Error::json(
+            format!("{}: not a lightguide run's summary", path.display()),
+            e,
+        )
     })
 }
 
@@ -293,18 +293,16 @@ fn map_section(h: &mut String, dir: &Path, m: &MapSummary) -> Result<(), Error> 
         col(&head, &format!("{e}_luminance_cd_m2_std_err")),
     );
     let (Some(li), Some(si), Some(xi)) = (li, si, col(&head, "x_mm")) else {
-        return Err(Error::Output(format!(
-            "report: {:?} lacks the {e} luminance columns",
-            m.file
-        )));
+        return Err(Error::file(
+            &m.file,
+            format!("lacks the {e} luminance columns the report reads"),
+        ));
     };
     if rows.len() != nu * nv {
-        return Err(Error::Output(format!(
-            "report: {:?} has {} rows, expected {}",
-            m.file,
-            rows.len(),
-            nu * nv
-        )));
+        return Err(Error::file(
+            &m.file,
+            format!("has {} rows, the report expects {}", rows.len(), nu * nv),
+        ));
     }
     let pos = |k: usize| [rows[k][xi], rows[k][xi + 1], rows[k][xi + 2]];
     let dist = |a: [f64; 3], b: [f64; 3]| {
@@ -419,10 +417,10 @@ fn colour_section(
 ) -> Result<(), Error> {
     let (head, rows) = table(&read(dir, &c.file)?)?;
     let Some(di) = col(&head, "duv_from_mean") else {
-        return Err(Error::Output(format!(
-            "report: {:?} lacks duv_from_mean",
-            c.file
-        )));
+        return Err(Error::file(
+            &c.file,
+            "lacks duv_from_mean, which the report reads",
+        ));
     };
     let duv: Vec<f64> = rows
         .iter()

@@ -19,7 +19,7 @@ pub fn csv(r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
     .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("illuminance CSV: {x}"));
+        let e = |x: csv::Error| Error::csv("illuminance CSV", x);
         w.write_record([
             "i",
             "j",
@@ -54,8 +54,7 @@ pub fn csv(r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
                 w.write_record(&row).map_err(e)?;
             }
         }
-        w.flush()
-            .map_err(|x| Error::Output(format!("illuminance CSV: {x}")))?;
+        w.flush().map_err(|x| Error::csv("illuminance CSV", x))?;
     }
     Ok(out)
 }

@@ -44,7 +44,7 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
     .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("luminance CSV: {x}"));
+        let e = |x: csv::Error| Error::csv("luminance CSV", x);
         let mut head = vec![
             "i".to_string(),
             "j".into(),
@@ -85,15 +85,14 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
             }
             w.write_record(&row).map_err(e)?;
         }
-        w.flush()
-            .map_err(|x| Error::Output(format!("luminance CSV: {x}")))?;
+        w.flush().map_err(|x| Error::csv("luminance CSV", x))?;
     }
     Ok(out)
 }
 
 pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
     let Some(def) = g.face_grid() else {
-        return Err(Error::Output("luminance plot: not a face map".into()));
+        return Err(Error::image("luminance plot", "not a face map"));
     };
     let est = g.estimators.primary();
     let (nu, nv) = (g.cells[0], g.cells[1]);
@@ -158,7 +157,7 @@ pub fn grid_png(
     ensure_font();
     let (w, h) = (1000u32, 640u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let e = |x: String| Error::Output(format!("plot {title:?}: {x}"));
+    let e = |x: String| Error::image(format!("plot {title:?}"), x);
     let [nu, nv] = cells;
     if vals.len() != nu * nv {
         return Err(e(format!("{} values for {nu}×{nv} cells", vals.len())));

@@ -50,7 +50,7 @@ pub fn write_all(
     let warnings = crate::warnings::all(device, scene, result);
     let text = crate::results::summary(device, scene, result, &warnings)
         .to_json()
-        .map_err(|e| Error::Output(format!("summary.json: {e}")))?;
+        .map_err(|e| Error::json("summary.json", e))?;
     outputs.push(("summary.json".into(), text.into_bytes()));
     for (k, ff) in device.far_fields.iter().enumerate() {
         let stem = far_field_stem("goniometric", k, &ff.name);

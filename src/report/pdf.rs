@@ -21,9 +21,9 @@ pub fn print_pdf(dir: &Path) -> Result<(), Error> {
         })
         .find(|p| p.is_file())
         .ok_or_else(|| {
-            Error::Output(
-                "--pdf needs Chromium (`chromium` on PATH; Debian: apt-get install chromium)"
-                    .into(),
+            Error::program(
+                "--pdf",
+                "needs Chromium (`chromium` on PATH; Debian: apt-get install chromium)",
             )
         })?;
     let tmp = html.with_file_name(".report.pdf.tmp");
@@ -37,20 +37,22 @@ pub fn print_pdf(dir: &Path) -> Result<(), Error> {
         .arg(format!("--print-to-pdf={}", tmp.display()))
         .arg(format!("file://{}", html.display()))
         .output()
-        .map_err(|e| Error::Output(format!("{}: {e}", browser.display())))?;
+        .map_err(|e| Error::program(browser.display(), e))?;
     let ok = std::fs::read(&tmp)
         .map(|b| b.starts_with(b"%PDF"))
         .unwrap_or(false);
     if !out.status.success() || !ok {
         let _ = std::fs::remove_file(&tmp);
-        return Err(Error::Output(format!(
-            "{} could not print the report: {}",
+        return Err(Error::program(
             browser.display(),
-            String::from_utf8_lossy(&out.stderr)
-                .lines()
-                .last()
-                .unwrap_or("")
-        )));
+            format!(
+                "could not print the report: {}",
+                String::from_utf8_lossy(&out.stderr)
+                    .lines()
+                    .last()
+                    .unwrap_or("")
+            ),
+        ));
     }
     std::fs::rename(&tmp, dir.join("report.pdf"))
         .map_err(|e| Error::io(dir.join("report.pdf"), e))?;

@@ -30,7 +30,7 @@ pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, Error> {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        let e = |x: png::EncodingError| Error::Output(format!("PNG encoding: {x}"));
+        let e = |x: png::EncodingError| Error::image("PNG encoding", x);
         let mut wr = enc.write_header().map_err(e)?;
         wr.write_image_data(rgb).map_err(e)?;
     }
@@ -78,7 +78,7 @@ pub fn polar_png(
     if !(imax > 0.0) || !imax.is_finite() {
         imax = 1.0;
     }
-    let e = |x: String| Error::Output(format!("polar plot: {x}"));
+    let e = |x: String| Error::image("polar plot", x);
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
@@ -168,7 +168,7 @@ pub fn dolp_png(
     ensure_font();
     let (w, h) = (900u32, 560u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let e = |x: String| Error::Output(format!("DoLP plot: {x}"));
+    let e = |x: String| Error::image("DoLP plot", x);
     let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % bins.n_phi;
     let planes = [
         (kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)),

@@ -18,7 +18,7 @@ pub fn csv(v: &ViewingAngle, batches: u32) -> Result<Vec<u8>, Error> {
     .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("viewing-angle CSV: {x}"));
+        let e = |x: csv::Error| Error::csv("viewing-angle CSV", x);
         w.write_record([
             "plane",
             "theta_deg",
@@ -47,8 +47,7 @@ pub fn csv(v: &ViewingAngle, batches: u32) -> Result<Vec<u8>, Error> {
                 w.write_record(&row).map_err(e)?;
             }
         }
-        w.flush()
-            .map_err(|x| Error::Output(format!("viewing-angle CSV: {x}")))?;
+        w.flush().map_err(|x| Error::csv("viewing-angle CSV", x))?;
     }
     Ok(out)
 }
@@ -99,7 +98,7 @@ pub fn conoscope_csv(v: &ViewingAngle, c: &Conoscope, batches: u32) -> Result<Ve
     .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |x: csv::Error| Error::Output(format!("conoscope CSV: {x}"));
+        let e = |x: csv::Error| Error::csv("conoscope CSV", x);
         w.write_record([
             "theta_deg",
             "phi_deg",
@@ -121,8 +120,7 @@ pub fn conoscope_csv(v: &ViewingAngle, c: &Conoscope, batches: u32) -> Result<Ve
                 w.write_record(&row).map_err(e)?;
             }
         }
-        w.flush()
-            .map_err(|x| Error::Output(format!("conoscope CSV: {x}")))?;
+        w.flush().map_err(|x| Error::csv("conoscope CSV", x))?;
     }
     Ok(out)
 }
@@ -134,7 +132,7 @@ pub fn conoscope_png(device_name: &str, v: &ViewingAngle, c: &Conoscope) -> Resu
     ensure_font();
     let (w, h) = (860u32, 720u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let e = |x: String| Error::Output(format!("conoscope plot: {x}"));
+    let e = |x: String| Error::image("conoscope plot", x);
     let vmax = c
         .luminance_cd_m2
         .iter()

@@ -32,7 +32,7 @@ pub fn xy_png(
     ensure_font();
     let (w, h) = (900u32, 560u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let e = |x: String| Error::Output(format!("plot {title:?}: {x}"));
+    let e = |x: String| Error::image(format!("plot {title:?}"), x);
     let pts = || {
         series
             .iter()

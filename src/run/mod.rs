@@ -18,6 +18,7 @@ pub use stop::target_error;
 
 use crate::checkpoint::BatchRecord;
 use crate::device::Device;
+use crate::error::BatchesError;
 use crate::plan::Plan;
 use crate::scene::Scene;
 use crate::tally::illuminance::IlluminanceTarget;
@@ -250,27 +251,29 @@ pub fn assemble(
     let want = device.simulation.batches;
     for (k, r) in records.iter().enumerate() {
         if r.batch != k as u32 {
-            return Err(crate::Error::Output(if r.batch < k as u32 {
-                format!("batch {} appears twice", r.batch)
+            return Err(if r.batch < k as u32 {
+                BatchesError::Twice { batch: r.batch }
             } else {
-                format!("batch {k} is missing (have {} of {want})", records.len())
-            }));
+                BatchesError::Missing {
+                    batch: k as u32,
+                    have: records.len(),
+                    want,
+                }
+            }
+            .into());
         }
     }
     if records.len() != want as usize {
-        return Err(crate::Error::Output(format!(
-            "batches {}..{want} are missing (have {} of {want})",
-            records.len(),
-            records.len()
-        )));
+        return Err(BatchesError::MissingFrom {
+            have: records.len(),
+            want,
+        }
+        .into());
     }
     let mut acc = Accumulator::new(&s);
     for r in records {
         if r.tally.len() != s.layout.len() {
-            return Err(crate::Error::Output(format!(
-                "batch {}: tally length does not match the device",
-                r.batch
-            )));
+            return Err(BatchesError::Length { batch: r.batch }.into());
         }
         acc.push(&s, r.tally, &r.counters);
     }
@@ -317,7 +320,7 @@ pub fn simulate_with(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| crate::Error::Output(format!("cannot start {threads} threads: {e}")))?;
+        .map_err(|source| crate::Error::Threads { threads, source })?;
     let start = Instant::now();
     let mut acc = Accumulator::new(&setup);
     let schedule = Schedule::new(sim, setup.rays, opts)?;

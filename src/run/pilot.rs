@@ -278,8 +278,9 @@ pub fn tune(
         pool: rayon::ThreadPoolBuilder::new()
             .num_threads(setup.threads)
             .build()
-            .map_err(|e| {
-                crate::Error::Output(format!("cannot start {} threads: {e}", setup.threads))
+            .map_err(|source| crate::Error::Threads {
+                threads: setup.threads,
+                source,
             })?,
         // Streams of their own: the pilot shares none with the run proper.
         seed: splitmix64(setup.seed ^ 0x7069_6c6f_7420_7275),

@@ -22,8 +22,9 @@ impl Schedule {
     pub fn new(sim: &Simulation, rays: u64, opts: &RunOptions) -> Result<Schedule, crate::Error> {
         let open_ended = opts.time_limit_s.is_some() || opts.target.is_some();
         if open_ended && (opts.batch_range.is_some() || opts.checkpoint.is_some()) {
-            return Err(crate::Error::Output(
-                "batch ranges, checkpoints and resume work with fixed-size runs, not with --time or --target-error".into(),
+            return Err(crate::Error::option(
+                "--batches, --checkpoint and --resume",
+                "batch ranges, checkpoints and resume work with fixed-size runs, not with --time or --target-error",
             ));
         }
         let batch_size = (sim.rays / sim.batches as u64).max(1);
@@ -37,10 +38,13 @@ impl Schedule {
         let (first, last) = match opts.batch_range {
             Some((a, b)) if a < b && b <= sim.batches => (a, b),
             Some((a, b)) => {
-                return Err(crate::Error::Output(format!(
-                    "--batches {a}..{b}: must be a non-empty range within 0..{} (the device's simulation.batches)",
-                    sim.batches
-                )));
+                return Err(crate::Error::option(
+                    format!("--batches {a}..{b}"),
+                    format!(
+                        "must be a non-empty range within 0..{} (the device's simulation.batches)",
+                        sim.batches
+                    ),
+                ));
             }
             None => (0, max_batches),
         };

@@ -107,14 +107,16 @@ impl<'a> StopRules<'a> {
                 match &t.output {
                     TargetOutput::Map { name, .. } => {
                         Some(maps.iter().position(|g| &g.name == name).ok_or_else(|| {
-                            crate::Error::Output(format!(
-                                "--target: no luminance map or camera named {name:?}"
-                            ))
+                            crate::Error::option(
+                                "--target",
+                                format!("no luminance map or camera named {name:?}"),
+                            )
                         })?)
                     }
                     TargetOutput::Efficiency if !has_emitting_face => {
-                        return Err(crate::Error::Output(
-                            "--target efficiency: the device names no emitting_face".into(),
+                        return Err(crate::Error::option(
+                            "--target efficiency",
+                            "the device names no emitting_face",
                         ));
                     }
                     TargetOutput::Efficiency => None,
