@@ -25,6 +25,7 @@ pub mod sampling;
 pub mod scene;
 pub mod sources;
 pub mod spectral;
+pub mod stats;
 pub mod sweep;
 pub mod tally;
 pub mod transport;

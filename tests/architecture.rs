@@ -20,6 +20,7 @@ const ORDER: &[&str] = &[
     "geometry",
     "spectral",
     "sampling",
+    "stats",
     "polarization",
     "optics",
     "media",

@@ -120,7 +120,7 @@ pub struct CameraSummary {
     /// What each estimator's error bar holds and what it leaves out.
     pub error_bars: BTreeMap<Estimator, String>,
     pub mean_luminance_cd_m2: f64,
-    #[serde(deserialize_with = "crate::tally::stats::nan_if_null")]
+    #[serde(deserialize_with = "crate::stats::nan_if_null")]
     pub mean_relative_std_err: f64,
     pub tone_map: String,
 }

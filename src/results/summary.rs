@@ -9,8 +9,8 @@ use serde_json::Value;
 
 use super::illuminance::IlluminanceSummary;
 use super::maps::{CameraSummary, MapSummary};
+use crate::stats::nan_if_null;
 use crate::tally::Estimate;
-use crate::tally::stats::nan_if_null;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
