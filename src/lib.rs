@@ -15,6 +15,7 @@ pub mod hash;
 pub mod media;
 pub mod optics;
 pub mod optimize;
+pub mod photometry;
 pub mod plan;
 pub mod polarization;
 pub mod progress;

@@ -24,6 +24,7 @@ const ORDER: &[&str] = &[
     "polarization",
     "optics",
     "media",
+    "photometry",
     "sources",
     "hash",
     "progress",

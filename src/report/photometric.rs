@@ -1,6 +1,6 @@
 //! Goniometric data as lighting engineers exchange it: IES LM-63-2002 and
 //! EULUMDAT (.ldt), written from a far-field observer. The readers and the
-//! C-γ table itself live in sources/cgamma.rs (an LED takes its pattern from one).
+//! C-γ table itself live in src/photometry.rs (an LED takes its pattern from one).
 //!
 //! C-γ convention (Type C photometry): γ = 0 is the observer axis (the
 //! luminaire's nadir: for a panel, the emitting face's outward normal), γ
@@ -12,8 +12,8 @@
 
 use crate::device::{Device, FarFieldDef, Shape};
 use crate::geometry::BoxFace;
+pub use crate::photometry::{ParseError, Photometry, parse_ies, parse_ldt};
 use crate::run::RunResult;
-pub use crate::sources::cgamma::{ParseError, Photometry, parse_ies, parse_ldt};
 use crate::tally::{FarFieldBins, Unit};
 
 /// The C-γ table of a far-field observer's tallies: C planes 0..360 (step Δφ, 360

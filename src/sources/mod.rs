@@ -1,7 +1,6 @@
 //! Light sources and emission sampling: LEDs (emitting rectangle, angular
 //! pattern, spectrum, rows), measured ray files and collimated beams.
 
-pub mod cgamma;
 pub mod pattern;
 pub mod ray_file;
 

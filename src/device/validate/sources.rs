@@ -10,7 +10,7 @@ impl Ctx {
     pub(super) fn c_gamma_pattern(
         &self,
         path: &str,
-        phot: &crate::sources::cgamma::Photometry,
+        phot: &crate::photometry::Photometry,
     ) -> R<Pattern> {
         let rows = &phot.cd;
         if rows.iter().all(|r| r == &rows[0]) {
@@ -237,8 +237,8 @@ impl Ctx {
                         )
                         .or_else(|e| self.err(&p, format!("{}: {e}", full.display())))?;
                         let parsed = match pattern {
-                            RawPattern::Ldt { .. } => crate::sources::cgamma::parse_ldt(&text),
-                            _ => crate::sources::cgamma::parse_ies(&text),
+                            RawPattern::Ldt { .. } => crate::photometry::parse_ldt(&text),
+                            _ => crate::photometry::parse_ies(&text),
                         };
                         let phot = parsed
                             .and_then(|t| t.full_circle())
