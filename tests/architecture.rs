@@ -9,7 +9,10 @@
 //! `mod.rs` is not a dependency of what goes through it. On that graph:
 //! - a module may name only modules that come before it in the flow
 //!   (`ORDER`);
-//! - no two files name each other, directly or around a circle.
+//! - no two files name each other, directly or around a circle;
+//! - the writers (report/) read results and the CLI hands options on and
+//!   prints results: neither reaches into the passes or the scene
+//!   (`FORBIDDEN`).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -709,4 +712,48 @@ fn function_lengths_are_counted_from_fn_to_its_brace() {
         function_lengths(&code),
         [("a".to_string(), 1, 6), ("b".to_string(), 4, 1)]
     );
+}
+
+/// What a writer or the command line may not reach into, whatever the flow
+/// order allows: report/ reads results (and the device's definitions), the
+/// CLI hands options to the plan and the run and prints results.
+const FORBIDDEN: &[(&str, &[&str])] = &[
+    (
+        "report",
+        &[
+            "tally",
+            "transport",
+            "run",
+            "scene",
+            "sources",
+            "media",
+            "optics",
+            "sampling",
+        ],
+    ),
+    ("cli", &["tally", "transport", "scene"]),
+];
+
+#[test]
+fn writers_read_results_and_the_cli_reads_the_plan() {
+    let house = House::load();
+    let edges = house.edges();
+    let mut wrong = Vec::new();
+    for (from, banned) in FORBIDDEN {
+        for (m, to) in edges
+            .iter()
+            .filter(|(m, _)| m.first().is_some_and(|t| t == from))
+        {
+            for (t, line) in to {
+                if banned.contains(&t[0].as_str()) {
+                    wrong.push(format!(
+                        "{}:{line}: {from} names {}",
+                        house.name(m),
+                        house.name(t)
+                    ));
+                }
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

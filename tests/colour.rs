@@ -42,7 +42,7 @@ fn uv_of(x: f64, y: f64) -> (f64, f64) {
 #[test]
 fn a_grey_guide_shows_the_sources_colour_in_every_cell() {
     let run = run_json(&slab("0.05", [60.0, 40.0, 4.0], [6, 4], "point", 11), 2);
-    let summary = lightguide::results::collect::summary(&run.device, &run.scene, &run.result, &[]);
+    let summary = lightguide::results::Results::new(&run.device, &run.scene, &run.result).summary;
     let e = &summary.colour.emitted;
     let (u0, v0) = uv_of(e.x.mean, e.y.mean);
     let cells = cells_of(&run);

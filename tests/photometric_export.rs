@@ -7,7 +7,8 @@ mod common;
 use std::path::Path;
 
 use common::*;
-use lightguide::report::photometric::{from_far_field, parse_ies, parse_ldt};
+use lightguide::photometry::{parse_ies, parse_ldt};
+use lightguide::results::far_field::FarFieldTable;
 use lightguide::run::RunOptions;
 
 fn close(a: f64, b: f64) -> bool {
@@ -26,8 +27,13 @@ fn ies_and_ldt_round_trip_and_parse_independently() {
     );
     let (device, scene, r) = (&run.device, &run.scene, &run.result);
     let dir = tempfile::tempdir().unwrap();
-    lightguide::report::write_all(dir.path(), device, scene, r).unwrap();
-    let expect = from_far_field(&device.far_fields[0], &r.far_fields[0], r, 0);
+    lightguide::report::write_all(
+        dir.path(),
+        device,
+        &lightguide::results::Results::new(device, scene, r),
+    )
+    .unwrap();
+    let expect = FarFieldTable::of(&device.far_fields[0], &r.far_fields[0], r, 0).photometry();
     let emitted_lm = r
         .stats
         .get(r.layout.emitted(lightguide::tally::Unit::Lm))

@@ -284,7 +284,12 @@ fn same_seed_gives_identical_results_for_one_and_two_threads() {
         )
         .unwrap();
         let dir = tempfile::tempdir().unwrap();
-        lightguide::report::write_all(dir.path(), &device, &scene, &r).unwrap();
+        lightguide::report::write_all(
+            dir.path(),
+            &device,
+            &lightguide::results::Results::new(&device, &scene, &r),
+        )
+        .unwrap();
         let mut summary: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(dir.path().join("summary.json")).unwrap(),
         )

@@ -1,5 +1,5 @@
 //! `lightguide dots DEVICE --face BODY.FACE --pitch-mm P`: the printable dot
-//! layout of a face's printed-dot coverage (optics/dot_layout.rs), written as
+//! layout of a face's printed-dot coverage (results/dot_layout.rs), written as
 //! dots.csv, a true-scale dots.svg and dots.dxf (millimetres).
 
 use std::path::PathBuf;
@@ -7,8 +7,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use crate::Error;
-use crate::optics::Finish;
-use crate::optics::dot_layout::{Grid, LayoutSpec, diffused, layout};
+use crate::results::dot_layout::{Grid, LayoutSpec, coverage_of, diffused, layout};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum GridArg {
@@ -77,7 +76,7 @@ fn pitch_mm(a: &DotsArgs) -> Result<f64, Error> {
 }
 
 pub fn run(a: DotsArgs) -> Result<(), Error> {
-    let (device, scene) = super::load(&a.device)?;
+    let super::Loaded { device, scene } = super::load(&a.device)?;
     let pitch_mm = pitch_mm(&a)?;
     let min_um = a.min_um.unwrap_or(50.0);
     let max_um = a.max_um.unwrap_or(1000.0 * pitch_mm);
@@ -87,56 +86,7 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
             "need 0 ≤ min < max",
         ));
     }
-    let dotted: Vec<&str> = scene
-        .faces
-        .iter()
-        .filter(|f| matches!(f.finish, Finish::Dots { .. }))
-        .map(|f| f.name.as_str())
-        .collect();
-    let face = scene
-        .faces
-        .iter()
-        .find(|f| f.name == a.face)
-        .ok_or_else(|| {
-            Error::option(
-                format!("--face {:?}", a.face),
-                format!(
-                    "no such face; faces with printed dots: {}",
-                    if dotted.is_empty() {
-                        "(none)".into()
-                    } else {
-                        dotted.join(", ")
-                    }
-                ),
-            )
-        })?;
-    let Finish::Dots { pattern, .. } = face.finish else {
-        return Err(Error::option(
-            format!("--face {:?}", a.face),
-            format!(
-                "is {}, not printed dots; faces with printed dots: {}",
-                face.finish.describe(),
-                if dotted.is_empty() {
-                    "(none)".into()
-                } else {
-                    dotted.join(", ")
-                }
-            ),
-        ));
-    };
-    let p = match &scene.patterns[pattern as usize] {
-        crate::optics::Printing::Coverage(c) => c,
-        crate::optics::Printing::Dots(d) => {
-            return Err(Error::option(
-                format!("--face {:?}", a.face),
-                format!(
-                    "is printed with the {} dots of {} already: a layout is made from a coverage table",
-                    d.dots.len(),
-                    d.file
-                ),
-            ));
-        }
-    };
+    let p = coverage_of(&scene, &a.face)?;
     let sites = (p.u.length() / pitch_mm) * (p.v.length() / pitch_mm);
     if sites > 2e7 {
         return Err(Error::option(
@@ -176,7 +126,7 @@ pub fn run(a: DotsArgs) -> Result<(), Error> {
     let files = vec![
         (
             "dots.csv".to_string(),
-            crate::report::dot_layout::csv(&a.face, p, &method, &l)?,
+            crate::report::dot_layout::csv(&a.face, &method, &l)?,
         ),
         (
             "dots.svg".to_string(),

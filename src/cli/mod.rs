@@ -13,8 +13,7 @@ mod simulate;
 mod sweep;
 
 use crate::Error;
-use crate::device::Device;
-use crate::scene::Scene;
+use crate::run::Loaded;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -87,16 +86,15 @@ pub enum Command {
     },
 }
 
-pub(crate) fn load(path: &Path) -> Result<(Device, Scene), Error> {
-    let device = Device::load(path)?;
-    let scene = Scene::build(&device, &path.display().to_string())?;
-    Ok((device, scene))
+/// The device at `path` and its scene.
+pub(crate) fn load(path: &Path) -> Result<Loaded, Error> {
+    Loaded::read(path)
 }
 
 pub fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Check { device } => {
-            let (d, scene) = load(&device)?;
+            let Loaded { device: d, scene } = load(&device)?;
             let plan = crate::plan::Plan::new(&d, &scene);
             println!(
                 "{}: valid device {:?}: {} bodies, {} sources, {} far-field observers",
@@ -178,9 +176,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             Ok(())
         }
         Command::Media { device, json } => {
-            let d = Device::load(&device)?;
-            let media = crate::scene::build_media(&d, &device.display().to_string())?;
-            let r = crate::report::media::media_report(&media);
+            let r = crate::results::media::media_of_file(&device)?;
             if json {
                 let text =
                     serde_json::to_string_pretty(&r).map_err(|e| Error::json("media --json", e))?;

@@ -10,7 +10,7 @@ use crate::optimize::{Design, Evaluation, OptimizeOptions, Outcome, optimize};
 use crate::report::xy_plot::{XySeries, xy_png};
 use crate::results::Uniformity;
 use crate::results::design::{DesignRecord, OptimizeSummary};
-use crate::tally::Estimate;
+use crate::stats::Estimate;
 
 #[derive(Args, Debug)]
 pub struct OptimizeArgs {
@@ -158,7 +158,8 @@ pub fn run(a: OptimizeArgs) -> Result<(), Error> {
     evals.push(("after", &r.after));
     for (name, ev) in &evals {
         let dir = out.join(name);
-        crate::report::write_all(&dir, &ev.device, &ev.scene, &ev.result)?;
+        let results = crate::results::Results::new(&ev.device, &ev.scene, &ev.result);
+        crate::report::write_all(&dir, &ev.device, &results)?;
         crate::report::html::write_report(&dir)?;
     }
     let csv_name = match &design {
@@ -268,11 +269,7 @@ fn record(
     o: &OptimizeOptions,
     wall_s: f64,
 ) -> OptimizeSummary {
-    let efficiency = |ev: &Evaluation| {
-        ev.result
-            .stats
-            .get(ev.result.layout.efficiency(crate::tally::Unit::W))
-    };
+    let efficiency = |ev: &Evaluation| crate::results::efficiency_w(&ev.result);
     let design_record = match design {
         Design::Dots {
             face,

@@ -7,10 +7,9 @@ use clap::Args;
 use super::{load, parse_duration, parse_fraction};
 use crate::Error;
 use crate::checkpoint::{Checkpoint, FNV_OFFSET, Manifest, checkpoint_dir, fnv1a, run_fingerprint};
-use crate::device::Device;
+use crate::results::Results;
+use crate::run::Loaded;
 use crate::run::{RunOptions, RunResult};
-use crate::scene::Scene;
-use crate::tally::Unit;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -229,7 +228,8 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         return run_mpi(a);
     }
     let (device_path, out, rays, seed, range, checkpointing) = request(&a)?;
-    let (d, scene) = load(&device_path)?;
+    let loaded = load(&device_path)?;
+    let (d, scene) = (&loaded.device, &loaded.scene);
     let open_ended = a.time.is_some() || a.target_error.is_some();
     // Open-ended runs add batches of the device's batch size; --rays is their budget.
     let batch_size = (d.simulation.rays / u64::from(d.simulation.batches)).max(1);
@@ -294,7 +294,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
         }
         other => other?,
     };
-    finish(&out, &d, &scene, &r)?;
+    finish(&out, &loaded, &r)?;
     if a.report {
         crate::report::html::write_report(&out)?;
         println!("wrote report.html into {}", out.display());
@@ -323,7 +323,8 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
         .device
         .clone()
         .ok_or_else(|| Error::option("DEVICE", "no device file given"))?;
-    let (d, scene) = load(&device_path)?;
+    let loaded = load(&device_path)?;
+    let (d, scene) = (&loaded.device, &loaded.scene);
     let out = a
         .out
         .clone()
@@ -363,7 +364,7 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
     // Rank 0 alone writes; claimed after the ranks have sent their batches,
     // so that a refusal cannot leave a rank waiting in a send.
     let _lock = super::outdir::claim(&out)?;
-    finish(&out, &d, &scene, &r)?;
+    finish(&out, &loaded, &r)?;
     if a.report {
         crate::report::html::write_report(&out)?;
         println!("wrote report.html into {}", out.display());
@@ -371,51 +372,43 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
     Ok(())
 }
 
-/// Write the report and print the run's figures.
-fn finish(out: &Path, d: &Device, scene: &Scene, r: &RunResult) -> Result<(), Error> {
-    let written = crate::report::write_all(out, d, scene, r)?;
-    let l = &r.layout;
-    let em = r.stats.get(l.emitted(Unit::W));
-    let em_lm = r.stats.get(l.emitted(Unit::Lm));
-    if r.traced.rays == 0 {
+/// Write the report and print the run's figures (the console formats the
+/// same results as the files).
+fn finish(out: &Path, loaded: &Loaded, r: &RunResult) -> Result<(), Error> {
+    let results = Results::new(&loaded.device, &loaded.scene, r);
+    let written = crate::report::write_all(out, &loaded.device, &results)?;
+    let s = &results.summary;
+    let (em, em_lm) = (s.flux.emitted_w, s.flux.emitted_lm);
+    if s.rays_traced == 0 {
         println!(
             "{} rays in {} batches, merged from batch records (none traced here)",
-            r.rays, r.batches
+            s.rays, s.batches
         );
     } else {
-        let resumed = if r.traced.rays < r.rays {
+        let resumed = if s.rays_traced < s.rays {
             format!(
                 " ({} traced now, the rest from the checkpoint)",
-                r.traced.rays
+                s.rays_traced
             )
         } else {
             String::new()
         };
         println!(
             "{} rays in {} batches{resumed}, {} threads: {:.2} s, {:.3e} rays/s, {:.3e} segments/s",
-            r.rays,
-            r.batches,
-            r.threads,
-            r.wall_s,
-            r.traced.rays as f64 / r.wall_s.max(1e-12),
-            r.traced.segments as f64 / r.wall_s.max(1e-12)
+            s.rays, s.batches, s.threads, s.wall_s, s.rays_per_s, s.segments_per_s
         );
     }
     println!(
         "emitted {:.6} W ({:.4} ± {:.4} lm)",
         em.mean, em_lm.mean, em_lm.std_err
     );
-    if let Some(f) = r.emitting_face {
-        let e = r.stats.get(l.efficiency(Unit::W));
-        println!(
-            "efficiency ({}): {:.5} ± {:.5}",
-            scene.faces[f].name, e.mean, e.std_err
-        );
+    if let (Some(face), Some(e)) = (&s.emitting_face, s.efficiency) {
+        println!("efficiency ({face}): {:.5} ± {:.5}", e.mean, e.std_err);
     }
-    println!("stopped on: {}", r.stop_reason);
+    println!("stopped on: {}", s.stop_reason);
     println!(
         "flux balance residual: {:.2e} (relative)",
-        l.balance_residual(r.stats.means(), Unit::W) / em.mean
+        s.flux.balance_relative_residual_w
     );
     println!("wrote {} into {}", written.files.join(", "), out.display());
     for w in &written.warnings {
@@ -449,7 +442,8 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Error> {
             "the device file changed since the runs; cannot merge",
         ));
     }
-    let (d, scene) = load(&m0.device)?;
+    let loaded = load(&m0.device)?;
+    let (d, scene) = (&loaded.device, &loaded.scene);
     let fp = m0.fingerprint()?;
     let setup_opts = RunOptions {
         rays: Some(m0.rays),
@@ -481,5 +475,5 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Error> {
     let r = crate::run::assemble(&d, &scene, &setup_opts, records)?;
     let out = out.unwrap_or_else(|| PathBuf::from("reports").join(&d.name));
     let _lock = super::outdir::claim(&out)?;
-    finish(&out, &d, &scene, &r)
+    finish(&out, &loaded, &r)
 }

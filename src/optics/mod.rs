@@ -5,7 +5,6 @@
 pub mod abg;
 pub mod bsdf_table;
 pub mod coverage;
-pub mod dot_layout;
 pub mod film;
 pub mod finish;
 pub mod fresnel;

@@ -5,13 +5,13 @@
 use super::luminance::{GridMarks, grid_png};
 use crate::Error;
 use crate::results::colour::CellColour;
-use crate::tally::map::MapGeom;
+use crate::results::luminance::LuminanceTable;
 
-pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, Error> {
+pub fn csv(t: &LuminanceTable, cells: &[CellColour]) -> Result<Vec<u8>, Error> {
+    let batches = t.batches;
     let mut out = format!(
         "# colour of luminance map {:?}: CIE 1931 x, y and CIE 1976 u', v' of each cell's X, Y, Z ({} estimator), its distance in u'v' from the map's mean colour, and its CCT (K) and Duv where defined (1000-100000 K, |Duv| <= 0.05); std_err: jackknife over {batches} batches; empty where a cell has no light\n",
-        g.name,
-        g.estimators.primary().name(),
+        t.name, t.primary,
     )
     .into_bytes();
     {
@@ -39,7 +39,7 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
             }
         };
         for (c, cell) in cells.iter().enumerate() {
-            let mut row = vec![format!("{}", c % g.cells[0]), format!("{}", c / g.cells[0])];
+            let mut row = vec![format!("{}", c % t.cells[0]), format!("{}", c / t.cells[0])];
             for v in [
                 cell.x,
                 cell.y,
@@ -62,10 +62,7 @@ pub fn csv(g: &MapGeom, cells: &[CellColour], batches: u32) -> Result<Vec<u8>, E
 }
 
 /// Δu′v′ of each cell from the map's mean colour (dark cells at 0).
-pub fn png(device_name: &str, g: &MapGeom, cells: &[CellColour]) -> Result<Vec<u8>, Error> {
-    let Some(def) = g.face_grid() else {
-        return Err(Error::image("colour plot", "not a face map"));
-    };
+pub fn png(device_name: &str, t: &LuminanceTable, cells: &[CellColour]) -> Result<Vec<u8>, Error> {
     let vals: Vec<f64> = cells
         .iter()
         .map(|c| {
@@ -74,11 +71,11 @@ pub fn png(device_name: &str, g: &MapGeom, cells: &[CellColour]) -> Result<Vec<u
         })
         .collect();
     grid_png(
-        &format!("{device_name}: Δu′v′ from the mean colour of {}", g.name),
+        &format!("{device_name}: Δu′v′ from the mean colour of {}", t.name),
         "Δu′v′",
         [0.0, 0.0],
-        [def.u.length(), def.v.length()],
-        g.cells,
+        t.size_mm,
+        t.cells,
         &vals,
         &GridMarks::sampled("u (mm, face coordinates)"),
     )

@@ -1,4 +1,4 @@
-//! A dot layout's files (optics/dot_layout.rs): dots.csv (each dot's centre
+//! A dot layout's files (results/dot_layout.rs): dots.csv (each dot's centre
 //! in the world and on the face, its diameter and the coverage it was sized
 //! for), dots.svg at true scale (millimetres, the face's u axis to the
 //! right and v up the page, as the luminance maps draw the face) and
@@ -8,8 +8,7 @@
 use std::fmt::Write;
 
 use crate::Error;
-use crate::optics::CoveragePattern;
-use crate::optics::dot_layout::{DotLayout, Grid};
+use crate::results::dot_layout::{DotLayout, Grid};
 
 pub fn grid_name(g: Grid) -> &'static str {
     match g {
@@ -18,7 +17,7 @@ pub fn grid_name(g: Grid) -> &'static str {
     }
 }
 
-pub fn csv(face: &str, p: &CoveragePattern, method: &str, l: &DotLayout) -> Result<Vec<u8>, Error> {
+pub fn csv(face: &str, method: &str, l: &DotLayout) -> Result<Vec<u8>, Error> {
     let mut out = format!(
         "# dot layout for {face}: {method}; {} dots, {} sites left empty (below the smallest diameter), {} clamped; coverage printed {:.5}, asked by the sites {:.5}, the table's mean {:.5}; u_mm, v_mm from the face's origin {:?} along u {:?}, v {:?}\n",
         l.dots.len(),
@@ -27,9 +26,9 @@ pub fn csv(face: &str, p: &CoveragePattern, method: &str, l: &DotLayout) -> Resu
         l.printed_mean,
         l.sampled_mean,
         l.target_mean,
-        p.origin.to_array(),
-        p.u.normalize().to_array(),
-        p.v.normalize().to_array(),
+        l.origin.to_array(),
+        l.u.to_array(),
+        l.v.to_array(),
     )
     .into_bytes();
     let mut w = csv::Writer::from_writer(&mut out);
@@ -44,9 +43,8 @@ pub fn csv(face: &str, p: &CoveragePattern, method: &str, l: &DotLayout) -> Resu
         "target_coverage",
     ])
     .map_err(e)?;
-    let (eu, ev) = (p.u.normalize(), p.v.normalize());
     for d in &l.dots {
-        let x = p.origin + d.u_mm * eu + d.v_mm * ev;
+        let x = l.origin + d.u_mm * l.u + d.v_mm * l.v;
         w.write_record([
             format!("{:.6}", x.x),
             format!("{:.6}", x.y),

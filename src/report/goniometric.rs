@@ -2,15 +2,9 @@
 
 use crate::Error;
 use crate::device::FarFieldDef;
-use crate::run::RunResult;
-use crate::tally::{FarFieldBins, Unit};
+use crate::results::far_field::FarFieldTable;
 
-pub fn csv(
-    def: &FarFieldDef,
-    bins: &FarFieldBins,
-    r: &RunResult,
-    k: usize,
-) -> Result<Vec<u8>, Error> {
+pub fn csv(def: &FarFieldDef, t: &FarFieldTable) -> Result<Vec<u8>, Error> {
     let mut out = Vec::new();
     let a = def.axis;
     let p = def.phi_zero;
@@ -20,7 +14,7 @@ pub fn csv(
              bins centred on theta = j*{} deg (caps at 0 and 180), phi = k*{} deg; intensity = bin flux / bin solid angle; \
              CIE x, y of the bin; Stokes q = Q/I, u = U/I, v = V/I and DoLP referred to e_par = e_theta of the bin centre (phi_zero at the caps), e_perp = e_par x d \
              (zero when polarization is not traced); empty cells: some batch had no light in the bin; std_err over {} batches\n",
-            def.name, a.x, a.y, a.z, p.x, p.y, p.z, def.theta_step_deg, def.phi_step_deg, r.batches
+            def.name, a.x, a.y, a.z, p.x, p.y, p.z, def.theta_step_deg, def.phi_step_deg, t.batches
         )
         .as_bytes(),
     );
@@ -49,37 +43,28 @@ pub fn csv(
             "dolp_std_err",
         ])
         .map_err(e)?;
-        for b in 0..bins.len() {
-            let (th, ph) = bins.centre_deg(b);
-            let omega = bins.solid_angle(b);
-            let lm = r
-                .stats
-                .get(r.layout.far_field(k, Unit::Lm, b))
-                .scaled(1.0 / omega);
-            let w_ = r
-                .stats
-                .get(r.layout.far_field(k, Unit::W, b))
-                .scaled(1.0 / omega);
+        for b in &t.bins {
+            let (lm, w_) = (b.intensity_cd, b.intensity_w_per_sr);
             w.write_record([
-                format!("{th}"),
-                format!("{ph}"),
+                format!("{}", b.theta_deg),
+                format!("{}", b.phi_deg),
                 format!("{:.6e}", lm.mean),
                 format!("{:.3e}", lm.std_err),
                 format!("{:.6e}", w_.mean),
                 format!("{:.3e}", w_.std_err),
-                format!("{:.6e}", omega),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b)).mean),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b)).std_err),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b) + 1).mean),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_xy(k, b) + 1).std_err),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b)).mean),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b)).std_err),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 1).mean),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 1).std_err),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 2).mean),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 2).std_err),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 3).mean),
-                fmt_xy(r.stats.get(r.layout.far_field_bin_pol(k, b) + 3).std_err),
+                format!("{:.6e}", b.solid_angle_sr),
+                fmt_xy(b.x.mean),
+                fmt_xy(b.x.std_err),
+                fmt_xy(b.y.mean),
+                fmt_xy(b.y.std_err),
+                fmt_xy(b.q.mean),
+                fmt_xy(b.q.std_err),
+                fmt_xy(b.u.mean),
+                fmt_xy(b.u.std_err),
+                fmt_xy(b.v.mean),
+                fmt_xy(b.v.std_err),
+                fmt_xy(b.dolp.mean),
+                fmt_xy(b.dolp.std_err),
             ])
             .map_err(e)?;
         }
@@ -98,12 +83,7 @@ fn fmt_xy(v: f64) -> String {
 }
 
 /// colour_over_angle.csv: CIE x, y (± SE) and CCT per θ ring (all φ together).
-pub fn colour_csv(
-    def: &FarFieldDef,
-    bins: &FarFieldBins,
-    r: &RunResult,
-    k: usize,
-) -> Result<Vec<u8>, Error> {
+pub fn colour_csv(def: &FarFieldDef, t: &FarFieldTable) -> Result<Vec<u8>, Error> {
     let mut out = format!(
         "# colour over angle, far field {:?}: CIE 1931 2° chromaticity of the flux in each theta ring (all phi); \
          empty where some batch had no light there; CCT by the nearest Planckian point in CIE 1960 uv\n",
@@ -124,21 +104,11 @@ pub fn colour_csv(
             "duv",
         ])
         .map_err(e)?;
-        let m = r.stats.means();
-        let n_phi = bins.n_phi;
-        for j in 0..bins.n_theta {
-            let sum = |u: Unit| {
-                (0..n_phi)
-                    .map(|p| m[r.layout.far_field(k, u, j * n_phi + p)])
-                    .sum::<f64>()
-            };
-            let xyz = [sum(Unit::X), sum(Unit::Lm), sum(Unit::Z)];
-            let cct = crate::spectral::colour::cct(xyz);
-            let i = r.layout.far_field_ring_xy(k, j);
-            let (x, y) = (r.stats.get(i), r.stats.get(i + 1));
+        for ring in &t.rings {
+            let (x, y, cct) = (ring.x, ring.y, ring.cct);
             w.write_record([
-                format!("{}", j as f64 * def.theta_step_deg),
-                format!("{:.6e}", xyz[1]),
+                format!("{}", ring.theta_deg),
+                format!("{:.6e}", ring.flux_lm),
                 fmt_xy(x.mean),
                 fmt_xy(x.std_err),
                 fmt_xy(y.mean),

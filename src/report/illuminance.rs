@@ -3,18 +3,15 @@
 
 use super::luminance::{GridMarks, grid_png};
 use crate::Error;
-use crate::results::illuminance::lux;
-use crate::run::RunResult;
-use crate::tally::Unit;
+use crate::results::illuminance::IlluminanceTable;
 
-pub fn csv(r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
-    let t = &r.illuminance[k];
-    let a = t.cell_area();
+pub fn csv(t: &IlluminanceTable) -> Result<Vec<u8>, Error> {
+    let a = t.cell_area_mm2;
     let mut out = format!(
         "# illuminance map {}: light arriving at the rectangle (normal of its lit side {:?}), per cell of {a:.4} mm², counted where each forward ray arrives (kernel-free); std_err over {} batches; x, y, z: cell centre (mm)\n",
         t.name,
         t.normal.to_array(),
-        r.batches
+        t.batches
     )
     .into_bytes();
     {
@@ -32,44 +29,33 @@ pub fn csv(r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
             "illuminance_lx_std_err",
         ])
         .map_err(e)?;
-        let [nu, nv] = t.cells;
-        for j in 0..nv {
-            for i in 0..nu {
-                let c = j * nu + i;
-                let p = t.origin
-                    + (i as f64 + 0.5) / nu as f64 * t.size[0] * t.u_hat
-                    + (j as f64 + 0.5) / nv as f64 * t.size[1] * t.v_hat;
-                let mut row = vec![
-                    i.to_string(),
-                    j.to_string(),
-                    format!("{:.4}", p.x),
-                    format!("{:.4}", p.y),
-                    format!("{:.4}", p.z),
-                ];
-                for u in [Unit::W, Unit::Lm] {
-                    let s = r.stats.get(r.layout.illuminance(k, u, c));
-                    row.push(format!("{:.6e}", lux(s.mean, a)));
-                    row.push(format!("{:.6e}", lux(s.std_err, a)));
-                }
-                w.write_record(&row).map_err(e)?;
+        let nu = t.cells[0];
+        for (c, p) in t.centres.iter().enumerate() {
+            let mut row = vec![
+                (c % nu).to_string(),
+                (c / nu).to_string(),
+                format!("{:.4}", p.x),
+                format!("{:.4}", p.y),
+                format!("{:.4}", p.z),
+            ];
+            for s in [t.irradiance_w_m2[c], t.illuminance_lx[c]] {
+                row.push(format!("{:.6e}", s.mean));
+                row.push(format!("{:.6e}", s.std_err));
             }
+            w.write_record(&row).map_err(e)?;
         }
         w.flush().map_err(|x| Error::csv("illuminance CSV", x))?;
     }
     Ok(out)
 }
 
-pub fn png(device_name: &str, r: &RunResult, k: usize) -> Result<Vec<u8>, Error> {
-    let t = &r.illuminance[k];
-    let a = t.cell_area();
-    let vals: Vec<f64> = (0..t.n_cells())
-        .map(|c| lux(r.stats.get(r.layout.illuminance(k, Unit::Lm, c)).mean, a))
-        .collect();
+pub fn png(device_name: &str, t: &IlluminanceTable) -> Result<Vec<u8>, Error> {
+    let vals: Vec<f64> = t.illuminance_lx.iter().map(|e| e.mean).collect();
     grid_png(
         &format!("{device_name}: illuminance on {} (lx)", t.name),
         "lx",
         [0.0, 0.0],
-        t.size,
+        t.size_mm,
         t.cells,
         &vals,
         &GridMarks::sampled("u (mm, rectangle coordinates)"),

@@ -7,39 +7,22 @@ use plotters::prelude::*;
 use super::plot::{encode_png, ensure_font};
 use super::ramp::ramp;
 use crate::Error;
-use crate::results::uniformity::{PER_MM2_TO_PER_M2, sample_points};
-use crate::run::RunResult;
-use crate::tally::Estimator;
-use crate::tally::Unit;
-use crate::tally::map::MapGeom;
+use crate::results::luminance::LuminanceTable;
+use crate::stats::sample_points::sample_points;
 
-fn estimators(g: &MapGeom) -> Vec<(Estimator, &'static str)> {
-    g.estimators.running().map(|e| (e, e.name())).collect()
-}
-
-/// Cell centre in world mm.
-fn centre(g: &MapGeom, cell: usize) -> glam::DVec3 {
-    let Some(def) = g.face_grid() else {
-        return glam::DVec3::ZERO;
-    };
-    let [nu, nv] = g.cells;
-    let (i, j) = (cell % nu, cell / nu);
-    def.origin + def.u * ((i as f64 + 0.5) / nu as f64) + def.v * ((j as f64 + 0.5) / nv as f64)
-}
-
-pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
-    let view = g.face_grid().map_or(glam::DVec3::ZERO, |d| d.view);
+pub fn csv(t: &LuminanceTable) -> Result<Vec<u8>, Error> {
+    let view = t.view;
     let mut out = format!(
         "# luminance map {:?} of face {} seen along ({}, {}, {}); cells {}x{}; luminance cd/m2, radiance W/(m2 sr), std_err over {} batches; estimators: {}\n",
-        g.name,
-        r.maps[m].face,
+        t.name,
+        t.face,
         view.x,
         view.y,
         view.z,
-        g.cells[0],
-        g.cells[1],
-        r.batches,
-        estimators(g).iter().map(|e| e.1).collect::<Vec<_>>().join(", ")
+        t.cells[0],
+        t.cells[1],
+        t.batches,
+        t.estimators.join(", ")
     )
     .into_bytes();
     {
@@ -52,7 +35,7 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
             "y_mm".into(),
             "z_mm".into(),
         ];
-        for (_, name) in estimators(g) {
+        for name in &t.estimators {
             for q in [
                 "luminance_cd_m2",
                 "luminance_cd_m2_std_err",
@@ -63,25 +46,17 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
             }
         }
         w.write_record(&head).map_err(e)?;
-        let cells = g.cells[0] * g.cells[1];
-        for c in 0..cells {
-            let p = centre(g, c);
+        for (c, (p, cell)) in t.centres.iter().zip(&t.values).enumerate() {
             let mut row = vec![
-                format!("{}", c % g.cells[0]),
-                format!("{}", c / g.cells[0]),
+                format!("{}", c % t.cells[0]),
+                format!("{}", c / t.cells[0]),
                 format!("{:.4}", p.x),
                 format!("{:.4}", p.y),
                 format!("{:.4}", p.z),
             ];
-            for (est, _) in estimators(g) {
-                for u in [Unit::Lm, Unit::W] {
-                    let v = r
-                        .stats
-                        .get(r.layout.map(m, est, u, c))
-                        .scaled(PER_MM2_TO_PER_M2);
-                    row.push(format!("{:.6e}", v.mean));
-                    row.push(format!("{:.3e}", v.std_err));
-                }
+            for v in cell.iter().flatten() {
+                row.push(format!("{:.6e}", v.mean));
+                row.push(format!("{:.3e}", v.std_err));
             }
             w.write_record(&row).map_err(e)?;
         }
@@ -90,25 +65,16 @@ pub fn csv(g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
     Ok(out)
 }
 
-pub fn png(device_name: &str, g: &MapGeom, r: &RunResult, m: usize) -> Result<Vec<u8>, Error> {
-    let Some(def) = g.face_grid() else {
-        return Err(Error::image("luminance plot", "not a face map"));
-    };
-    let est = g.estimators.primary();
-    let (nu, nv) = (g.cells[0], g.cells[1]);
-    let vals: Vec<f64> = (0..nu * nv)
-        .map(|c| r.stats.get(r.layout.map(m, est, Unit::Lm, c)).mean * PER_MM2_TO_PER_M2)
-        .collect();
+pub fn png(device_name: &str, t: &LuminanceTable) -> Result<Vec<u8>, Error> {
     // Face coordinates, as the HTML report and luminance-*.csv give them:
     // mm from the face's minimum corner along its u and v axes.
-    let (lu, lv) = (def.u.length(), def.v.length());
     grid_png(
-        &format!("{device_name}: luminance of {} (cd/m²)", g.name),
+        &format!("{device_name}: luminance of {} (cd/m²)", t.name),
         "cd/m²",
         [0.0, 0.0],
-        [lu, lv],
-        [nu, nv],
-        &vals,
+        t.size_mm,
+        t.cells,
+        &t.primary_cd_m2,
         &GridMarks::sampled("u (mm, face coordinates)"),
     )
 }

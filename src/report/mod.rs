@@ -26,8 +26,7 @@ use std::path::Path;
 
 use crate::Error;
 use crate::device::Device;
-use crate::run::RunResult;
-use crate::scene::Scene;
+use crate::results::{MapFigures, Results};
 
 pub use crate::results::far_field_stem;
 
@@ -39,53 +38,41 @@ pub struct Written {
 }
 
 /// Write every output of a run into `dir` (created if needed).
-pub fn write_all(
-    dir: &Path,
-    device: &Device,
-    scene: &Scene,
-    result: &RunResult,
-) -> Result<Written, Error> {
+pub fn write_all(dir: &Path, device: &Device, results: &Results) -> Result<Written, Error> {
     // Build everything in memory first: nothing touches the disk if a step fails.
     let mut outputs: Vec<(String, Vec<u8>)> = Vec::new();
-    let warnings = crate::warnings::all(device, scene, result);
-    let text = crate::results::summary(device, scene, result, &warnings)
+    let text = results
+        .summary
         .to_json()
         .map_err(|e| Error::json("summary.json", e))?;
     outputs.push(("summary.json".into(), text.into_bytes()));
-    for (k, ff) in device.far_fields.iter().enumerate() {
+    let batches = results.summary.batches;
+    for (k, (ff, table)) in device
+        .far_fields
+        .iter()
+        .zip(&results.far_fields)
+        .enumerate()
+    {
         let stem = far_field_stem("goniometric", k, &ff.name);
-        outputs.push((
-            format!("{stem}.csv"),
-            goniometric::csv(ff, &result.far_fields[k], result, k)?,
-        ));
+        outputs.push((format!("{stem}.csv"), goniometric::csv(ff, table)?));
         let cstem = far_field_stem("colour_over_angle", k, &ff.name);
-        outputs.push((
-            format!("{cstem}.csv"),
-            goniometric::colour_csv(ff, &result.far_fields[k], result, k)?,
-        ));
-        if let Some(v) = crate::results::viewing::viewing_angle(device, result, k) {
-            outputs.push((v.file.clone(), viewing::csv(&v, result.batches)?));
+        outputs.push((format!("{cstem}.csv"), goniometric::colour_csv(ff, table)?));
+        if let Some(v) = &results.summary.far_field[k].viewing_angle {
+            outputs.push((v.file.clone(), viewing::csv(v, batches)?));
             outputs.push((
                 v.file.replace(".csv", ".png"),
-                viewing::png(&device.name, &v)?,
+                viewing::png(&device.name, v)?,
             ));
             if let Some(c) = &v.conoscope {
-                outputs.push((
-                    c.file.clone(),
-                    viewing::conoscope_csv(&v, c, result.batches)?,
-                ));
+                outputs.push((c.file.clone(), viewing::conoscope_csv(v, c, batches)?));
                 outputs.push((
                     c.file.replace(".csv", ".png"),
-                    viewing::conoscope_png(&device.name, &v, c)?,
+                    viewing::conoscope_png(&device.name, v, c)?,
                 ));
             }
         }
-        let phot = photometric::from_far_field(ff, &result.far_fields[k], result, k);
-        let m = result.stats.means();
-        let l = &result.layout;
-        let emitted_lm = m[l.emitted(crate::tally::Unit::Lm)];
-        let cct = crate::spectral::colour::cct(l.xyz(m, l.emitted(crate::tally::Unit::W)))
-            .map(|c| c.cct_k);
+        let phot = table.photometry();
+        let (emitted_lm, cct) = (results.emitted_lm, results.emitted_cct_k);
         // Electrical input power is unknown to an optical simulation: 0.
         outputs.push((
             format!("{stem}.ies"),
@@ -104,54 +91,51 @@ pub fn write_all(
             )
             .into_bytes(),
         ));
-        if result.plan.polarized() {
+        if results.polarized {
             let pstem = far_field_stem("polarization", k, &ff.name);
             outputs.push((
                 format!("{pstem}.png"),
-                plot::dolp_png(&device.name, ff, &result.far_fields[k], result, k)?,
+                plot::dolp_png(&device.name, ff, table)?,
             ));
         }
         outputs.push((
             format!("{stem}.png"),
-            plot::polar_png(&device.name, ff, &result.far_fields[k], result, k)?,
+            plot::polar_png(&device.name, ff, table)?,
         ));
     }
-    for (m, g) in result.maps.iter().enumerate() {
-        if g.face_grid().is_some() {
-            outputs.push((
-                format!("luminance-{}.csv", g.name),
-                luminance::csv(g, result, m)?,
-            ));
-            outputs.push((
-                format!("luminance-{}.png", g.name),
-                luminance::png(&device.name, g, result, m)?,
-            ));
-            if result.plan.gives_colour() {
-                let cells = crate::results::colour::cell_colours(g, result, m);
+    for f in &results.maps {
+        match f {
+            MapFigures::Face {
+                table: t,
+                colour: c,
+            } => {
+                outputs.push((format!("luminance-{}.csv", t.name), luminance::csv(t)?));
                 outputs.push((
-                    format!("colour-{}.csv", g.name),
-                    colour::csv(g, &cells, result.batches)?,
+                    format!("luminance-{}.png", t.name),
+                    luminance::png(&device.name, t)?,
                 ));
-                outputs.push((
-                    format!("colour-{}.png", g.name),
-                    colour::png(&device.name, g, &cells)?,
-                ));
+                if let Some(cells) = c {
+                    outputs.push((format!("colour-{}.csv", t.name), colour::csv(t, cells)?));
+                    outputs.push((
+                        format!("colour-{}.png", t.name),
+                        colour::png(&device.name, t, cells)?,
+                    ));
+                }
             }
-        } else {
-            let img = camera::Image::from_run(g, result, m);
-            outputs.push((format!("camera-{}.png", g.name), camera::png(&img)?));
-            outputs.push((format!("camera-{}.exr", g.name), camera::exr(&img)?));
+            MapFigures::Camera { name, image } => {
+                outputs.push((format!("camera-{name}.png"), camera::png(image)?));
+                outputs.push((format!("camera-{name}.exr"), camera::exr(image)?));
+            }
         }
     }
-    for k in 0..result.illuminance.len() {
-        let (csv, png) =
-            crate::results::illuminance::illuminance_files(&result.illuminance[k].name);
-        outputs.push((csv, illuminance::csv(result, k)?));
-        outputs.push((png, illuminance::png(&device.name, result, k)?));
+    for t in &results.illuminance {
+        let (csv, png) = crate::results::illuminance::illuminance_files(&t.name);
+        outputs.push((csv, illuminance::csv(t)?));
+        outputs.push((png, illuminance::png(&device.name, t)?));
     }
     files::replace_run_outputs(dir, &outputs)?;
     Ok(Written {
         files: outputs.into_iter().map(|(n, _)| n).collect(),
-        warnings,
+        warnings: results.summary.warnings.clone(),
     })
 }

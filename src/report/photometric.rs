@@ -12,42 +12,7 @@
 
 use crate::device::{Device, FarFieldDef, Shape};
 use crate::geometry::BoxFace;
-pub use crate::photometry::{ParseError, Photometry, parse_ies, parse_ldt};
-use crate::run::RunResult;
-use crate::tally::{FarFieldBins, Unit};
-
-/// The C-γ table of a far-field observer's tallies: C planes 0..360 (step Δφ, 360
-/// repeating 0) and γ 0..180.
-pub fn from_far_field(
-    def: &FarFieldDef,
-    bins: &FarFieldBins,
-    r: &RunResult,
-    k: usize,
-) -> Photometry {
-    let gamma_deg: Vec<f64> = (0..bins.n_theta)
-        .map(|j| j as f64 * def.theta_step_deg)
-        .collect();
-    let c_deg: Vec<f64> = (0..=bins.n_phi)
-        .map(|c| c as f64 * def.phi_step_deg)
-        .collect();
-    let cd = (0..=bins.n_phi)
-        .map(|c| {
-            // C = 360 − φ: the φ bin index for C-plane c.
-            let kphi = (bins.n_phi - c % bins.n_phi) % bins.n_phi;
-            (0..bins.n_theta)
-                .map(|j| {
-                    let b = j * bins.n_phi + kphi;
-                    r.stats.get(r.layout.far_field(k, Unit::Lm, b)).mean / bins.solid_angle(b)
-                })
-                .collect()
-        })
-        .collect();
-    Photometry {
-        gamma_deg,
-        c_deg,
-        cd,
-    }
-}
+use crate::photometry::Photometry;
 
 /// Luminous opening (width along C90, length along C0) in mm, for a box face.
 fn opening_mm(device: &Device, def: &FarFieldDef) -> (f64, f64) {

@@ -10,8 +10,7 @@ use plotters::style::FontStyle;
 
 use crate::Error;
 use crate::device::FarFieldDef;
-use crate::run::RunResult;
-use crate::tally::{FarFieldBins, Unit};
+use crate::results::far_field::FarFieldTable;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
@@ -40,18 +39,13 @@ pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, Error> {
 pub fn polar_png(
     device_name: &str,
     def: &FarFieldDef,
-    bins: &FarFieldBins,
-    r: &RunResult,
-    k: usize,
+    t: &FarFieldTable,
 ) -> Result<Vec<u8>, Error> {
     ensure_font();
     let (w, h) = (800u32, 800u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let intensity = |j: usize, kphi: usize| -> f64 {
-        let b = j * bins.n_phi + kphi % bins.n_phi;
-        r.stats.get(r.layout.far_field(k, Unit::Lm, b)).mean / bins.solid_angle(b)
-    };
-    let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % bins.n_phi;
+    let intensity = |j: usize, kphi: usize| -> f64 { t.bin(j, kphi).intensity_cd_mean() };
+    let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % t.n_phi;
     let planes = [
         (kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)),
         (kp(90.0), kp(270.0), "C90–C270", RGBColor(30, 80, 200)),
@@ -61,13 +55,13 @@ pub fn polar_png(
     for &(a, b, name, color) in &planes {
         let mut pts = Vec::new();
         // From θ = 180 on the negative side up through 0 and down the positive side.
-        for j in (0..bins.n_theta).rev() {
+        for j in (0..t.n_theta).rev() {
             let th = (j as f64 * def.theta_step_deg).to_radians();
             let i = intensity(j, b);
             pts.push((-i * th.sin(), i * th.cos()));
             imax = imax.max(i);
         }
-        for j in 0..bins.n_theta {
+        for j in 0..t.n_theta {
             let th = (j as f64 * def.theta_step_deg).to_radians();
             let i = intensity(j, a);
             pts.push((i * th.sin(), i * th.cos()));
@@ -158,18 +152,12 @@ pub fn polar_png(
 
 /// Degree of linear polarization over θ in the C0/C180 and C90/C270 planes
 /// (signed θ: negative on the 180°/270° side), with ±1 SE bars.
-pub fn dolp_png(
-    device_name: &str,
-    def: &FarFieldDef,
-    bins: &FarFieldBins,
-    r: &RunResult,
-    k: usize,
-) -> Result<Vec<u8>, Error> {
+pub fn dolp_png(device_name: &str, def: &FarFieldDef, t: &FarFieldTable) -> Result<Vec<u8>, Error> {
     ensure_font();
     let (w, h) = (900u32, 560u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
     let e = |x: String| Error::image("DoLP plot", x);
-    let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % bins.n_phi;
+    let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % t.n_phi;
     let planes = [
         (kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)),
         (kp(90.0), kp(270.0), "C90–C270", RGBColor(30, 80, 200)),
@@ -199,18 +187,16 @@ pub fn dolp_png(
             .map_err(|x| e(x.to_string()))?;
         for (a, b, name, color) in planes {
             let mut pts = Vec::new();
-            for j in (1..bins.n_theta).rev() {
+            for j in (1..t.n_theta).rev() {
                 pts.push((-(j as f64) * def.theta_step_deg, b, j));
             }
-            for j in 0..bins.n_theta {
+            for j in 0..t.n_theta {
                 pts.push((j as f64 * def.theta_step_deg, a, j));
             }
             let vals: Vec<(f64, f64, f64)> = pts
                 .iter()
                 .filter_map(|&(th, kphi, j)| {
-                    let est = r
-                        .stats
-                        .get(r.layout.far_field_bin_pol(k, j * bins.n_phi + kphi) + 3);
+                    let est = t.bin(j, kphi).dolp;
                     est.mean.is_finite().then_some((th, est.mean, est.std_err))
                 })
                 .collect();

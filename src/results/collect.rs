@@ -1,5 +1,6 @@
 //! A run's `Summary` from its tallies, the device and the scene.
 
+use super::image::Image;
 use super::maps::{camera_summaries, map_summaries};
 use super::summary::*;
 use super::viewing::viewing_angle;
@@ -24,6 +25,11 @@ pub fn far_field_flux(r: &RunResult, k: usize, u: Unit) -> f64 {
     (0..r.far_fields[k].len())
         .map(|b| m[r.layout.far_field(k, u, b)])
         .sum()
+}
+
+/// The run's efficiency in W: flux out of the emitting face over flux emitted.
+pub fn efficiency_w(r: &RunResult) -> crate::stats::Estimate {
+    r.stats.get(r.layout.efficiency(Unit::W))
 }
 
 /// Colour of a global score: x, y (batch mean ± SE) and CCT/Duv of the mean XYZ.
@@ -148,7 +154,13 @@ fn geometry(device: &Device, scene: &Scene) -> Geometry {
 }
 
 /// Everything summary.json holds of a run.
-pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String]) -> Summary {
+pub fn summary(
+    device: &Device,
+    scene: &Scene,
+    r: &RunResult,
+    warnings: &[String],
+    images: &[Option<&Image>],
+) -> Summary {
     let (l, s) = (&r.layout, &r.stats);
     Summary {
         device: device.name.clone(),
@@ -191,7 +203,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
             flux_terms(scene, r, Unit::Lm),
         ),
         emitting_face: r.emitting_face.map(|f| scene.faces[f].name.clone()),
-        efficiency: r.emitting_face.map(|_| s.get(l.efficiency(Unit::W))),
+        efficiency: r.emitting_face.map(|_| efficiency_w(r)),
         efficiency_lm: r.emitting_face.map(|_| s.get(l.efficiency(Unit::Lm))),
         counters: CounterSummary {
             segments: r.counters.segments,
@@ -203,7 +215,7 @@ pub fn summary(device: &Device, scene: &Scene, r: &RunResult, warnings: &[String
         far_field: far_fields(device, r),
         geometry: geometry(device, scene),
         luminance_maps: map_summaries(r),
-        cameras: camera_summaries(r),
+        cameras: camera_summaries(r, images),
         illuminance_maps: super::illuminance::illuminance_summaries(r),
         film_stacks: super::films::stack_summaries(&scene.stacks, r),
         colour: ColourSummary {

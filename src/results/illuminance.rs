@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use super::uniformity::{BiasCorrected, PER_MM2_TO_PER_M2, figures_with_errors};
 use crate::run::RunResult;
 use crate::sampling::Rng;
-use crate::tally::Estimate;
 use crate::tally::resample::over_batches;
+use crate::tally::{Estimate, Unit};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IlluminanceSummary {
@@ -105,4 +105,60 @@ pub fn illuminance_summaries(r: &RunResult) -> Vec<IlluminanceSummary> {
 /// lx of a cell's mean flux (lm) over its area (mm²).
 pub fn lux(flux_lm: f64, cell_area_mm2: f64) -> f64 {
     flux_lm / cell_area_mm2 * PER_MM2_TO_PER_M2
+}
+
+/// An illuminance map's cells, computed once from the tallies: each cell's
+/// centre and its irradiance (W/m²) and illuminance (lx), ± SE.
+/// illuminance-*.csv and its picture format it.
+#[derive(Clone, Debug)]
+pub struct IlluminanceTable {
+    pub name: String,
+    pub normal: glam::DVec3,
+    pub cell_area_mm2: f64,
+    pub size_mm: [f64; 2],
+    pub cells: [usize; 2],
+    pub batches: u32,
+    /// Cell centres in world mm, cell c = j·nu + i.
+    pub centres: Vec<glam::DVec3>,
+    pub irradiance_w_m2: Vec<Estimate>,
+    pub illuminance_lx: Vec<Estimate>,
+}
+
+impl IlluminanceTable {
+    /// Illuminance map k of run `r`.
+    pub fn of(r: &RunResult, k: usize) -> IlluminanceTable {
+        let t = &r.illuminance[k];
+        let a = t.cell_area();
+        let [nu, nv] = t.cells;
+        let centres = (0..nu * nv)
+            .map(|c| {
+                let (i, j) = (c % nu, c / nu);
+                t.origin
+                    + (i as f64 + 0.5) / nu as f64 * t.size[0] * t.u_hat
+                    + (j as f64 + 0.5) / nv as f64 * t.size[1] * t.v_hat
+            })
+            .collect();
+        let per_cell = |u: Unit| -> Vec<Estimate> {
+            (0..nu * nv)
+                .map(|c| {
+                    let s = r.stats.get(r.layout.illuminance(k, u, c));
+                    Estimate {
+                        mean: lux(s.mean, a),
+                        std_err: lux(s.std_err, a),
+                    }
+                })
+                .collect()
+        };
+        IlluminanceTable {
+            name: t.name.clone(),
+            normal: t.normal,
+            cell_area_mm2: a,
+            size_mm: t.size,
+            cells: t.cells,
+            batches: r.batches,
+            centres,
+            irradiance_w_m2: per_cell(Unit::W),
+            illuminance_lx: per_cell(Unit::Lm),
+        }
+    }
 }

@@ -172,14 +172,14 @@ pub fn map_summaries(r: &RunResult) -> Vec<MapSummary> {
         .collect()
 }
 
-/// The entry of each camera.
-pub fn camera_summaries(r: &RunResult) -> Vec<CameraSummary> {
+/// The entry of each camera, from its image (`images[m]` for camera m).
+pub fn camera_summaries(r: &RunResult, images: &[Option<&Image>]) -> Vec<CameraSummary> {
     r.maps
         .iter()
         .enumerate()
         .filter_map(|(m, g)| {
             let View::Camera(cam) = &g.view else { return None };
-            let img = Image::from_run(g, r, m);
+            let img = images[m]?;
             Some(CameraSummary {
                 name: g.name.clone(),
                 image: format!("camera-{}.png", g.name),

@@ -2,17 +2,23 @@
 //! figures, map and camera entries, camera images. Computed here from the
 //! tallies; the report writes them, the HTML report and the optimizer read them.
 
+pub mod all;
 pub mod collect;
 pub mod colour;
 pub mod design;
+pub mod dot_layout;
+pub mod far_field;
 pub mod films;
 pub mod illuminance;
 pub mod image;
+pub mod luminance;
 pub mod maps;
+pub mod media;
 pub mod summary;
 pub mod uniformity;
 pub mod viewing;
 
-pub use collect::{far_field_flux, far_field_stem, summary};
+pub use all::{MapFigures, Results};
+pub use collect::{efficiency_w, far_field_flux, far_field_stem};
 pub use summary::Summary;
 pub use uniformity::{Uniformity, axis_profile, sample_points, uniformity};

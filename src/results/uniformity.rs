@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::run::RunResult;
 use crate::sampling::Rng;
+pub use crate::stats::sample_points::{sample_cells, sample_points, sampled_min_over_max};
 use crate::tally::map::MapGeom;
 use crate::tally::resample::{BOOTSTRAP_RESAMPLES, EXTREME, over_batches};
-pub use crate::tally::sample_points::{sample_cells, sample_points, sampled_min_over_max};
 use crate::tally::{Estimate, Estimator};
 
 /// W/(mm² sr) → W/(m² sr); lm/(mm² sr) → cd/m².

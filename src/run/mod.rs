@@ -5,11 +5,13 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+mod loaded;
 mod options;
 pub mod pilot;
 mod schedule;
 mod stop;
 
+pub use loaded::Loaded;
 pub use options::{MapError, RunOptions, Target, TargetOutput};
 use schedule::Schedule;
 pub use schedule::{batch_rays, rank_range};

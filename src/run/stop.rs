@@ -5,9 +5,9 @@
 use std::time::Instant;
 
 use super::options::{MapError, RunOptions, Target, TargetOutput};
+use crate::stats::sample_points::{min_over_max, sample_cells};
 use crate::tally::map::MapGeom;
 use crate::tally::resample::over_batches;
-use crate::tally::sample_points::{min_over_max, sample_cells};
 use crate::tally::{BatchStats, Layout, Unit};
 
 /// Batches before a target error is trusted. An SE estimated from b batch

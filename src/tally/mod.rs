@@ -11,7 +11,6 @@ pub mod map;
 pub mod ray;
 pub mod ray_queries;
 pub mod resample;
-pub mod sample_points;
 pub mod scorers;
 pub mod visibility;
 

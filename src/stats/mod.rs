@@ -3,6 +3,8 @@
 //! SE = s/√B with s² the sample variance over B batches (Welford's update,
 //! merged in batch order so the result does not depend on thread count).
 
+pub mod sample_points;
+
 use serde::{Deserialize, Serialize};
 
 /// A mean and its standard error. JSON writes a non-finite value as null;

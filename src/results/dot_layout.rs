@@ -6,7 +6,9 @@
 //! clamped to it; both are counted and the coverage actually printed is
 //! reported beside the target, per cell of the coverage table.
 
-use super::CoveragePattern;
+use crate::Error;
+use crate::optics::{CoveragePattern, Finish, Printing};
+use crate::scene::Scene;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Grid {
@@ -36,6 +38,11 @@ pub struct Dot {
 #[derive(Clone, Debug)]
 pub struct DotLayout {
     pub dots: Vec<Dot>,
+    /// The face's frame: its origin (world mm) and unit axes u, v; dots sit
+    /// at origin + u_mm·u + v_mm·v.
+    pub origin: glam::DVec3,
+    pub u: glam::DVec3,
+    pub v: glam::DVec3,
     pub size_mm: [f64; 2],
     /// Grid sites left without a dot (below the smallest diameter).
     pub dropped: usize,
@@ -134,6 +141,9 @@ fn summarize(
     }
     DotLayout {
         dots,
+        origin: p.origin,
+        u: p.u.normalize(),
+        v: p.v.normalize(),
         size_mm: size,
         dropped,
         clamped,
@@ -343,5 +353,51 @@ mod tests {
             "{:?}",
             l.printed_cells
         );
+    }
+}
+
+/// The coverage table printed on face `name` ("<body>.<face>"), for a dot
+/// layout: the face must carry printed dots given as a coverage table.
+pub fn coverage_of<'a>(scene: &'a Scene, name: &str) -> Result<&'a CoveragePattern, Error> {
+    let dotted: Vec<&str> = scene
+        .faces
+        .iter()
+        .filter(|f| matches!(f.finish, Finish::Dots { .. }))
+        .map(|f| f.name.as_str())
+        .collect();
+    let listed = || {
+        if dotted.is_empty() {
+            "(none)".to_string()
+        } else {
+            dotted.join(", ")
+        }
+    };
+    let option = format!("--face {name:?}");
+    let face = scene.faces.iter().find(|f| f.name == name).ok_or_else(|| {
+        Error::option(
+            &option,
+            format!("no such face; faces with printed dots: {}", listed()),
+        )
+    })?;
+    let Finish::Dots { pattern, .. } = face.finish else {
+        return Err(Error::option(
+            &option,
+            format!(
+                "is {}, not printed dots; faces with printed dots: {}",
+                face.finish.describe(),
+                listed()
+            ),
+        ));
+    };
+    match &scene.patterns[pattern as usize] {
+        Printing::Coverage(c) => Ok(c),
+        Printing::Dots(d) => Err(Error::option(
+            &option,
+            format!(
+                "is printed with the {} dots of {} already: a layout is made from a coverage table",
+                d.dots.len(),
+                d.file
+            ),
+        )),
     }
 }

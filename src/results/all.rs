@@ -1,0 +1,89 @@
+//! Every figure of a run, computed once from its tallies after the run:
+//! summary.json's record, each far field's table, each map's luminance and
+//! colour, each camera's image, each illuminance map's cells. The writers
+//! (report/) and the console only format it.
+
+use super::colour::{CellColour, cell_colours};
+use super::far_field::FarFieldTable;
+use super::illuminance::IlluminanceTable;
+use super::image::Image;
+use super::luminance::LuminanceTable;
+use super::summary::Summary;
+use crate::device::Device;
+use crate::run::RunResult;
+use crate::scene::Scene;
+use crate::tally::Unit;
+
+/// A luminance map's figures (its colour where wavelengths are sampled), or
+/// a camera's image.
+pub enum MapFigures {
+    Face {
+        table: LuminanceTable,
+        colour: Option<Vec<CellColour>>,
+    },
+    Camera {
+        name: String,
+        image: Image,
+    },
+}
+
+pub struct Results {
+    /// summary.json, the run's warnings included.
+    pub summary: Summary,
+    pub far_fields: Vec<FarFieldTable>,
+    /// One per luminance map and camera, in the device's order.
+    pub maps: Vec<MapFigures>,
+    pub illuminance: Vec<IlluminanceTable>,
+    /// The emitted flux (lm) and its CCT, for the IES/LDT headers.
+    pub emitted_lm: f64,
+    pub emitted_cct_k: Option<f64>,
+    /// Whether rays carried Stokes vectors (the DoLP plots).
+    pub polarized: bool,
+}
+
+impl Results {
+    pub fn new(device: &Device, scene: &Scene, r: &RunResult) -> Results {
+        let warnings = crate::warnings::all(device, scene, r);
+        let maps: Vec<MapFigures> = r
+            .maps
+            .iter()
+            .enumerate()
+            .map(|(m, g)| match LuminanceTable::of(g, r, m) {
+                Some(table) => MapFigures::Face {
+                    table,
+                    colour: r.plan.gives_colour().then(|| cell_colours(g, r, m)),
+                },
+                None => MapFigures::Camera {
+                    name: g.name.clone(),
+                    image: Image::from_run(g, r, m),
+                },
+            })
+            .collect();
+        let images: Vec<Option<&Image>> = maps
+            .iter()
+            .map(|f| match f {
+                MapFigures::Camera { image, .. } => Some(image),
+                MapFigures::Face { .. } => None,
+            })
+            .collect();
+        let summary = super::collect::summary(device, scene, r, &warnings, &images);
+        let (m, l) = (r.stats.means(), &r.layout);
+        Results {
+            far_fields: device
+                .far_fields
+                .iter()
+                .enumerate()
+                .map(|(k, ff)| FarFieldTable::of(ff, &r.far_fields[k], r, k))
+                .collect(),
+            illuminance: (0..r.illuminance.len())
+                .map(|k| IlluminanceTable::of(r, k))
+                .collect(),
+            emitted_lm: m[l.emitted(Unit::Lm)],
+            emitted_cct_k: crate::spectral::colour::cct(l.xyz(m, l.emitted(Unit::W)))
+                .map(|c| c.cct_k),
+            polarized: r.plan.polarized(),
+            summary,
+            maps,
+        }
+    }
+}
