@@ -20,7 +20,8 @@ use mpi::traits::*;
 use crate::Error;
 use crate::checkpoint::BatchRecord;
 use crate::device::Device;
-use crate::run::{Accumulator, RunOptions, RunResult, rank_range, setup, simulate};
+use crate::plan::Plan;
+use crate::run::{Accumulator, RunOptions, RunResult, rank_range, simulate_with};
 use crate::scene::Scene;
 
 /// Header a rank sends before its records: their count, or `FAILED` followed
@@ -59,14 +60,24 @@ impl Mpi {
     /// Run the device's fixed run across the job. Rank 0 gets the whole
     /// run's result; the other ranks get `None` once their records are sent.
     /// `fingerprint` stamps the records (checkpoint::run_fingerprint).
+    /// The run of `plan` over every rank (each traces its `rank_range`);
+    /// rank 0 gets the result, the others None.
     pub fn simulate(
         &self,
         device: &Device,
         scene: &Scene,
         opts: &RunOptions,
+        plan: Plan,
         fingerprint: u64,
     ) -> Result<Option<RunResult>, Error> {
-        simulate_mpi(&self.universe.world(), device, scene, opts, fingerprint)
+        simulate_mpi(
+            &self.universe.world(),
+            device,
+            scene,
+            opts,
+            plan,
+            fingerprint,
+        )
     }
 }
 
@@ -75,6 +86,7 @@ fn simulate_mpi(
     device: &Device,
     scene: &Scene,
     opts: &RunOptions,
+    plan: Plan,
     fingerprint: u64,
 ) -> Result<Option<RunResult>, Error> {
     let me = Rank {
@@ -104,9 +116,11 @@ fn simulate_mpi(
             progress: opts.progress && me.rank == 0,
             ..opts.clone()
         };
-        Ok(simulate(device, scene, &o)?.records)
+        let mut own_plan = plan.clone();
+        own_plan.run.schedule = plan.run.schedule.within(first, last);
+        Ok(simulate_with(device, scene, &o, own_plan)?.records)
     };
-    let tally_len = setup(device, scene, opts).layout.len();
+    let tally_len = plan.run.layout.len();
     if me.rank != 0 {
         let root = world.process_at_rank(0);
         match own() {
@@ -132,8 +146,7 @@ fn simulate_mpi(
     };
     // Batches are pushed in batch order as they arrive (ranks hold
     // contiguous ranges in rank order), so rank 0 keeps only its own records.
-    let s = setup(device, scene, opts);
-    let mut acc = Accumulator::new(&s);
+    let mut acc = Accumulator::new(&plan);
     let mut next = 0u32;
     let mut failures = Vec::new();
     let mut take = |rec: BatchRecord, from: u32, failures: &mut Vec<String>| {
@@ -147,7 +160,7 @@ fn simulate_mpi(
             ));
             return;
         }
-        acc.push(&s, rec.tally, &rec.counters);
+        acc.push(&plan, rec.tally, &rec.counters);
         next += 1;
     };
     for rec in own_records {
@@ -180,7 +193,7 @@ fn simulate_mpi(
             format!("the ranks sent {next} of {batches} batches"),
         ));
     }
-    let mut r = acc.finish(s, 0.0, String::new());
+    let mut r = acc.finish(plan, 0.0, String::new());
     r.wall_s = start.elapsed().as_secs_f64();
     r.traced = r.counters; // every batch was traced by the ranks of this run
     r.stop_reason = format!("rays ({} MPI ranks)", me.size);

@@ -133,7 +133,8 @@ fn column_cells(r: &lightguide::run::RunResult) -> Vec<lightguide::tally::Estima
 #[test]
 fn a_weight_window_keeps_the_map_and_feeds_the_dim_cells() {
     use lightguide::device::Device;
-    use lightguide::run::{setup, simulate, simulate_with};
+    use lightguide::plan::Plan;
+    use lightguide::run::{simulate, simulate_with};
     use lightguide::scene::Scene;
     use lightguide::transport::window::{FIRST_LOOK_FLOOR, WeightWindow};
     let build = |json: &str| {
@@ -151,12 +152,13 @@ fn a_weight_window_keeps_the_map_and_feeds_the_dim_cells() {
     let (dp, sp) = build(&dense_slab(1_600_000, 22));
     let plain = simulate(&dp, &sp, &opts).unwrap();
     let (d, s) = build(&dense_slab(400_000, 23));
-    let mut ws = setup(&d, &s, &opts);
-    let g = ws.maps[0].face_grid().unwrap().clone();
+    let mut ws = Plan::new(&d, &s, &opts).unwrap();
+    let g = ws.run.maps[0].face_grid().unwrap().clone();
     let l: Vec<f64> = column_cells(&look).iter().map(|e| e.mean).collect();
     let region = s.bodies[g.body].region;
-    ws.window = WeightWindow::from_map(region, g.origin, g.u, g.v, [10, 6], &l, FIRST_LOOK_FLOOR);
-    assert!(ws.window.is_some());
+    ws.run.window =
+        WeightWindow::from_map(region, g.origin, g.u, g.v, [10, 6], &l, FIRST_LOOK_FLOOR);
+    assert!(ws.run.window.is_some());
     let windowed = simulate_with(&d, &s, &opts, ws).unwrap();
     let (a, b) = (column_cells(&windowed), column_cells(&plain));
     let (mut chi2, mut sa, mut sb, mut v) = (0.0, 0.0, 0.0, 0.0);

@@ -126,15 +126,15 @@ fn windowed_reference(sigma_s: f64, batches: u32, threads: usize) -> Result<RunR
     };
     let look = run(&slab(sigma_s, 50_000 * 20, 20, 1002), &opts)?;
     let (device, scene) = super::load(&slab(sigma_s, 50_000 * u64::from(batches), batches, 1001))?;
-    let mut s = crate::run::setup(&device, &scene, &opts);
-    if let Some(f) = s.maps[0].face_grid() {
+    let mut s = crate::plan::Plan::new(&device, &scene, &opts)?;
+    if let Some(f) = s.run.maps[0].face_grid() {
         let region = scene.bodies[f.body].region;
-        s.window = WeightWindow::from_map(
+        s.run.window = WeightWindow::from_map(
             region,
             f.origin,
             f.u,
             f.v,
-            s.maps[0].cells,
+            s.run.maps[0].cells,
             &cells(&look).0,
             FIRST_LOOK_FLOOR,
         );

@@ -95,7 +95,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Check { device } => {
             let Loaded { device: d, scene } = load(&device)?;
-            let plan = crate::plan::Plan::new(&d, &scene);
+            let plan = crate::plan::Plan::new(&d, &scene, &crate::run::RunOptions::default())?;
             println!(
                 "{}: valid device {:?}: {} bodies, {} sources, {} far-field observers",
                 device.display(),

@@ -189,8 +189,8 @@ fn checkpoint(
         ));
     }
     let sim = &d.simulation;
-    let eff_rays = rays.unwrap_or(sim.rays).max(sim.batches as u64);
-    let eff_seed = seed.unwrap_or(sim.seed);
+    let eff_rays = crate::plan::schedule::run_rays(sim, rays);
+    let eff_seed = crate::plan::schedule::run_seed(sim, seed);
     let bytes = read_device_bytes(device_path)?;
     let fp = run_fingerprint(&bytes, eff_seed, eff_rays, sim.batches);
     let dir = checkpoint_dir(out);
@@ -231,26 +231,7 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     let loaded = load(&device_path)?;
     let (d, scene) = (&loaded.device, &loaded.scene);
     let open_ended = a.time.is_some() || a.target_error.is_some();
-    // Open-ended runs add batches of the device's batch size; --rays is their budget.
-    let batch_size = (d.simulation.rays / u64::from(d.simulation.batches)).max(1);
-    if let Some(r) = rays.filter(|&r| open_ended && r < 2 * batch_size) {
-        return Err(Error::option(
-            format!("--rays {r}"),
-            format!(
-                "with --time or --target-error the run adds batches of the device's {batch_size} rays (simulation.rays / simulation.batches), and an error bar needs two; give at least {}",
-                2 * batch_size
-            ),
-        ));
-    }
-    if let Some(r) = rays.filter(|&r| r < u64::from(d.simulation.batches) && !open_ended) {
-        return Err(Error::option(
-            format!("--rays {r}"),
-            format!(
-                "fewer rays than the device's {} batches (simulation.batches); give at least {0}",
-                d.simulation.batches
-            ),
-        ));
-    }
+    crate::plan::schedule::check_rays(&d.simulation, rays, open_ended)?;
     let out = if a.resume.is_some() {
         out
     } else {
@@ -276,16 +257,16 @@ pub fn run(a: SimulateArgs) -> Result<(), Error> {
     if checkpointing {
         opts.checkpoint = Some(checkpoint(&a, &device_path, &d, &out, rays, seed, range)?);
     }
-    let setup = crate::run::prepare(&d, &scene, &opts)?;
+    let plan = crate::run::prepare(d, scene, &opts)?;
     if !a.run.quiet {
-        print!("{}", setup.plan);
+        print!("{plan}");
     }
     // Ctrl-C: finish the batches under way, keep the checkpointed ones, say how to go on.
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let flag = stop.clone();
     let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
     opts.stop = Some(stop);
-    let r = match crate::run::simulate_with(&d, &scene, &opts, setup) {
+    let r = match crate::run::simulate_with(d, scene, &opts, plan) {
         Err(Error::Interrupted(m)) if opts.checkpoint.is_some() => {
             return Err(Error::Interrupted(format!(
                 "{m}; resume with: lightguide simulate --resume {}",
@@ -337,15 +318,11 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
         ..Default::default()
     };
     let sim = &d.simulation;
+    let plan = crate::plan::Plan::new(d, scene, &opts)?;
     let bytes = read_device_bytes(&device_path)?;
-    let fp = run_fingerprint(
-        &bytes,
-        a.run.seed.unwrap_or(sim.seed),
-        a.run.rays.unwrap_or(sim.rays).max(sim.batches as u64),
-        sim.batches,
-    );
+    let fp = run_fingerprint(&bytes, plan.run.seed, plan.run.rays, sim.batches);
     if me.rank == 0 && !a.run.quiet {
-        print!("{}", crate::plan::Plan::new(&d, &scene));
+        print!("{plan}");
         println!(
             "MPI: {} ranks, batches split {}",
             me.size,
@@ -358,7 +335,7 @@ fn run_mpi(a: SimulateArgs) -> Result<(), Error> {
                 .join(", ")
         );
     }
-    let Some(r) = mpi.simulate(&d, &scene, &opts, fp)? else {
+    let Some(r) = mpi.simulate(d, scene, &opts, plan, fp)? else {
         return Ok(());
     };
     // Rank 0 alone writes; claimed after the ranks have sent their batches,
@@ -450,7 +427,10 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Error> {
         seed: Some(m0.seed),
         ..Default::default()
     };
-    let len = crate::run::setup(&d, &scene, &setup_opts).layout.len();
+    let len = crate::plan::Plan::new(d, scene, &setup_opts)?
+        .run
+        .layout
+        .len();
     let mut records = Vec::new();
     for (m, dir) in manifests.iter().zip(dirs) {
         let ck = Checkpoint {

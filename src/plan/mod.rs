@@ -6,11 +6,14 @@ mod display;
 mod lines;
 mod maps;
 mod modes;
+mod options;
 mod pilot;
 mod record;
+pub mod schedule;
 
 pub use lines::map_lines;
 pub use maps::{column_view, map_geometry};
 pub use modes::{Polarization, Spectral};
+pub use options::{MapError, RunOptions, Target, TargetOutput};
 pub use pilot::{Pilot, PilotTrial};
-pub use record::Plan;
+pub use record::{Plan, RunDecisions};

@@ -5,10 +5,16 @@
 use super::lines::{map_lines, ray_file_lines};
 use super::maps::map_geometry;
 use super::modes::{Polarization, Spectral};
+use super::options::RunOptions;
 use super::pilot::Pilot;
+use super::schedule::Schedule;
 use crate::device::{AbsorptionMode, Device, PolarizationMode};
 use crate::optics::{Finish, Printing};
 use crate::scene::Scene;
+use crate::tally::illuminance::IlluminanceTarget;
+use crate::tally::map::MapGeom;
+use crate::tally::{FarFieldBins, Layout};
+use crate::transport::window::WeightWindow;
 use serde::Serialize;
 
 #[derive(Clone, Debug, Serialize)]
@@ -52,6 +58,29 @@ pub struct Plan {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub weight_window: Option<String>,
     pub notes: Vec<String>,
+    /// The run's decisions, read by every later stage (summary.json states
+    /// rays, seed and batches at its top level; these are not in its plan).
+    #[serde(skip)]
+    pub run: RunDecisions,
+}
+
+/// What a run fixes before its first batch, from the device and the
+/// command-line options: rays, seed, threads, which batches and their size,
+/// the observers resolved into their tally shapes, the tally layout, and
+/// (after the pilot) the weight window.
+#[derive(Clone, Debug)]
+pub struct RunDecisions {
+    pub rays: u64,
+    pub seed: u64,
+    pub threads: usize,
+    pub schedule: Schedule,
+    pub far_fields: Vec<FarFieldBins>,
+    pub maps: Vec<MapGeom>,
+    pub illuminance: Vec<IlluminanceTarget>,
+    pub layout: Layout,
+    pub emitting_face: Option<usize>,
+    /// A per-cell target's weight window (the pilot's, run/pilot.rs).
+    pub window: Option<WeightWindow>,
 }
 
 impl Plan {
@@ -66,10 +95,13 @@ impl Plan {
         matches!(self.spectral, Spectral::Sampled)
     }
 
-    pub fn new(device: &Device, scene: &Scene) -> Plan {
+    /// Every decision of a run on `device` with the command line's `opts`,
+    /// made once: what runs and why (printed, stored) and the run's shape.
+    pub fn new(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<Plan, crate::Error> {
+        let run = RunDecisions::new(device, scene, opts)?;
         let (polarization, polarization_note) = polarization(device, scene);
         let ray_files = ray_file_lines(device);
-        let luminance_maps = map_lines(scene, &map_geometry(device, scene));
+        let luminance_maps = map_lines(scene, &run.maps);
         let mut notes: Vec<String> = polarization_note.into_iter().collect();
         notes.extend(degenerate_mesh_notes(device, scene));
         notes.extend(ray_files.iter().filter_map(|(_, note)| note.clone()));
@@ -79,7 +111,7 @@ impl Plan {
         if !luminance_maps.is_empty() {
             notes.push("luminance maps and cameras: progressive radius R^d(b+1) = R^d(b)(b + α)/(b + 1) over batches, d = 3 point–point, 2 ray, point–beam and surface (α = 1: fixed); R above is the first batch's".into());
         }
-        Plan {
+        Ok(Plan {
             forward_pass: true,
             backward_pass: !luminance_maps.is_empty(),
             luminance_maps,
@@ -103,7 +135,62 @@ impl Plan {
             pilot: None,
             weight_window: None,
             notes,
-        }
+            run,
+        })
+    }
+}
+
+impl RunDecisions {
+    fn new(
+        device: &Device,
+        scene: &Scene,
+        opts: &RunOptions,
+    ) -> Result<RunDecisions, crate::Error> {
+        let sim = &device.simulation;
+        let rays = super::schedule::run_rays(sim, opts.rays);
+        let threads = match opts.threads.unwrap_or(sim.threads) {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        };
+        let far_fields: Vec<FarFieldBins> = device
+            .far_fields
+            .iter()
+            .map(|def| FarFieldBins::new(def, def.face.map(|(f, _)| scene.face_id(f))))
+            .collect();
+        let maps = map_geometry(device, scene);
+        let illuminance: Vec<IlluminanceTarget> = device
+            .illuminance_maps
+            .iter()
+            .map(|def| {
+                let face = def.face.map(|f| scene.face_id(f));
+                let surface =
+                    face.map_or("rectangle".into(), |f| scene.faces[f as usize].name.clone());
+                IlluminanceTarget::new(def, face, surface)
+            })
+            .collect();
+        let layout = Layout::with_maps(
+            scene.faces.len(),
+            scene.bodies.len(),
+            far_fields
+                .iter()
+                .map(|f| (f.len(), f.n_theta, f.analysers.len()))
+                .collect(),
+            maps.iter().map(|g| g.cells[0] * g.cells[1]).collect(),
+            illuminance.iter().map(|t| t.n_cells()).collect(),
+        )
+        .with_stacks(scene.stacks.iter().map(|s| s.films.len()).collect());
+        Ok(RunDecisions {
+            rays,
+            seed: super::schedule::run_seed(sim, opts.seed),
+            threads,
+            schedule: Schedule::new(sim, rays, opts)?,
+            far_fields,
+            maps,
+            illuminance,
+            layout,
+            emitting_face: device.emitting_face.map(|f| scene.face_id(f) as usize),
+            window: None,
+        })
     }
 }
 

@@ -6,15 +6,12 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 mod loaded;
-mod options;
 pub mod pilot;
-mod schedule;
 mod stop;
 
+pub use crate::plan::schedule::{batch_rays, rank_range};
+pub use crate::plan::{MapError, RunOptions, Target, TargetOutput};
 pub use loaded::Loaded;
-pub use options::{MapError, RunOptions, Target, TargetOutput};
-use schedule::Schedule;
-pub use schedule::{batch_rays, rank_range};
 use stop::StopRules;
 pub use stop::target_error;
 
@@ -70,73 +67,6 @@ pub struct RunResult {
     pub records: Vec<BatchRecord>,
 }
 
-/// What a run fixes before its first batch.
-pub struct Setup {
-    pub plan: Plan,
-    pub far_fields: Vec<FarFieldBins>,
-    pub maps: Vec<MapGeom>,
-    pub illuminance: Vec<IlluminanceTarget>,
-    pub layout: Layout,
-    pub emitting_face: Option<usize>,
-    pub rays: u64,
-    pub seed: u64,
-    pub threads: usize,
-    /// A per-cell target's weight window (the pilot's, pilot.rs).
-    pub window: Option<crate::transport::window::WeightWindow>,
-}
-
-pub fn setup(device: &Device, scene: &Scene, opts: &RunOptions) -> Setup {
-    let sim = &device.simulation;
-    let rays = opts.rays.unwrap_or(sim.rays).max(sim.batches as u64);
-    let seed = opts.seed.unwrap_or(sim.seed);
-    let threads_req = opts.threads.unwrap_or(sim.threads);
-    let threads = if threads_req == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        threads_req
-    };
-    let plan = Plan::new(device, scene);
-    let far_fields: Vec<FarFieldBins> = device
-        .far_fields
-        .iter()
-        .map(|def| FarFieldBins::new(def, def.face.map(|(f, _)| scene.face_id(f))))
-        .collect();
-    let maps = crate::plan::map_geometry(device, scene);
-    let illuminance: Vec<IlluminanceTarget> = device
-        .illuminance_maps
-        .iter()
-        .map(|def| {
-            let face = def.face.map(|f| scene.face_id(f));
-            let surface = face.map_or("rectangle".into(), |f| scene.faces[f as usize].name.clone());
-            IlluminanceTarget::new(def, face, surface)
-        })
-        .collect();
-    let layout = Layout::with_maps(
-        scene.faces.len(),
-        scene.bodies.len(),
-        far_fields
-            .iter()
-            .map(|f| (f.len(), f.n_theta, f.analysers.len()))
-            .collect(),
-        maps.iter().map(|g| g.cells[0] * g.cells[1]).collect(),
-        illuminance.iter().map(|t| t.n_cells()).collect(),
-    )
-    .with_stacks(scene.stacks.iter().map(|s| s.films.len()).collect());
-    let emitting_face = device.emitting_face.map(|f| scene.face_id(f) as usize);
-    Setup {
-        plan,
-        far_fields,
-        maps,
-        illuminance,
-        layout,
-        emitting_face,
-        rays,
-        seed,
-        threads,
-        window: None,
-    }
-}
-
 /// Batch tallies merged in batch order: statistics, counters and the
 /// per-batch map values kept for jackknife errors.
 pub struct Accumulator {
@@ -152,7 +82,8 @@ pub struct Accumulator {
 }
 
 impl Accumulator {
-    pub fn new(s: &Setup) -> Accumulator {
+    pub fn new(plan: &Plan) -> Accumulator {
+        let s = &plan.run;
         Accumulator {
             stats: BatchStats::new(s.layout.derived_len()),
             counters: Counters::default(),
@@ -167,7 +98,8 @@ impl Accumulator {
     }
 
     /// Take one batch's tally (consumed: `derive` extends it in place).
-    pub fn push(&mut self, s: &Setup, v: Vec<f64>, c: &Counters) {
+    pub fn push(&mut self, plan: &Plan, v: Vec<f64>, c: &Counters) {
+        let s = &plan.run;
         for (m, g) in s.maps.iter().enumerate() {
             let e = g.estimators.primary();
             let cells = g.cells[0] * g.cells[1];
@@ -212,9 +144,12 @@ impl Accumulator {
         self.counters.add(c);
     }
 
-    pub fn finish(self, s: Setup, wall_s: f64, stop_reason: String) -> RunResult {
+    pub fn finish(self, plan: Plan, wall_s: f64, stop_reason: String) -> RunResult {
+        // The decisions stay in the plan; the result keeps its own copy of
+        // what its readers index by.
+        let s = plan.run.clone();
         RunResult {
-            plan: s.plan,
+            plan,
             layout: s.layout,
             far_fields: s.far_fields,
             stats: self.stats,
@@ -248,7 +183,7 @@ pub fn assemble(
     opts: &RunOptions,
     mut records: Vec<BatchRecord>,
 ) -> Result<RunResult, crate::Error> {
-    let s = setup(device, scene, opts);
+    let s = Plan::new(device, scene, opts)?;
     records.sort_by_key(|r| r.batch);
     let want = device.simulation.batches;
     for (k, r) in records.iter().enumerate() {
@@ -274,7 +209,7 @@ pub fn assemble(
     }
     let mut acc = Accumulator::new(&s);
     for r in records {
-        if r.tally.len() != s.layout.len() {
+        if r.tally.len() != s.run.layout.len() {
             return Err(BatchesError::Length { batch: r.batch }.into());
         }
         acc.push(&s, r.tally, &r.counters);
@@ -290,23 +225,24 @@ pub fn simulate(
     simulate_with(device, scene, opts, prepare(device, scene, opts)?)
 }
 
-/// `setup`, and then the pilot where a target run on a map leaves its
+/// The plan, and then the pilot where a target run on a map leaves its
 /// queries to the run (pilot.rs): everything decided before batch 0.
-pub fn prepare(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<Setup, crate::Error> {
-    let mut s = setup(device, scene, opts);
-    pilot::tune(device, scene, opts, &mut s)?;
-    Ok(s)
+pub fn prepare(device: &Device, scene: &Scene, opts: &RunOptions) -> Result<Plan, crate::Error> {
+    let mut plan = Plan::new(device, scene, opts)?;
+    pilot::tune(device, scene, opts, &mut plan)?;
+    Ok(plan)
 }
 
-/// `simulate` with its setup made by the caller (`setup`), who may print the
-/// plan first: the plan is decided once.
+/// `simulate` with its plan made by the caller (`prepare`), who may print it
+/// first: the plan is decided once, and this reads it.
 pub fn simulate_with(
     device: &Device,
     scene: &Scene,
     opts: &RunOptions,
-    setup: Setup,
+    plan: Plan,
 ) -> Result<RunResult, crate::Error> {
     let sim = &device.simulation;
+    let setup = &plan.run;
     let threads = setup.threads;
     let mut fwd = Forward::new(
         scene,
@@ -316,7 +252,7 @@ pub fn simulate_with(
         &setup.illuminance,
         sim.max_events,
         sim.absorption,
-        setup.plan.polarized(),
+        plan.polarized(),
     );
     fwd.window = setup.window.clone();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -324,8 +260,8 @@ pub fn simulate_with(
         .build()
         .map_err(|source| crate::Error::Threads { threads, source })?;
     let start = Instant::now();
-    let mut acc = Accumulator::new(&setup);
-    let schedule = Schedule::new(sim, setup.rays, opts)?;
+    let mut acc = Accumulator::new(&plan);
+    let schedule = &setup.schedule;
     let rules = StopRules::new(
         opts,
         &setup.maps,
@@ -376,7 +312,7 @@ pub fn simulate_with(
             if opts.records_only {
                 kept.push(rec);
             } else {
-                acc.push(&setup, rec.tally, &rec.counters);
+                acc.push(&plan, rec.tally, &rec.counters);
             }
         }
         first = last;
@@ -390,7 +326,7 @@ pub fn simulate_with(
         stop_reason = format!("batch range {b_first}..{b_last} of {}", sim.batches);
     }
     let wall_s = start.elapsed().as_secs_f64();
-    let mut r = acc.finish(setup, wall_s, stop_reason);
+    let mut r = acc.finish(plan, wall_s, stop_reason);
     r.records = kept;
     r.traced = traced;
     r.first_batch = b_first;

@@ -33,9 +33,9 @@
 
 use rayon::prelude::*;
 
-use super::{MapError, RunOptions, Setup, TargetOutput};
+use super::{MapError, RunOptions, TargetOutput};
 use crate::device::Device;
-use crate::plan::{Pilot, PilotTrial, map_lines};
+use crate::plan::{Pilot, PilotTrial, Plan, map_lines};
 use crate::sampling::rng::splitmix64;
 use crate::scene::Scene;
 use crate::stats::sample_points::sample_cells;
@@ -178,12 +178,12 @@ fn cell_means(trials: &[&Vec<Vec<f64>>], cells: usize) -> Vec<f64> {
 }
 
 /// The target's map and rule, for a `--target-error` on a map or camera.
-fn target_map(setup: &Setup, opts: &RunOptions) -> Option<(usize, MapError)> {
+fn target_map(plan: &Plan, opts: &RunOptions) -> Option<(usize, MapError)> {
     let t = opts.target.as_ref()?;
     let TargetOutput::Map { name, rule } = &t.output else {
         return None;
     };
-    let m = setup.maps.iter().position(|g| &g.name == name)?;
+    let m = plan.run.maps.iter().position(|g| &g.name == name)?;
     Some((m, *rule))
 }
 
@@ -198,23 +198,23 @@ struct Trials<'a> {
 
 impl Trials<'_> {
     /// `PILOT_BATCHES` batches from batch `first` with the target map at `q`
-    /// queries (and the setup's window): the map's cells per batch (the
+    /// queries (and the plan's window): the map's cells per batch (the
     /// primary estimator, lm) and the modelled work per batch.
-    fn run(&self, setup: &Setup, m: usize, q: u32, first: u64) -> (Vec<Vec<f64>>, f64) {
+    fn run(&self, plan: &Plan, m: usize, q: u32, first: u64) -> (Vec<Vec<f64>>, f64) {
         let sim = &self.device.simulation;
-        let mut maps = setup.maps.clone();
+        let mut maps = plan.run.maps.clone();
         maps[m].queries = q;
         let mut fwd = Forward::new(
             self.scene,
-            &setup.layout,
-            &setup.far_fields,
+            &plan.run.layout,
+            &plan.run.far_fields,
             &maps,
-            &setup.illuminance,
+            &plan.run.illuminance,
             sim.max_events,
             sim.absorption,
-            setup.plan.polarized(),
+            plan.polarized(),
         );
-        fwd.window = setup.window.clone();
+        fwd.window = plan.run.window.clone();
         let runs: Vec<(Vec<f64>, Counters)> = self.pool.install(|| {
             (0..PILOT_BATCHES)
                 .into_par_iter()
@@ -230,7 +230,7 @@ impl Trials<'_> {
             .map(|(v, counters)| {
                 c.add(counters);
                 (0..cells)
-                    .map(|k| v[setup.layout.map(m, primary, Unit::Lm, k)])
+                    .map(|k| v[plan.run.layout.map(m, primary, Unit::Lm, k)])
                     .collect()
             })
             .collect();
@@ -260,12 +260,12 @@ pub fn tune(
     device: &Device,
     scene: &Scene,
     opts: &RunOptions,
-    setup: &mut Setup,
+    plan: &mut Plan,
 ) -> Result<(), crate::Error> {
-    let Some((m, rule)) = target_map(setup, opts) else {
+    let Some((m, rule)) = target_map(plan, opts) else {
         return Ok(());
     };
-    let g = &setup.maps[m];
+    let g = &plan.run.maps[m];
     let window_wanted = rule == MapError::Cells && g.face_grid().is_some();
     let queries_wanted = g.estimators.needs_queries() && !g.queries_given;
     if !window_wanted && !queries_wanted {
@@ -276,21 +276,21 @@ pub fn tune(
         scene,
         device,
         pool: rayon::ThreadPoolBuilder::new()
-            .num_threads(setup.threads)
+            .num_threads(plan.run.threads)
             .build()
             .map_err(|source| crate::Error::Threads {
-                threads: setup.threads,
+                threads: plan.run.threads,
                 source,
             })?,
         // Streams of their own: the pilot shares none with the run proper.
-        seed: splitmix64(setup.seed ^ 0x7069_6c6f_7420_7275),
-        batch_rays: (sim.rays / sim.batches as u64).max(1),
+        seed: splitmix64(plan.run.seed ^ 0x7069_6c6f_7420_7275),
+        batch_rays: crate::plan::schedule::batch_size(sim),
     };
     if window_wanted {
-        set_window(&trials, setup, m, opts.progress);
+        set_window(&trials, plan, m, opts.progress);
     }
     if queries_wanted {
-        tune_queries(&trials, setup, m, rule, opts);
+        tune_queries(&trials, plan, m, rule, opts);
     }
     Ok(())
 }
@@ -303,9 +303,9 @@ pub fn tune(
 /// with about as many photons as the brightest (down to the floor), and the
 /// run's window is set from it, floored only at `MIN_CENTRE` — the
 /// iterated window generation of deep-penetration codes (Booth 1983).
-fn set_window(trials: &Trials, setup: &mut Setup, m: usize, progress: bool) {
+fn set_window(trials: &Trials, plan: &mut Plan, m: usize, progress: bool) {
     let start = std::time::Instant::now();
-    let g = &setup.maps[m];
+    let g = &plan.run.maps[m];
     let Some(f) = g.face_grid() else {
         return;
     };
@@ -320,19 +320,19 @@ fn set_window(trials: &Trials, setup: &mut Setup, m: usize, progress: bool) {
     let window = |l: &[f64], floor: f64| {
         WeightWindow::from_map(region, f.origin, f.u, f.v, g.cells, l, floor)
     };
-    let (plain, _) = trials.run(setup, m, g.queries, 0);
+    let (plain, _) = trials.run(plan, m, g.queries, 0);
     let Some(first) = window(&cell_means(&[&plain], cells), FIRST_LOOK_FLOOR) else {
         return;
     };
-    let saved = setup.window.replace(first);
-    let (windowed, _) = trials.run(setup, m, g.queries, u64::from(PILOT_BATCHES));
-    setup.window = saved;
+    let saved = plan.run.window.replace(first);
+    let (windowed, _) = trials.run(plan, m, g.queries, u64::from(PILOT_BATCHES));
+    plan.run.window = saved;
     let Some(w) = window(&cell_means(&[&windowed], cells), MIN_CENTRE) else {
         return;
     };
     let floored = w.centre.iter().filter(|&&r| r <= MIN_CENTRE).count();
     let dimmest = w.centre.iter().copied().fold(1.0, f64::min);
-    setup.plan.weight_window = Some(format!(
+    plan.weight_window = Some(format!(
         "map {}: forward photons in {} split where its cells are dim and rouletted where bright, about w₀·L_cell/L_max from 2 × {PILOT_BATCHES} pilot batches (a plain look, then one through its window; dimmest cell {dimmest:.2e} of the brightest{}; ≤ {MAX_SPLIT} copies a split); every tally's expectation is kept ({:.1} s)",
         g.name,
         trials.scene.bodies[f.body].name,
@@ -343,13 +343,13 @@ fn set_window(trials: &Trials, setup: &mut Setup, m: usize, progress: bool) {
         },
         start.elapsed().as_secs_f64()
     ));
-    setup.window = Some(w);
+    plan.run.window = Some(w);
 }
 
 /// The queries per cell: two trials, the model, Q*.
-fn tune_queries(trials: &Trials, setup: &mut Setup, m: usize, rule: MapError, opts: &RunOptions) {
+fn tune_queries(trials: &Trials, plan: &mut Plan, m: usize, rule: MapError, opts: &RunOptions) {
     let start = std::time::Instant::now();
-    let g = &setup.maps[m];
+    let g = &plan.run.maps[m];
     let cells = g.cells[0] * g.cells[1];
     let q_a = g.queries;
     let q_b = q_a * TRIAL_RATIO;
@@ -363,7 +363,7 @@ fn tune_queries(trials: &Trials, setup: &mut Setup, m: usize, rule: MapError, op
         );
     }
     let primary = g.estimators.primary();
-    let trial = |q: u32, first: u64| trials.run(setup, m, q, first);
+    let trial = |q: u32, first: u64| trials.run(plan, m, q, first);
     // The kernels shrink over a run's batches (progressive radius), and with
     // them each query's photon noise grows, a share of a: the trials are
     // made at the radius of the run's middle, from the batches a first look
@@ -379,7 +379,10 @@ fn tune_queries(trials: &Trials, setup: &mut Setup, m: usize, rule: MapError, op
     let needed =
         figure_cells * relative_variance(&b0, &mean0, rule, g.cells) / (rel_error * rel_error);
     let middle = if needed.is_finite() {
-        (0.5 * needed).clamp(0.0, f64::from(super::schedule::MAX_OPEN_BATCHES) / 2.0) as u64
+        (0.5 * needed).clamp(
+            0.0,
+            f64::from(crate::plan::schedule::MAX_OPEN_BATCHES) / 2.0,
+        ) as u64
     } else {
         0
     };
@@ -414,7 +417,7 @@ fn tune_queries(trials: &Trials, setup: &mut Setup, m: usize, rule: MapError, op
         f.why,
         f.gain
     );
-    setup.plan.pilot = Some(Pilot {
+    plan.pilot = Some(Pilot {
         map: g.name.clone(),
         rule: rule_name,
         batches_per_trial: PILOT_BATCHES,
@@ -441,8 +444,8 @@ fn tune_queries(trials: &Trials, setup: &mut Setup, m: usize, rule: MapError, op
         wall_s: start.elapsed().as_secs_f64(),
         why,
     });
-    setup.maps[m].queries = f.queries;
-    setup.plan.luminance_maps = map_lines(trials.scene, &setup.maps);
+    plan.run.maps[m].queries = f.queries;
+    plan.luminance_maps = map_lines(trials.scene, &plan.run.maps);
 }
 
 #[cfg(test)]

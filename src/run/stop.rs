@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use super::options::{MapError, RunOptions, Target, TargetOutput};
+use crate::plan::{MapError, RunOptions, Target, TargetOutput};
 use crate::stats::sample_points::{min_over_max, sample_cells};
 use crate::tally::map::MapGeom;
 use crate::tally::resample::over_batches;

@@ -8,6 +8,7 @@ use crate::device::Simulation;
 /// Most batches an open-ended (time or error controlled) run may take.
 pub const MAX_OPEN_BATCHES: u32 = 100_000;
 
+#[derive(Clone, Debug)]
 pub struct Schedule {
     /// Batches [first, last) to run (an open-ended run may stop earlier).
     pub first: u32,
@@ -27,7 +28,7 @@ impl Schedule {
                 "batch ranges, checkpoints and resume work with fixed-size runs, not with --time or --target-error",
             ));
         }
-        let batch_size = (sim.rays / sim.batches as u64).max(1);
+        let batch_size = batch_size(sim);
         let max_batches: u32 = if !open_ended {
             sim.batches
         } else if let Some(r) = opts.rays {
@@ -58,6 +59,16 @@ impl Schedule {
         })
     }
 
+    /// The same run's batches [first, last) only (an MPI rank's share,
+    /// `rank_range`): each keeps the rays it has in the whole run.
+    pub fn within(&self, first: u32, last: u32) -> Schedule {
+        Schedule {
+            first,
+            last,
+            ..self.clone()
+        }
+    }
+
     /// Rays in batch b.
     pub fn rays_of(&self, b: u32) -> u64 {
         if self.open_ended {
@@ -66,6 +77,53 @@ impl Schedule {
             batch_rays(self.rays, self.batches, b)
         }
     }
+}
+
+/// The run's rays: `--rays`, else the device's, at least one per batch.
+pub fn run_rays(sim: &Simulation, rays: Option<u64>) -> u64 {
+    rays.unwrap_or(sim.rays).max(u64::from(sim.batches))
+}
+
+/// The run's seed: `--seed`, else the device's.
+pub fn run_seed(sim: &Simulation, seed: Option<u64>) -> u64 {
+    seed.unwrap_or(sim.seed)
+}
+
+/// The device's batch size: the rays of each batch an open-ended run adds
+/// (simulation.rays / simulation.batches, at least one).
+pub fn batch_size(sim: &Simulation) -> u64 {
+    (sim.rays / u64::from(sim.batches)).max(1)
+}
+
+/// Whether `--rays` can make a run of the device's batches: a fixed run needs
+/// a ray per batch; an open-ended one adds batches of the device's batch
+/// size, and an error bar needs two of them.
+pub fn check_rays(
+    sim: &Simulation,
+    rays: Option<u64>,
+    open_ended: bool,
+) -> Result<(), crate::Error> {
+    // Open-ended runs add batches of the device's batch size; --rays is their budget.
+    let batch_size = batch_size(sim);
+    if let Some(r) = rays.filter(|&r| open_ended && r < 2 * batch_size) {
+        return Err(crate::Error::option(
+            format!("--rays {r}"),
+            format!(
+                "with --time or --target-error the run adds batches of the device's {batch_size} rays (simulation.rays / simulation.batches), and an error bar needs two; give at least {}",
+                2 * batch_size
+            ),
+        ));
+    }
+    if let Some(r) = rays.filter(|&r| r < u64::from(sim.batches) && !open_ended) {
+        return Err(crate::Error::option(
+            format!("--rays {r}"),
+            format!(
+                "fewer rays than the device's {} batches (simulation.batches); give at least {0}",
+                sim.batches
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Rays in batch b when `rays` are split over `batches` as evenly as possible.
