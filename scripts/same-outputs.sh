@@ -33,9 +33,12 @@ import sys
 TIMING = {'wall_s', 'elapsed_s', 'rays_per_s', 'segments_per_s'}
 def rows(p):
     lines = open(p).read().split('\n')
-    head = lines[0].split(',')
-    keep = [i for i, h in enumerate(head) if h not in TIMING]
-    return [[c for i, c in enumerate(l.split(',')) if i in keep] for l in lines]
+    # The header is the first line that is not a '#' comment; comment lines
+    # are compared whole.
+    head = next((l for l in lines if not l.startswith('#')), '').split(',')
+    drop = {i for i, h in enumerate(head) if h in TIMING}
+    return [l if l.startswith('#') else [c for i, c in enumerate(l.split(',')) if i not in drop]
+            for l in lines]
 sys.exit(0 if rows(sys.argv[1]) == rows(sys.argv[2]) else 1)
 PY
 }

@@ -2,13 +2,55 @@
 //! intensity (cd, W/sr), CIE x, y and Stokes ratios q, u, v with the DoLP;
 //! per θ ring the colour of all its flux; and its C-γ table. goniometric.csv,
 //! colour_over_angle.csv, the polar and DoLP plots and IES/LDT format them.
+//!
+//! Every ratio is formed from the totals over batches — q = ΣQ/ΣI, DoLP =
+//! √((ΣQ)² + (ΣU)²)/ΣI, x = ΣX/(ΣX + ΣY + ΣZ) — with its jackknife SE over
+//! leave-one-batch-out totals (tally/resample.rs). The mean of per-batch
+//! ratios is biased by an amount set by the batch's size, not by the run's:
+//! √(Q² + U²)/I of a noisy batch reads high, by more the fewer rays a
+//! batch holds, while its SE shrinks with the batches' count; and a bin
+//! one batch missed had no ratio at all. A pooled ratio's bias falls as
+//! 1/(all the rays), below its SE (docs/method.md §7).
 
 use crate::device::FarFieldDef;
 use crate::photometry::Photometry;
 use crate::run::RunResult;
 use crate::spectral::colour::Cct;
 use crate::stats::Estimate;
+use crate::tally::resample::over_batches;
 use crate::tally::{FarFieldBins, Unit};
+
+/// Per bin [q, u, v, DoLP, x, y] then per θ ring [x, y], from one vector of
+/// the bins' [W | Q | U | V | X | Y | Z] (`RunResult::far_field_bin_batches`):
+/// NaN where the bin (ring) had no light.
+fn ratios(v: &[f64], nb: usize, n_theta: usize) -> Vec<f64> {
+    let at = |c: usize, b: usize| v[c * nb + b];
+    let xy = |x: f64, y: f64, z: f64| {
+        let s = x + y + z;
+        if s > 0.0 {
+            [x / s, y / s]
+        } else {
+            [f64::NAN; 2]
+        }
+    };
+    let mut out = Vec::with_capacity(6 * nb + 2 * n_theta);
+    for b in 0..nb {
+        let i = at(0, b);
+        let (q, u, w) = (at(1, b), at(2, b), at(3, b));
+        if i > 0.0 {
+            out.extend([q / i, u / i, w / i, (q * q + u * u).sqrt() / i]);
+        } else {
+            out.extend([f64::NAN; 4]);
+        }
+        out.extend(xy(at(4, b), at(5, b), at(6, b)));
+    }
+    let n_phi = nb / n_theta;
+    for j in 0..n_theta {
+        let sum = |c: usize| (0..n_phi).map(|k| at(c, j * n_phi + k)).sum::<f64>();
+        out.extend(xy(sum(4), sum(5), sum(6)));
+    }
+    out
+}
 
 /// One (θ, φ) bin: θ from the observer's axis, φ from `phi_zero`.
 #[derive(Clone, Debug)]
@@ -66,15 +108,19 @@ impl FarFieldTable {
     /// Far field k of run `r`.
     pub fn of(def: &FarFieldDef, bins: &FarFieldBins, r: &RunResult, k: usize) -> FarFieldTable {
         let get = |i: usize| r.stats.get(i);
-        let table_bins = (0..bins.len())
+        let nb = bins.len();
+        let pooled = over_batches(
+            &r.far_field_bin_batches[k],
+            |v| ratios(v, nb, bins.n_theta),
+            None,
+        );
+        let ratio = |i: usize| pooled.raw(i);
+        let table_bins = (0..nb)
             .map(|b| {
                 let (theta_deg, phi_deg) = bins.centre_deg(b);
                 let omega = bins.solid_angle(b);
                 let flux_lm = get(r.layout.far_field(k, Unit::Lm, b));
-                let (xy, pol) = (
-                    r.layout.far_field_bin_xy(k, b),
-                    r.layout.far_field_bin_pol(k, b),
-                );
+                let (xy, pol) = (6 * b + 4, 6 * b);
                 FarFieldBin {
                     theta_deg,
                     phi_deg,
@@ -82,12 +128,12 @@ impl FarFieldTable {
                     flux_lm,
                     intensity_cd: flux_lm.scaled(1.0 / omega),
                     intensity_w_per_sr: get(r.layout.far_field(k, Unit::W, b)).scaled(1.0 / omega),
-                    x: get(xy),
-                    y: get(xy + 1),
-                    q: get(pol),
-                    u: get(pol + 1),
-                    v: get(pol + 2),
-                    dolp: get(pol + 3),
+                    x: ratio(xy),
+                    y: ratio(xy + 1),
+                    q: ratio(pol),
+                    u: ratio(pol + 1),
+                    v: ratio(pol + 2),
+                    dolp: ratio(pol + 3),
                 }
             })
             .collect();
@@ -101,12 +147,12 @@ impl FarFieldTable {
                         .sum::<f64>()
                 };
                 let xyz = [sum(Unit::X), sum(Unit::Lm), sum(Unit::Z)];
-                let i = r.layout.far_field_ring_xy(k, j);
+                let i = 6 * nb + 2 * j;
                 ColourRing {
                     theta_deg: j as f64 * def.theta_step_deg,
                     flux_lm: xyz[1],
-                    x: get(i),
-                    y: get(i + 1),
+                    x: ratio(i),
+                    y: ratio(i + 1),
                     cct: crate::spectral::colour::cct(xyz),
                 }
             })

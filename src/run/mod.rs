@@ -50,6 +50,11 @@ pub struct RunResult {
     /// Per far field of one face, per batch: X, Y (lm), Z of every bin, as
     /// [X of each bin | Y | Z] (results/viewing.rs); empty for the others.
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
+    /// Per far field, per batch: each bin's W, Stokes Q, U, V (W) and X, Y
+    /// (lm), Z, as [W of each bin | Q | U | V | X | Y | Z]: the ratios per bin
+    /// (q, u, v, DoLP, x, y) are formed from their totals over batches
+    /// (results/far_field.rs), not averaged per batch.
+    pub far_field_bin_batches: Vec<Vec<Vec<f64>>>,
     /// Illuminance maps (tally/illuminance.rs).
     pub illuminance: Vec<IlluminanceTarget>,
     /// Per illuminance map, per batch: the flux arriving in each cell, as
@@ -75,6 +80,7 @@ pub struct Accumulator {
     pub map_batches: Vec<Vec<Vec<f64>>>,
     pub map_colour_batches: Vec<Vec<Vec<f64>>>,
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
+    pub far_field_bin_batches: Vec<Vec<Vec<f64>>>,
     pub illuminance_batches: Vec<Vec<Vec<f64>>>,
     pub stack_batches: Vec<Vec<Vec<f64>>>,
     pub rays: u64,
@@ -90,6 +96,7 @@ impl Accumulator {
             map_batches: vec![Vec::new(); s.maps.len()],
             map_colour_batches: vec![Vec::new(); s.maps.len()],
             far_field_batches: vec![Vec::new(); s.far_fields.len()],
+            far_field_bin_batches: vec![Vec::new(); s.far_fields.len()],
             illuminance_batches: vec![Vec::new(); s.illuminance.len()],
             stack_batches: vec![Vec::new(); s.layout.stack_films.len()],
             rays: 0,
@@ -126,6 +133,20 @@ impl Accumulator {
                 .collect();
                 self.far_field_batches[k].push(xyz);
             }
+            let l = &s.layout;
+            let mut bins = Vec::with_capacity(7 * ff.len());
+            bins.extend((0..ff.len()).map(|b| v[l.far_field(k, crate::tally::Unit::W, b)]));
+            for c in 0..3 {
+                bins.extend((0..ff.len()).map(|b| v[l.far_field_stokes(k, c, b)]));
+            }
+            for u in [
+                crate::tally::Unit::X,
+                crate::tally::Unit::Lm,
+                crate::tally::Unit::Z,
+            ] {
+                bins.extend((0..ff.len()).map(|b| v[l.far_field(k, u, b)]));
+            }
+            self.far_field_bin_batches[k].push(bins);
         }
         for (k, target) in s.illuminance.iter().enumerate() {
             let cells = |u| (0..target.n_cells()).map(move |c| s.layout.illuminance(k, u, c));
@@ -165,6 +186,7 @@ impl Accumulator {
             map_batches: self.map_batches,
             map_colour_batches: self.map_colour_batches,
             far_field_batches: self.far_field_batches,
+            far_field_bin_batches: self.far_field_bin_batches,
             illuminance: s.illuminance,
             illuminance_batches: self.illuminance_batches,
             stack_batches: self.stack_batches,
