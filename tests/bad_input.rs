@@ -56,7 +56,7 @@ fn the_good_device_runs() {
     let out = dir.path().join("report");
     let (ok, stderr) = run(dir.path(), GOOD, &out);
     assert!(ok, "{stderr}");
-    for f in ["summary.json", "goniometric.csv", "goniometric.png"] {
+    for f in ["summary.json", "goniometric-ff.csv", "goniometric-ff.png"] {
         assert!(out.join(f).exists(), "{f}");
     }
     // No temporary files are left behind.

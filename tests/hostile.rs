@@ -181,7 +181,7 @@ fn a_finished_folder_holds_only_the_last_runs_files() {
         "--report",
     ]);
     assert!(a.status.success(), "{}", stderr(&a));
-    assert!(out.join("goniometric.ies").exists() && out.join("report.html").exists());
+    assert!(out.join("goniometric-far_field.ies").exists() && out.join("report.html").exists());
     std::fs::write(out.join("notes.txt"), b"a user's file").unwrap();
     let b = lg(&[
         "simulate",

@@ -40,14 +40,14 @@ fn ies_and_ldt_round_trip_and_parse_independently() {
         .mean;
 
     // Our own readers.
-    let ies_text = std::fs::read_to_string(dir.path().join("goniometric.ies")).unwrap();
+    let ies_text = std::fs::read_to_string(dir.path().join("goniometric-far_field.ies")).unwrap();
     let ies = parse_ies(&ies_text).unwrap();
     assert_eq!(ies.gamma_deg, expect.gamma_deg);
     assert_eq!(ies.c_deg, expect.c_deg);
     for (a, b) in ies.cd.iter().flatten().zip(expect.cd.iter().flatten()) {
         assert!(close(*a, *b), "IES {a} vs {b}");
     }
-    let ldt_text = std::fs::read_to_string(dir.path().join("goniometric.ldt")).unwrap();
+    let ldt_text = std::fs::read_to_string(dir.path().join("goniometric-far_field.ldt")).unwrap();
     let ldt = parse_ldt(&ldt_text).unwrap();
     assert_eq!(ldt.gamma_deg, expect.gamma_deg);
     for (a, b) in ldt.cd.iter().flatten().zip(expect.cd.iter().flatten()) {
@@ -80,7 +80,10 @@ fn ies_and_ldt_round_trip_and_parse_independently() {
         "Ityp 3 (no rotational symmetry) goes with Isym 0"
     );
     assert_eq!(lines[2], "0");
-    assert_eq!(lines[10], "goniometric.ldt", "line 11 names the file");
+    assert_eq!(
+        lines[10], "goniometric-far_field.ldt",
+        "line 11 names the file"
+    );
 
     // The independent implementation.
     let data = eulumdat::IesParser::parse_to_ies_data(&ies_text)

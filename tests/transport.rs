@@ -297,7 +297,7 @@ fn same_seed_gives_identical_results_for_one_and_two_threads() {
         for k in TIMING_KEYS {
             summary.as_object_mut().unwrap().remove(k);
         }
-        let csv = std::fs::read(dir.path().join("goniometric.csv")).unwrap();
+        let csv = std::fs::read(dir.path().join("goniometric-far_field.csv")).unwrap();
         outputs.push((serde_json::to_string(&summary).unwrap(), csv));
     }
     assert_eq!(
@@ -306,7 +306,7 @@ fn same_seed_gives_identical_results_for_one_and_two_threads() {
     );
     assert_eq!(
         outputs[0].1, outputs[1].1,
-        "goniometric.csv differs between 1 and 2 threads"
+        "goniometric-far_field.csv differs between 1 and 2 threads"
     );
 }
 

@@ -489,13 +489,9 @@ fn far_field_section(h: &mut String, dir: &Path, ff: &FarFieldSummary) -> Result
             "polar intensity, C-planes (cd)",
         )?);
     }
-    let pol = stem.replacen("goniometric", "polarization", 1);
-    if dir.join(format!("{pol}.png")).exists() {
-        h.push_str(&img(
-            dir,
-            &format!("{pol}.png"),
-            "degree of linear polarization",
-        )?);
+    let pol = crate::results::file_name(crate::results::Output::Polarization, &ff.name, "png");
+    if dir.join(&pol).exists() {
+        h.push_str(&img(dir, &pol, "degree of linear polarization")?);
     }
     let (head, rows) = table(&read(dir, &ff.colour_file)?)?;
     if let (Some(t), Some(x), Some(y)) = (

@@ -28,7 +28,7 @@ use crate::Error;
 use crate::device::Device;
 use crate::results::{MapFigures, Results};
 
-pub use crate::results::far_field_stem;
+use crate::results::{Output, file_name};
 
 /// What `write_all` wrote: the file names, and the run's warnings (in
 /// summary.json; the caller prints them).
@@ -53,10 +53,15 @@ pub fn write_all(dir: &Path, device: &Device, results: &Results) -> Result<Writt
         .zip(&results.far_fields)
         .enumerate()
     {
-        let stem = far_field_stem("goniometric", k, &ff.name);
-        outputs.push((format!("{stem}.csv"), goniometric::csv(ff, table)?));
-        let cstem = far_field_stem("colour_over_angle", k, &ff.name);
-        outputs.push((format!("{cstem}.csv"), goniometric::colour_csv(ff, table)?));
+        let name = |what, ext| file_name(what, &ff.name, ext);
+        outputs.push((
+            name(Output::Goniometric, "csv"),
+            goniometric::csv(ff, table)?,
+        ));
+        outputs.push((
+            name(Output::ColourOverAngle, "csv"),
+            goniometric::colour_csv(ff, table)?,
+        ));
         if let Some(v) = &results.summary.far_field[k].viewing_angle {
             outputs.push((v.file.clone(), viewing::csv(v, batches)?));
             outputs.push((
@@ -75,15 +80,15 @@ pub fn write_all(dir: &Path, device: &Device, results: &Results) -> Result<Writt
         let (emitted_lm, cct) = (results.emitted_lm, results.emitted_cct_k);
         // Electrical input power is unknown to an optical simulation: 0.
         outputs.push((
-            format!("{stem}.ies"),
+            name(Output::Goniometric, "ies"),
             photometric::ies(device, ff, &phot, emitted_lm, 0.0).into_bytes(),
         ));
         outputs.push((
-            format!("{stem}.ldt"),
+            name(Output::Goniometric, "ldt"),
             photometric::ldt(
                 device,
                 ff,
-                &format!("{stem}.ldt"),
+                &name(Output::Goniometric, "ldt"),
                 &phot,
                 emitted_lm,
                 0.0,
@@ -92,14 +97,13 @@ pub fn write_all(dir: &Path, device: &Device, results: &Results) -> Result<Writt
             .into_bytes(),
         ));
         if results.polarized {
-            let pstem = far_field_stem("polarization", k, &ff.name);
             outputs.push((
-                format!("{pstem}.png"),
+                name(Output::Polarization, "png"),
                 plot::dolp_png(&device.name, ff, table)?,
             ));
         }
         outputs.push((
-            format!("{stem}.png"),
+            name(Output::Goniometric, "png"),
             plot::polar_png(&device.name, ff, table)?,
         ));
     }
@@ -109,22 +113,28 @@ pub fn write_all(dir: &Path, device: &Device, results: &Results) -> Result<Writt
                 table: t,
                 colour: c,
             } => {
-                outputs.push((format!("luminance-{}.csv", t.name), luminance::csv(t)?));
                 outputs.push((
-                    format!("luminance-{}.png", t.name),
+                    file_name(Output::Luminance, &t.name, "csv"),
+                    luminance::csv(t)?,
+                ));
+                outputs.push((
+                    file_name(Output::Luminance, &t.name, "png"),
                     luminance::png(&device.name, t)?,
                 ));
                 if let Some(cells) = c {
-                    outputs.push((format!("colour-{}.csv", t.name), colour::csv(t, cells)?));
                     outputs.push((
-                        format!("colour-{}.png", t.name),
+                        file_name(Output::Colour, &t.name, "csv"),
+                        colour::csv(t, cells)?,
+                    ));
+                    outputs.push((
+                        file_name(Output::Colour, &t.name, "png"),
                         colour::png(&device.name, t, cells)?,
                     ));
                 }
             }
             MapFigures::Camera { name, image } => {
-                outputs.push((format!("camera-{name}.png"), camera::png(image)?));
-                outputs.push((format!("camera-{name}.exr"), camera::exr(image)?));
+                outputs.push((file_name(Output::Camera, name, "png"), camera::png(image)?));
+                outputs.push((file_name(Output::Camera, name, "exr"), camera::exr(image)?));
             }
         }
     }

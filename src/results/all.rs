@@ -48,15 +48,22 @@ impl Results {
             .maps
             .iter()
             .enumerate()
-            .map(|(m, g)| match LuminanceTable::of(g, r, m) {
-                Some(table) => MapFigures::Face {
-                    table,
-                    colour: r.plan.gives_colour().then(|| cell_colours(g, r, m)),
-                },
-                None => MapFigures::Camera {
-                    name: g.name.clone(),
-                    image: Image::from_run(g, r, m),
-                },
+            .map(|(m, g)| {
+                // A camera has no face (its id is out of range).
+                let face = scene
+                    .faces
+                    .get(g.face as usize)
+                    .map_or("", |f| f.name.as_str());
+                match LuminanceTable::of(g, r, m, face) {
+                    Some(table) => MapFigures::Face {
+                        table,
+                        colour: r.plan.gives_colour().then(|| cell_colours(g, r, m)),
+                    },
+                    None => MapFigures::Camera {
+                        name: g.name.clone(),
+                        image: Image::from_run(g, r, m),
+                    },
+                }
             })
             .collect();
         let images: Vec<Option<&Image>> = maps

@@ -1,5 +1,6 @@
 //! A run's `Summary` from its tallies, the device and the scene.
 
+use super::files::{Output, file_name};
 use super::image::Image;
 use super::maps::{camera_summaries, map_summaries};
 use super::summary::*;
@@ -8,16 +9,6 @@ use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::{BodyShape, Scene};
 use crate::tally::Unit;
-
-/// File stem of far-field observer k's outputs: "goniometric" for the first,
-/// "goniometric-<name>" for the others (likewise for the other kinds).
-pub fn far_field_stem(base: &str, k: usize, name: &str) -> String {
-    if k == 0 {
-        base.to_string()
-    } else {
-        format!("{base}-{name}")
-    }
-}
 
 /// Flux reaching far field k (sum of its bins' means; W or lm).
 pub fn far_field_flux(r: &RunResult, k: usize, u: Unit) -> f64 {
@@ -89,8 +80,8 @@ fn far_fields(device: &Device, r: &RunResult) -> Vec<FarFieldSummary> {
             let bins = &r.far_fields[k];
             FarFieldSummary {
                 name: ff.name.clone(),
-                file: format!("{}.csv", far_field_stem("goniometric", k, &ff.name)),
-                colour_file: format!("{}.csv", far_field_stem("colour_over_angle", k, &ff.name)),
+                file: file_name(Output::Goniometric, &ff.name, "csv"),
+                colour_file: file_name(Output::ColourOverAngle, &ff.name, "csv"),
                 axis: ff.axis.to_array(),
                 phi_zero: ff.phi_zero.to_array(),
                 theta_step_deg: ff.theta_step_deg,

@@ -240,7 +240,7 @@ pub fn map_colour(g: &MapGeom, r: &RunResult, m: usize) -> MapColour {
     let at = |k: usize| fig.raw(k);
     MapColour {
         estimator: g.estimators.primary(),
-        file: format!("colour-{}.csv", g.name),
+        file: super::files::file_name(super::files::Output::Colour, &g.name, "csv"),
         mean: MeanColour {
             x: at(0),
             y: at(1),

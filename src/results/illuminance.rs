@@ -39,9 +39,10 @@ pub struct IlluminanceSummary {
 
 /// File names of illuminance map `name`'s outputs.
 pub fn illuminance_files(name: &str) -> (String, String) {
+    use super::files::{Output, file_name};
     (
-        format!("illuminance-{name}.csv"),
-        format!("illuminance-{name}.png"),
+        file_name(Output::Illuminance, name, "csv"),
+        file_name(Output::Illuminance, name, "png"),
     )
 }
 

@@ -14,8 +14,8 @@ use crate::tally::map::MapGeom;
 #[derive(Clone, Debug)]
 pub struct LuminanceTable {
     pub name: String,
-    /// The face's global id.
-    pub face: u32,
+    /// The face's name, "<body>.<face>".
+    pub face: String,
     /// The viewing direction (toward the face).
     pub view: DVec3,
     pub cells: [usize; 2],
@@ -36,8 +36,8 @@ pub struct LuminanceTable {
 }
 
 impl LuminanceTable {
-    /// Map m of run `r`; None for a camera.
-    pub fn of(g: &MapGeom, r: &RunResult, m: usize) -> Option<LuminanceTable> {
+    /// Map m of run `r`, on the face named `face`; None for a camera.
+    pub fn of(g: &MapGeom, r: &RunResult, m: usize, face: &str) -> Option<LuminanceTable> {
         let def = g.face_grid()?;
         let [nu, nv] = g.cells;
         let running: Vec<_> = g.estimators.running().collect();
@@ -63,7 +63,7 @@ impl LuminanceTable {
             .collect();
         Some(LuminanceTable {
             name: g.name.clone(),
-            face: g.face,
+            face: face.to_string(),
             view: def.view,
             cells: g.cells,
             size_mm: [def.u.length(), def.v.length()],

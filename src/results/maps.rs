@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::colour::{MapColour, map_colour};
+use super::files::{Output, file_name};
 use super::image::Image;
 use super::uniformity::{PER_MM2_TO_PER_M2, Uniformity, uniformity};
 use crate::run::RunResult;
@@ -128,8 +129,8 @@ pub struct CameraSummary {
 /// The file names of a face map's outputs.
 pub fn map_files(g: &MapGeom) -> (String, String) {
     (
-        format!("luminance-{}.csv", g.name),
-        format!("luminance-{}.png", g.name),
+        file_name(Output::Luminance, &g.name, "csv"),
+        file_name(Output::Luminance, &g.name, "png"),
     )
 }
 
@@ -182,8 +183,8 @@ pub fn camera_summaries(r: &RunResult, images: &[Option<&Image>]) -> Vec<CameraS
             let img = images[m]?;
             Some(CameraSummary {
                 name: g.name.clone(),
-                image: format!("camera-{}.png", g.name),
-                hdr: format!("camera-{}.exr", g.name),
+                image: file_name(Output::Camera, &g.name, "png"),
+                hdr: file_name(Output::Camera, &g.name, "exr"),
                 resolution: cam.resolution,
                 position: cam.position.to_array(),
                 radius_mm: g.radius_mm,

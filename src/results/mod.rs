@@ -8,6 +8,7 @@ pub mod colour;
 pub mod design;
 pub mod dot_layout;
 pub mod far_field;
+pub mod files;
 pub mod films;
 pub mod illuminance;
 pub mod image;
@@ -19,6 +20,7 @@ pub mod uniformity;
 pub mod viewing;
 
 pub use all::{MapFigures, Results};
-pub use collect::{efficiency_w, far_field_flux, far_field_stem};
+pub use collect::{efficiency_w, far_field_flux};
+pub use files::{Output, file_name};
 pub use summary::Summary;
 pub use uniformity::{Uniformity, axis_profile, sample_points, uniformity};

@@ -208,7 +208,7 @@ pub fn viewing_angle(device: &Device, r: &RunResult, k: usize) -> Option<Viewing
                 .collect()
         };
         Conoscope {
-            file: format!("conoscope-{}.csv", def.name),
+            file: super::files::file_name(super::files::Output::Conoscope, &def.name, "csv"),
             theta_deg: (0..=rings).map(|j| j as f64 * def.theta_step_deg).collect(),
             phi_deg: (0..n_phi).map(|kk| kk as f64 * def.phi_step_deg).collect(),
             luminance_cd_m2: grid(0),
@@ -226,7 +226,7 @@ pub fn viewing_angle(device: &Device, r: &RunResult, k: usize) -> Option<Viewing
     Some(ViewingAngle {
         face,
         area_mm2,
-        file: format!("viewing-angle-{}.csv", def.name),
+        file: super::files::file_name(super::files::Output::ViewingAngle, &def.name, "csv"),
         horizontal: curve(0, [180.0, 0.0]),
         vertical: curve(1, [270.0, 90.0]),
         method: format!(
