@@ -298,21 +298,10 @@ pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
         return Err("not a TM-25 file: it does not start with \"TM25\"".into());
     }
     let h = header(&c)?;
-    let Header {
-        lm,
-        w,
-        n_rays,
-        spectral_id,
-        single,
-        n_tables,
-        n_extra,
-        text_bytes,
-        flags,
-    } = h;
-    consistent(&flags, spectral_id, n_tables)?;
-    let (mut tables, mut at) = spectral_tables(&c, n_tables)?;
+    consistent(&h.flags, h.spectral_id, h.n_tables)?;
+    let (mut tables, mut at) = spectral_tables(&c, h.n_tables)?;
     at += (32 - (at - TABLES_AT) % 32) % 32;
-    at += 512 * n_extra as usize + text_bytes as usize;
+    at += 512 * h.n_extra as usize + h.text_bytes as usize;
     // The record: x y z kx ky kz, then the flagged columns in order, then
     // the additional items; the length decides whether an ellipse axis follows
     // the Stokes vector.
@@ -323,47 +312,52 @@ pub fn parse(bytes: &[u8]) -> Result<RayFileData, String> {
         )
     })?;
     let fits = |cols: &Columns| {
-        n_rays > 0 && n_rays.checked_mul(4 * (cols.total + n_extra as usize) as u64) == Some(rest)
+        h.n_rays > 0
+            && h.n_rays
+                .checked_mul(4 * (cols.total + h.n_extra as usize) as u64)
+                == Some(rest)
     };
-    let plain = Columns::new(&flags, 0);
+    let plain = Columns::new(&h.flags, 0);
     let cols = if fits(&plain) {
         plain
-    } else if flags.stokes && fits(&Columns::new(&flags, 3)) {
-        Columns::new(&flags, 3)
+    } else if h.flags.stokes && fits(&Columns::new(&h.flags, 3)) {
+        Columns::new(&h.flags, 3)
     } else {
-        let record = 4 * (plain.total + n_extra as usize) as u64;
+        let record = 4 * (plain.total + h.n_extra as usize) as u64;
         return Err(format!(
-            "the header promises {n_rays} rays of {record} bytes from byte {at}, but {rest} bytes follow"
+            "the header promises {} rays of {record} bytes from byte {at}, but {rest} bytes follow",
+            h.n_rays
         ));
     };
-    let flux_unit = if flags.radiant_flux {
+    let flux_unit = if h.flags.radiant_flux {
         FluxUnit::W
     } else {
         FluxUnit::Lm
     };
     let rays = read_rays(bytes, at, &h, &cols)?;
-    let spectrum = match spectral_id {
+    let spectrum = match h.spectral_id {
         0 => FileSpectrum::None,
         1 => {
-            if !(single.is_finite() && single > 0.0) {
+            if !(h.single.is_finite() && h.single > 0.0) {
                 return Err(format!(
-                    "spectral identifier 1 needs the wavelength at byte 64 > 0, got {single}"
+                    "spectral identifier 1 needs the wavelength at byte 64 > 0, got {}",
+                    h.single
                 ));
             }
-            FileSpectrum::Single(single as f64)
+            FileSpectrum::Single(h.single as f64)
         }
         2 => FileSpectrum::PerRay,
         3 => FileSpectrum::Shared(tables.swap_remove(0)),
         _ => FileSpectrum::Indexed(tables),
     };
-    let ignored = ignored_items(&flags, n_extra);
+    let ignored = ignored_items(&h.flags, h.n_extra);
     Ok(RayFileData {
         format: RayFormat::Tm25,
         rays,
         flux_unit,
         header_flux: match flux_unit {
-            FluxUnit::W => w,
-            FluxUnit::Lm => lm,
+            FluxUnit::W => h.w,
+            FluxUnit::Lm => h.lm,
         }
         .filter(|v| *v > 0.0)
         .map(f64::from),
