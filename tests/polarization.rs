@@ -5,6 +5,7 @@
 mod common;
 
 use common::*;
+use lightguide::results::far_field::FarFieldTable;
 use lightguide::tally::Estimator;
 use lightguide::tally::Unit;
 
@@ -83,11 +84,10 @@ fn single_rayleigh_scattering_polarizes_fully_at_90_degrees_and_analysers_obey_m
     );
     let l = &run.result.layout;
     let bins = &run.result.far_fields[0];
+    let table = FarFieldTable::of(&run.device.far_fields[0], bins, &run.result, 0);
     let j = 9; // θ = 90°
     for k in 0..bins.n_phi {
-        let b = j * bins.n_phi + k;
-        let q = run.result.stats.get(l.far_field_bin_pol(0, b));
-        let dolp = run.result.stats.get(l.far_field_bin_pol(0, b) + 3);
+        let (q, dolp) = (table.bin(j, k).q, table.bin(j, k).dolp);
         // The ±5° bin width mixes in θ ≠ 90°: DoLP = sin²θ/(1+cos²θ) averaged ≥ 0.99.
         assert!(
             q.mean < -0.985 && dolp.mean > 0.985,
@@ -139,8 +139,17 @@ fn far_field_polarization_does_not_depend_on_the_bin_width() {
       "simulation": { "rays": 600000, "batches": 20, "seed": 4, "polarization": "on" }
     }"#;
     let run = run_json(json, 2);
-    let (l, s) = (&run.result.layout, &run.result.stats);
-    let dolp = |o: usize, bin: usize| s.get(l.far_field_bin_pol(o, bin) + 3);
+    let tables: Vec<FarFieldTable> = (0..2)
+        .map(|o| {
+            FarFieldTable::of(
+                &run.device.far_fields[o],
+                &run.result.far_fields[o],
+                &run.result,
+                o,
+            )
+        })
+        .collect();
+    let dolp = |o: usize, bin: usize| tables[o].bins[bin].dolp;
     // The ring θ = 10° (5°…15°): the 90° bin centred on φ = 0 against the 15°
     // bin centred there (the wide observer has 4 φ bins, the narrow 24).
     let (wide, narrow) = (dolp(0, 4), dolp(1, 24));

@@ -2,8 +2,8 @@
 //! the totals over batches, so they do not depend on how the rays are split
 //! into batches (issue 28, item 1). The same rays in 20 and in 200 batches
 //! must agree bin by bin within their errors; the mean of per-batch ratios
-//! (the layout's derived per-batch values, kept in the statistics) does not:
-//! √(Q² + U²)/I of a small batch reads high.
+//! (what the tool reported before) does not: √(Q² + U²)/I of a small batch
+//! reads high.
 
 mod common;
 
@@ -85,13 +85,32 @@ fn ratios_do_not_depend_on_the_batch_size() {
     let lit = tm.bins.iter().filter(|b| b.flux_lm.mean > 0.0).count();
     let with_dolp = tm.bins.iter().filter(|b| b.dolp.mean.is_finite()).count();
     assert_eq!(lit, with_dolp);
-    // The per-batch mean, on the same runs, is biased: the test can fail.
+    // The mean of per-batch ratios, on the same runs (each stored group is
+    // one batch here), is biased: the test can fail.
     let per_batch = |r: &common::Run| -> Vec<Estimate> {
-        (0..r.result.far_fields[0].len())
+        let groups = r.result.far_field_bin_batches[0].groups();
+        let nb = r.result.far_fields[0].len();
+        assert_eq!(groups.len() as u32, r.result.batches);
+        (0..nb)
             .map(|b| {
-                r.result
-                    .stats
-                    .get(r.result.layout.far_field_bin_pol(0, b) + 3)
+                let d: Vec<f64> = groups
+                    .iter()
+                    .map(|v| {
+                        let (i, q, u) = (v[b], v[nb + b], v[2 * nb + b]);
+                        if i > 0.0 {
+                            (q * q + u * u).sqrt() / i
+                        } else {
+                            f64::NAN
+                        }
+                    })
+                    .collect();
+                let n = d.len() as f64;
+                let mean = d.iter().sum::<f64>() / n;
+                let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+                Estimate {
+                    mean,
+                    std_err: (var / n).sqrt(),
+                }
             })
             .collect()
     };

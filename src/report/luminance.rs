@@ -74,7 +74,7 @@ pub fn png(device_name: &str, t: &LuminanceTable) -> Result<Vec<u8>, Error> {
         [0.0, 0.0],
         t.size_mm,
         t.cells,
-        &t.primary_cd_m2,
+        &t.primary_cd_m2(),
         &GridMarks::sampled("u (mm, face coordinates)"),
     )
 }

@@ -44,7 +44,7 @@ pub fn polar_png(
     ensure_font();
     let (w, h) = (800u32, 800u32);
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let intensity = |j: usize, kphi: usize| -> f64 { t.bin(j, kphi).intensity_cd_mean() };
+    let intensity = |j: usize, kphi: usize| -> f64 { t.bin(j, kphi).intensity_cd.mean };
     let kp = |deg: f64| ((deg / def.phi_step_deg).round() as usize) % t.n_phi;
     let planes = [
         (kp(0.0), kp(180.0), "C0–C180", RGBColor(200, 30, 30)),

@@ -73,13 +73,6 @@ pub struct FarFieldBin {
     pub dolp: Estimate,
 }
 
-impl FarFieldBin {
-    /// The bin's mean intensity (cd): its flux over its solid angle.
-    pub fn intensity_cd_mean(&self) -> f64 {
-        self.flux_lm.mean / self.solid_angle_sr
-    }
-}
-
 /// One θ ring (all φ together): its flux, chromaticity and CCT.
 #[derive(Clone, Debug)]
 pub struct ColourRing {
@@ -110,7 +103,7 @@ impl FarFieldTable {
         let get = |i: usize| r.stats.get(i);
         let nb = bins.len();
         let pooled = over_batches(
-            &r.far_field_bin_batches[k],
+            &r.far_field_bin_batches[k].groups(),
             |v| ratios(v, nb, bins.n_theta),
             None,
         );
@@ -188,7 +181,7 @@ impl FarFieldTable {
                 // C = 360 − φ: the φ bin index for C-plane c.
                 let kphi = (self.n_phi - c % self.n_phi) % self.n_phi;
                 (0..self.n_theta)
-                    .map(|j| self.bin(j, kphi).intensity_cd_mean())
+                    .map(|j| self.bin(j, kphi).intensity_cd.mean)
                     .collect()
             })
             .collect();

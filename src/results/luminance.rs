@@ -31,8 +31,6 @@ pub struct LuminanceTable {
     /// Per cell, per estimator (in `estimators`' order): luminance cd/m² and
     /// radiance W/(m² sr).
     pub values: Vec<Vec<[Estimate; 2]>>,
-    /// Per cell, the primary estimator's mean luminance (cd/m²).
-    pub primary_cd_m2: Vec<f64>,
 }
 
 impl LuminanceTable {
@@ -72,9 +70,16 @@ impl LuminanceTable {
             batches: r.batches,
             centres,
             values,
-            primary_cd_m2: (0..nu * nv)
-                .map(|c| cell(c, primary, Unit::Lm).mean * PER_MM2_TO_PER_M2)
-                .collect(),
         })
+    }
+
+    /// Per cell, the primary estimator's mean luminance (cd/m²).
+    pub fn primary_cd_m2(&self) -> Vec<f64> {
+        let k = self
+            .estimators
+            .iter()
+            .position(|e| *e == self.primary)
+            .unwrap_or(0);
+        self.values.iter().map(|cell| cell[k][0].mean).collect()
     }
 }

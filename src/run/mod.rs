@@ -20,6 +20,7 @@ use crate::device::Device;
 use crate::error::BatchesError;
 use crate::plan::Plan;
 use crate::scene::Scene;
+use crate::stats::groups::BatchGroups;
 use crate::tally::illuminance::IlluminanceTarget;
 use crate::tally::map::MapGeom;
 use crate::tally::{BatchStats, FarFieldBins, Layout};
@@ -50,11 +51,12 @@ pub struct RunResult {
     /// Per far field of one face, per batch: X, Y (lm), Z of every bin, as
     /// [X of each bin | Y | Z] (results/viewing.rs); empty for the others.
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
-    /// Per far field, per batch: each bin's W, Stokes Q, U, V (W) and X, Y
+    /// Per far field, per group of batches (stats/groups.rs: one batch per
+    /// group up to 512 batches): each bin's W, Stokes Q, U, V (W) and X, Y
     /// (lm), Z, as [W of each bin | Q | U | V | X | Y | Z]: the ratios per bin
     /// (q, u, v, DoLP, x, y) are formed from their totals over batches
     /// (results/far_field.rs), not averaged per batch.
-    pub far_field_bin_batches: Vec<Vec<Vec<f64>>>,
+    pub far_field_bin_batches: Vec<BatchGroups>,
     /// Illuminance maps (tally/illuminance.rs).
     pub illuminance: Vec<IlluminanceTarget>,
     /// Per illuminance map, per batch: the flux arriving in each cell, as
@@ -80,7 +82,7 @@ pub struct Accumulator {
     pub map_batches: Vec<Vec<Vec<f64>>>,
     pub map_colour_batches: Vec<Vec<Vec<f64>>>,
     pub far_field_batches: Vec<Vec<Vec<f64>>>,
-    pub far_field_bin_batches: Vec<Vec<Vec<f64>>>,
+    pub far_field_bin_batches: Vec<BatchGroups>,
     pub illuminance_batches: Vec<Vec<Vec<f64>>>,
     pub stack_batches: Vec<Vec<Vec<f64>>>,
     pub rays: u64,
@@ -96,7 +98,7 @@ impl Accumulator {
             map_batches: vec![Vec::new(); s.maps.len()],
             map_colour_batches: vec![Vec::new(); s.maps.len()],
             far_field_batches: vec![Vec::new(); s.far_fields.len()],
-            far_field_bin_batches: vec![Vec::new(); s.far_fields.len()],
+            far_field_bin_batches: vec![BatchGroups::default(); s.far_fields.len()],
             illuminance_batches: vec![Vec::new(); s.illuminance.len()],
             stack_batches: vec![Vec::new(); s.layout.stack_films.len()],
             rays: 0,

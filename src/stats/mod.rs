@@ -3,6 +3,7 @@
 //! SE = s/√B with s² the sample variance over B batches (Welford's update,
 //! merged in batch order so the result does not depend on thread count).
 
+pub mod groups;
 pub mod sample_points;
 
 use serde::{Deserialize, Serialize};

@@ -276,27 +276,16 @@ impl Layout {
     }
 
     fn colour_len(&self) -> usize {
-        self.chromaticity_base()
-            + 4
-            + self.far_field_bins.iter().map(|&b| 2 * b).sum::<usize>()
-            + 2 * self.n_theta.iter().sum::<usize>()
+        self.chromaticity_base() + 4
     }
 
     fn pol_base(&self, observer: usize) -> usize {
-        self.colour_len()
-            + (0..observer)
-                .map(|o| 4 * self.far_field_bins[o] + self.n_analysers[o])
-                .sum::<usize>()
-    }
-
-    /// q = Q/I, u, v, DoLP of a far-field bin (4 consecutive), after `derive`.
-    pub fn far_field_bin_pol(&self, observer: usize, bin: usize) -> usize {
-        self.pol_base(observer) + 4 * bin
+        self.colour_len() + self.n_analysers[..observer].iter().sum::<usize>()
     }
 
     /// Fraction of the observer's flux passed by analyser a, after `derive`.
     pub fn analyser_fraction(&self, observer: usize, a: usize) -> usize {
-        self.pol_base(observer) + 4 * self.far_field_bins[observer] + a
+        self.pol_base(observer) + a
     }
 
     /// Length of a batch vector extended by `derive`.
@@ -337,24 +326,6 @@ impl Layout {
         self.chromaticity_base() + 2
     }
 
-    fn far_field_xy_base(&self, observer: usize) -> usize {
-        let mut b = self.chromaticity_base() + 4;
-        for o in 0..observer {
-            b += 2 * self.far_field_bins[o] + 2 * self.n_theta[o];
-        }
-        b
-    }
-
-    /// CIE x (y at +1) of a far-field bin, after `derive`.
-    pub fn far_field_bin_xy(&self, observer: usize, bin: usize) -> usize {
-        self.far_field_xy_base(observer) + 2 * bin
-    }
-
-    /// CIE x (y at +1) of a far-field θ ring (all φ), after `derive`.
-    pub fn far_field_ring_xy(&self, observer: usize, ring: usize) -> usize {
-        self.far_field_xy_base(observer) + 2 * self.far_field_bins[observer] + 2 * ring
-    }
-
     /// Append per-batch derived quantities, so their standard errors come
     /// from the batch spread like every other output. A chromaticity whose
     /// batch has no flux is NaN (reported as null: not enough light to say).
@@ -390,36 +361,10 @@ impl Layout {
             None => [f64::NAN; 2],
         };
         v.extend(f);
+        // A far field's ratios per bin are not derived here: they are formed
+        // from totals over batches (results/far_field.rs).
         for o in 0..self.far_field_bins.len() {
             let nb = self.far_field_bins[o];
-            let n_phi = nb / self.n_theta[o];
-            let at = |v: &[f64], b: usize, u: Unit| v[self.far_field(o, u, b)];
-            for b in 0..nb {
-                let c = xy(at(&v, b, Unit::X), at(&v, b, Unit::Lm), at(&v, b, Unit::Z));
-                v.extend(c);
-            }
-            for j in 0..self.n_theta[o] {
-                let sum = |u: Unit| (0..n_phi).map(|k| at(&v, j * n_phi + k, u)).sum::<f64>();
-                let c = xy(sum(Unit::X), sum(Unit::Lm), sum(Unit::Z));
-                v.extend(c);
-            }
-        }
-        for o in 0..self.far_field_bins.len() {
-            let nb = self.far_field_bins[o];
-            for b in 0..nb {
-                let i = v[self.far_field(o, Unit::W, b)];
-                let st: [f64; 3] = std::array::from_fn(|k| v[self.far_field_stokes(o, k, b)]);
-                if i > 0.0 {
-                    v.extend([
-                        st[0] / i,
-                        st[1] / i,
-                        st[2] / i,
-                        (st[0] * st[0] + st[1] * st[1]).sqrt() / i,
-                    ]);
-                } else {
-                    v.extend([f64::NAN; 4]);
-                }
-            }
             let total: f64 = (0..nb).map(|b| v[self.far_field(o, Unit::W, b)]).sum();
             for a in 0..self.n_analysers[o] {
                 let passed: f64 = (0..nb).map(|b| v[self.far_field_analyser(o, a, b)]).sum();

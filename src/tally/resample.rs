@@ -121,3 +121,38 @@ impl Resampled {
 
 /// The bias scale of an extreme of noisy cells (min, max, their ratios).
 pub const EXTREME: f64 = 1.0 / (std::f64::consts::SQRT_2 - 1.0);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stats::groups::BatchGroups;
+
+    /// The grouped jackknife (stats/groups.rs: a long run's batches summed in
+    /// groups) gives the ratio and its SE of the ungrouped one: 5000 batches
+    /// of a ratio a/b with 10 % noise, kept as at most 513 groups.
+    #[test]
+    fn grouped_batches_give_the_ratio_and_its_error() {
+        let mut rng = Rng::stream(11, 0, 0);
+        let mut gauss = || {
+            (-2.0 * rng.uniform_open0().ln()).sqrt()
+                * (2.0 * std::f64::consts::PI * rng.uniform()).cos()
+        };
+        let batches: Vec<Vec<f64>> = (0..5000)
+            .map(|_| vec![1.0 + 0.1 * gauss(), 2.0 + 0.2 * gauss()])
+            .collect();
+        let mut groups = BatchGroups::default();
+        for v in &batches {
+            groups.push(v.clone());
+        }
+        let g = groups.groups();
+        assert!(g.len() <= 513);
+        let ratio = |v: &[f64]| vec![v[0] / v[1]];
+        let (all, grouped) = (
+            over_batches(&batches, ratio, None),
+            over_batches(&g, ratio, None),
+        );
+        assert!((all.full[0] - grouped.full[0]).abs() < 1e-12);
+        let r = grouped.jackknife_se[0] / all.jackknife_se[0];
+        assert!((0.85..1.15).contains(&r), "grouped SE / SE = {r}");
+    }
+}
