@@ -2,6 +2,7 @@
 //! (`validate`), and hand out typed, unit-resolved domain objects.
 
 pub mod error;
+pub mod estimator_choice;
 pub mod files;
 pub mod materials;
 pub mod raw;
@@ -12,6 +13,7 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 
 pub use error::DeviceError;
+pub use estimator_choice::EstimatorChoice;
 
 use crate::geometry::{AaBox, BoxFace};
 use crate::media::MediumDef;
@@ -119,24 +121,6 @@ pub struct FarFieldDef {
     pub spot: Option<(DVec3, f64)>,
     /// With `face`: the whole conoscope (every bin to 80°) besides the planes.
     pub conoscope: bool,
-}
-
-/// Which volume estimators a luminance map runs (docs/method.md §3, eqs. 3–4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EstimatorChoice {
-    Auto,
-    Point,
-    Beam,
-    Both,
-    /// The forward-only cone estimate alone: no backward pass for this map.
-    Forward,
-    /// The column estimator (kernel-free, face maps of a box with a medium):
-    /// no backward pass for this map.
-    Column,
-    /// The observer's rays as queries (eq. 3b): where every medium its rays
-    /// meet fills a box holding no other body.
-    Ray,
 }
 
 /// A luminance map of a box face: cells on the face rectangle spanned by

@@ -20,7 +20,7 @@ pub use media::{
     RawCoefficient, RawCoefficientTable, RawComplexIndex, RawLogNormal, RawMaterial,
     RawMaterialIndex, RawMedium, RawParticleIndex, RawParticles, RawPhase, RawProfile,
 };
-pub use observers::{RawEstimator, RawObserver, RawSpot};
+pub use observers::{RawObserver, RawSpot};
 pub use simulation::{RawAbsorption, RawPolarizationMode, RawSimulation};
 pub use sources::{
     RawArray, RawFlux, RawLinear, RawNamedPolarization, RawPattern, RawPolarization, RawRayFormat,

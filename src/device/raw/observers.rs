@@ -4,6 +4,8 @@
 use schemars::JsonSchema;
 use serde::Deserialize;
 
+use crate::device::estimator_choice::EstimatorChoice;
+
 use super::geometry::{RawRectangle, Vec3};
 
 #[derive(Debug, Deserialize, JsonSchema)]
@@ -28,7 +30,7 @@ pub enum RawObserver {
         #[serde(default)]
         progressive_alpha: Option<f64>,
         #[serde(default)]
-        #[schemars(with = "Option<RawEstimator>")]
+        #[schemars(with = "Option<EstimatorChoice>")]
         estimator: Option<String>,
         #[serde(default)]
         surface_depth: Option<u32>,
@@ -55,7 +57,7 @@ pub enum RawObserver {
         progressive_alpha: Option<f64>,
         /// "auto", "point", "beam", "both", "forward" or "column".
         #[serde(default)]
-        #[schemars(with = "Option<RawEstimator>")]
+        #[schemars(with = "Option<EstimatorChoice>")]
         estimator: Option<String>,
         /// Half-angle of the forward-only cross-check cone (default 10°; 0: off).
         #[serde(default)]
@@ -115,17 +117,4 @@ pub enum RawObserver {
 pub struct RawSpot {
     pub uv: [f64; 2],
     pub radius_mm: f64,
-}
-
-/// A luminance map's or camera's estimator (`forward`: face maps only).
-#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum RawEstimator {
-    Auto,
-    Point,
-    Beam,
-    Both,
-    Forward,
-    Column,
-    Ray,
 }

@@ -56,22 +56,17 @@ impl Ctx {
         e: Option<&str>,
         allow_forward: bool,
     ) -> R<EstimatorChoice> {
-        let e: Option<RawEstimator> = e.map(|s| self.choice(path, s)).transpose()?;
-        Ok(match e {
-            None | Some(RawEstimator::Auto) => EstimatorChoice::Auto,
-            Some(RawEstimator::Point) => EstimatorChoice::Point,
-            Some(RawEstimator::Beam) => EstimatorChoice::Beam,
-            Some(RawEstimator::Both) => EstimatorChoice::Both,
-            Some(RawEstimator::Ray) => EstimatorChoice::Ray,
-            Some(RawEstimator::Forward) if allow_forward => EstimatorChoice::Forward,
-            Some(RawEstimator::Column) if allow_forward => EstimatorChoice::Column,
-            Some(RawEstimator::Forward | RawEstimator::Column) => {
-                return self.err(
-                    path,
-                    "\"forward\" and \"column\" are for face maps only; valid here: auto, point, beam, both, ray",
-                );
-            }
-        })
+        let e: EstimatorChoice = match e {
+            Some(s) => self.choice(path, s)?,
+            None => EstimatorChoice::Auto,
+        };
+        if !allow_forward && matches!(e, EstimatorChoice::Forward | EstimatorChoice::Column) {
+            return self.err(
+                path,
+                "\"forward\" and \"column\" are for face maps only; valid here: auto, point, beam, both, ray",
+            );
+        }
+        Ok(e)
     }
 
     pub(super) fn face_ref(&self, path: &str, s: &str, bodies: &[BodyDef]) -> R<FaceRef> {
