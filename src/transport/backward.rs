@@ -170,7 +170,7 @@ fn trace_camera(scene: &Scene, g: &MapGeom, cam: &Pinhole, rng: &mut Rng, out: &
                 let sy = (1.0 - 2.0 * (j as f64 + rng.uniform()) / h as f64) * cam.tan_half_fov;
                 let d = (cam.forward + sx * cam.right + sy * cam.up).normalize();
                 let path = path.start(cam.position, d, g.start_region, w_q);
-                follow(scene, g, path, cell, rng, out, None);
+                follow(Walk { scene, g, cell }, path, rng, out, None);
             }
         }
     }
@@ -200,21 +200,23 @@ fn trace_face(scene: &Scene, g: &MapGeom, def: &FaceGrid, rng: &mut Rng, out: &m
                     normal: def.normal,
                     exiting: false,
                 };
-                follow(scene, g, path, cell, rng, out, Some(first));
+                follow(Walk { scene, g, cell }, path, rng, out, Some(first));
             }
         }
     }
 }
 
-fn follow(
-    scene: &Scene,
-    g: &MapGeom,
-    path: &mut Path,
+/// What every event of one backward path reads: the scene, the observer and
+/// the cell the path started in.
+#[derive(Clone, Copy)]
+struct Walk<'a> {
+    scene: &'a Scene,
+    g: &'a MapGeom,
     cell: u32,
-    rng: &mut Rng,
-    out: &mut Queries,
-    mut first: Option<Hit>,
-) {
+}
+
+fn follow(w: Walk, path: &mut Path, rng: &mut Rng, out: &mut Queries, mut first: Option<Hit>) {
+    let Walk { scene, g, .. } = w;
     let mut surface_bounces = 0;
     for _ in 0..MAX_EVENTS {
         if !survives_roulette(path, out, g.queries, rng) {
@@ -225,10 +227,10 @@ fn follow(
             None => scene.intersect(path.region, path.pos, path.d, path.skip),
         };
         if let (Some(k), Some(h)) = (scene.regions[path.region as usize].medium, hit) {
-            medium_segment(scene, g, path, cell, rng, out, k, h.t);
+            medium_segment(w, path, rng, out, k, h.t);
         }
         let Some(h) = hit else { return };
-        if !surface_event(scene, g, path, cell, rng, out, h, &mut surface_bounces) {
+        if !surface_event(w, path, rng, out, h, &mut surface_bounces) {
             return;
         }
         if path.region == AMBIENT && scene.regions[0].children.is_empty() {
@@ -260,17 +262,8 @@ fn survives_roulette(path: &mut Path, out: &Queries, queries: u32, rng: &mut Rng
 
 /// The path's segment of length s through medium k: its ray query, its
 /// forced point query, and the segment's column added to the path's.
-#[allow(clippy::too_many_arguments)]
-fn medium_segment(
-    scene: &Scene,
-    g: &MapGeom,
-    path: &mut Path,
-    cell: u32,
-    rng: &mut Rng,
-    out: &mut Queries,
-    k: usize,
-    s: f64,
-) {
+fn medium_segment(w: Walk, path: &mut Path, rng: &mut Rng, out: &mut Queries, k: usize, s: f64) {
+    let Walk { scene, g, cell } = w;
     let m = &scene.media[k];
     let profile = m.profile.as_ref();
     let column = flight::column(profile, path.pos, path.d, s);
@@ -320,17 +313,15 @@ fn medium_segment(
 /// The surface the path meets at `h`: a query where a diffuse surface ends
 /// it, else the path reflected, refracted or walked through a film stack;
 /// false where the path ends there.
-#[allow(clippy::too_many_arguments)]
 fn surface_event(
-    scene: &Scene,
-    g: &MapGeom,
+    w: Walk,
     path: &mut Path,
-    cell: u32,
     rng: &mut Rng,
     out: &mut Queries,
     h: Hit,
     surface_bounces: &mut u32,
 ) -> bool {
+    let Walk { scene, g, cell } = w;
     path.pos += h.t * path.d;
     let site = Site::at(scene, h, path.d);
     let (body, face, n_facing) = (site.body, site.face, site.n_facing);
