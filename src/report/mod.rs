@@ -77,7 +77,9 @@ pub fn write_all(dir: &Path, device: &Device, results: &Results) -> Result<Writt
             }
         }
         let phot = table.photometry();
-        let (emitted_lm, cct) = (results.emitted_lm, results.emitted_cct_k);
+        // The IES/LDT headers take the emitted flux and its CCT from the summary.
+        let s = &results.summary;
+        let (emitted_lm, cct) = (s.flux.emitted_lm.mean, s.colour.emitted.cct_k);
         // Electrical input power is unknown to an optical simulation: 0.
         outputs.push((
             name(Output::Goniometric, "ies"),

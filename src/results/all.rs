@@ -12,7 +12,6 @@ use super::summary::Summary;
 use crate::device::Device;
 use crate::run::RunResult;
 use crate::scene::Scene;
-use crate::tally::Unit;
 
 /// A luminance map's figures (its colour where wavelengths are sampled), or
 /// a camera's image.
@@ -34,9 +33,6 @@ pub struct Results {
     /// One per luminance map and camera, in the device's order.
     pub maps: Vec<MapFigures>,
     pub illuminance: Vec<IlluminanceTable>,
-    /// The emitted flux (lm) and its CCT, for the IES/LDT headers.
-    pub emitted_lm: f64,
-    pub emitted_cct_k: Option<f64>,
     /// Whether rays carried Stokes vectors (the DoLP plots).
     pub polarized: bool,
 }
@@ -74,7 +70,6 @@ impl Results {
             })
             .collect();
         let summary = super::collect::summary(device, scene, r, &warnings, &images);
-        let (m, l) = (r.stats.means(), &r.layout);
         Results {
             far_fields: device
                 .far_fields
@@ -85,9 +80,6 @@ impl Results {
             illuminance: (0..r.illuminance.len())
                 .map(|k| IlluminanceTable::of(r, k))
                 .collect(),
-            emitted_lm: m[l.emitted(Unit::Lm)],
-            emitted_cct_k: crate::spectral::colour::cct(l.xyz(m, l.emitted(Unit::W)))
-                .map(|c| c.cct_k),
             polarized: r.plan.polarized(),
             summary,
             maps,
